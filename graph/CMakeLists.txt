@@ -1,0 +1,17 @@
+# The runtime every node links (fires_graph) and the `fires` CLI.
+add_library(fires_graph
+  src/log.cpp
+  src/interface.cpp
+  src/graph_file.cpp
+  src/graph_resolve.cpp
+  src/process.cpp
+  src/wire.cpp
+  src/node.cpp
+  src/launcher.cpp
+  src/discovery.cpp)
+target_include_directories(fires_graph PUBLIC include)
+target_link_libraries(fires_graph PUBLIC fires_msgs cppzmq yaml-cpp spdlog::spdlog fmt::fmt
+                                  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+
+add_executable(fires cli/fires.cpp cli/cmd_launch.cpp cli/cmd_validate.cpp cli/cmd_tap.cpp)
+target_link_libraries(fires PRIVATE fires_graph CLI11::CLI11 nlohmann_json::nlohmann_json)

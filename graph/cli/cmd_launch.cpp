@@ -1,0 +1,23 @@
+#include "commands.hpp"
+#include "fires/graph/launcher.hpp"
+
+namespace fires::cli {
+
+int cmd_launch(int argc, char** argv) {
+  CLI::App app("Runs a graph: starts one process per node, waits until every connection is up, then starts the\n"
+               "sources; restarts failed nodes per their restart_policy; stops everything on SIGINT/SIGTERM.",
+               "fires launch");
+  LaunchOptions o;
+  app.add_option("graph", o.graph_path, "graph file (config/*.yaml)")->required();
+  app.add_option("--set", o.sets, "override a parameter: NODE.PARAM=VALUE (repeatable)");
+  app.add_option("--replace", o.replaces, "run another executable for a node: NODE=EXECUTABLE [ARGS] (repeatable)");
+  app.add_option("--host", o.host, "launch only the nodes placed on this host (graphs spanning machines)");
+  app.add_option("--namespace", o.ns, "name of this running instance (default: the graph name)");
+  app.add_option("--duration", o.duration_s, "stop after this many seconds once the graph is ready")->check(CLI::NonNegativeNumber);
+  app.add_option("--log-dir", o.log_dir, "also write each node's output to DIR/NODE.log");
+  app.add_flag("--json", o.json, "print a JSON summary as the last stdout line");
+  if (int r = parse(app, argc, argv); r >= 0) return r;
+  return launch(o);
+}
+
+}  // namespace fires::cli

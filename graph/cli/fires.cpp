@@ -1,0 +1,63 @@
+// `fires`: the command-line front end of the runtime (DESIGN §5).
+#include <cstring>
+#include <iostream>
+#include <string>
+
+#include "commands.hpp"
+
+namespace fires::cli {
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> list = {
+      {"launch", "run a graph: one process per node, supervised", cmd_launch},
+      {"validate", "check a graph file and report every problem with file:line", cmd_validate},
+      {"tap", "print the messages of a topic as JSON lines", cmd_tap},
+  };
+  return list;
+}
+
+int parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << " (try --help)\n";
+    return 2;
+  }
+  return -1;
+}
+
+}  // namespace fires::cli
+
+int main(int argc, char** argv) {
+  using fires::cli::commands;
+  auto usage = [] {
+    std::string s = "Usage: fires COMMAND [OPTIONS]   (fires COMMAND --help for details)\n\nCommands:\n";
+    for (const auto& c : commands()) s += "  " + std::string(c.name) + std::string(10 - std::strlen(c.name), ' ') + c.summary + "\n";
+    return s;
+  };
+  if (argc < 2) {
+    std::cerr << usage();
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "-h" || name == "--help" || name == "help") {
+    std::cout << usage();
+    return 0;
+  }
+  for (const auto& c : commands())
+    if (name == c.name) {
+      std::string prog = "fires " + name;
+      argv[1] = prog.data();
+      try {
+        return c.run(argc - 1, argv + 1);
+      } catch (const std::exception& e) {
+        std::cerr << "fires " << name << ": internal error: " << e.what() << "\n";
+        return 1;
+      }
+    }
+  std::cerr << "fires: unknown command '" << name << "' (try fires --help)\n";
+  return 2;
+}

@@ -1,0 +1,134 @@
+#include "test_support.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "fires/graph/clock.hpp"
+
+namespace fs = std::filesystem;
+
+namespace fires::test {
+
+// CTest sets these; the compiled-in defaults let a test binary run by hand too.
+std::string bin(const std::string& name) {
+  const char* d = std::getenv("FIRES_BIN_DIR");
+  if (!d) {
+    ::setenv("FIRES_BIN_DIR", FIRES_DEFAULT_BIN_DIR, 1);  // children resolve node executables here
+    d = FIRES_DEFAULT_BIN_DIR;
+  }
+  return std::string(d) + "/" + name;
+}
+
+std::string source(const std::string& rel) {
+  const char* d = std::getenv("FIRES_SOURCE_DIR");
+  return std::string(d ? d : FIRES_DEFAULT_SOURCE_DIR) + "/" + rel;
+}
+
+std::string shared_dir() {
+  const char* d = std::getenv("FIRES_SHARED_DIR");
+  if (!d) d = FIRES_DEFAULT_SHARED_DIR;
+  if (!d || !*d || !fs::exists(std::string(d) + "/meshes")) return {};
+  return d;
+}
+
+TempDir::TempDir() {
+  std::string tmpl = (fs::temp_directory_path() / "fires-test-XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+  path_ = tmpl;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+std::string unique_namespace(const std::string& stem) {
+  static TempDir run_dir;  // lives for the whole test process
+  static std::atomic<int> counter{0};
+  ::setenv("FIRES_RUN_DIR", run_dir.path().c_str(), 1);
+  return stem + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+Running::Running(std::vector<std::string> argv, std::map<std::string, std::string> env) {
+  SpawnOptions o;
+  o.argv = std::move(argv);
+  o.env = std::move(env);
+  o.merge_stderr = true;
+  proc_ = std::make_unique<Subprocess>(o);
+}
+
+Running::~Running() {
+  if (proc_ && proc_->running()) {
+    proc_->signal(SIGKILL);
+    proc_->wait_for(5);
+  }
+}
+
+void Running::pump() {
+  if (proc_->stdout_fd() >= 0 && !read_available(proc_->stdout_fd(), out_)) proc_->close_stdout();
+}
+
+bool Running::wait_for_output(const std::string& text, double timeout_s) {
+  const auto deadline = now_ns() + s_to_ns(timeout_s);
+  while (now_ns() < deadline) {
+    pump();
+    if (out_.find(text) != std::string::npos) return true;
+    if (!proc_->running()) {
+      pump();
+      return out_.find(text) != std::string::npos;
+    }
+    ::usleep(5000);
+  }
+  return false;
+}
+
+int Running::wait_exit(double timeout_s) {
+  const auto deadline = now_ns() + s_to_ns(timeout_s);
+  while (proc_->running()) {
+    pump();
+    if (now_ns() > deadline) return -1;
+    ::usleep(5000);
+  }
+  pump();
+  return exit_code_of(proc_->status());
+}
+
+bool pid_alive(pid_t pid) {
+  if (::kill(pid, 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  std::getline(stat, s);
+  const auto close = s.rfind(')');
+  return close == std::string::npos || close + 2 >= s.size() || s[close + 2] != 'Z';
+}
+
+std::map<std::string, std::vector<pid_t>> launcher_pids(const std::string& output) {
+  std::map<std::string, std::vector<pid_t>> out;
+  static const std::regex re(R"(started ([A-Za-z0-9_-]+) \(pid ([0-9]+)\))");
+  for (std::sregex_iterator it(output.begin(), output.end(), re), end; it != end; ++it)
+    out[(*it)[1]].push_back(static_cast<pid_t>(std::stol((*it)[2])));
+  return out;
+}
+
+}  // namespace fires::test
