@@ -437,7 +437,7 @@ GraphSpec parse_graph(const std::string& text, const std::string& path, Diagnost
         h.name = it->first.Scalar();
         h.mark = mark_of(it->first);
         if (!valid_name(h.name)) d.error(h.mark, "invalid host name '" + h.name + "'");
-        const auto& v = it->second;
+        const YAML::Node v = it->second;  // a copy: the iterator hands out a temporary
         if (v.IsMap()) {
           r.check_keys(v, kHostKeys, "host '" + h.name + "'");
           if (v["address"])

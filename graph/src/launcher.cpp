@@ -192,13 +192,21 @@ class Launcher {
     return nullptr;
   }
 
-  void send(Child& c, const char* kind) {
+  void send(Child& c, const char* kind, const std::string& arg = {}) {
     try {
       control_->send(zmq::buffer(c.spec->id), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-      control_->send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::dontwait);
+      if (arg.empty()) {
+        control_->send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::dontwait);
+      } else {
+        control_->send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+        control_->send(zmq::buffer(arg), zmq::send_flags::dontwait);
+      }
     } catch (const zmq::error_t&) {
     }
   }
+
+  /// "start" carries the graph's common start time (the epoch of simulated motion).
+  void send_start(Child& c) { send(c, "start", std::to_string(started_ns_)); }
 
   void handle_control() {
     for (;;) {
@@ -227,7 +235,7 @@ class Launcher {
         c->ready = true;
         c->last_hb_ns = now_ns();
         if (graph_started_) {
-          send(*c, "start");
+          send_start(*c);
         } else {
           bool all = true;
           for (auto& x : children_) all &= x->state != ChildState::Running || x->ready;
@@ -236,7 +244,7 @@ class Launcher {
             started_ns_ = now_ns();
             say("graph ready in " + fmt_s(ns_to_s(started_ns_ - launch_ns_)) + " s; starting sources");
             for (auto& x : children_)
-              if (x->state == ChildState::Running) send(*x, "start");
+              if (x->state == ChildState::Running) send_start(*x);
           }
         }
       }

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <filesystem>
@@ -116,6 +117,7 @@ struct Node::Impl {
   std::uint64_t instance = wire::random_instance();
   std::int64_t created_ns = now_ns();
   std::int64_t start_ns = 0;
+  std::int64_t graph_start_ns = 0;
 
   std::vector<std::unique_ptr<detail::OutputPort>> outputs;
   std::vector<std::unique_ptr<InputPort>> inputs;
@@ -251,6 +253,7 @@ spdlog::logger& Node::log() { return *impl_->logger; }
 const graph::GraphSpec& Node::graph() const { return impl_->graph; }
 bool Node::started() const { return impl_->started; }
 bool Node::stopping() const { return impl_->stopping; }
+std::int64_t Node::graph_start_ns() const { return impl_->graph_start_ns; }
 
 detail::OutputPort* Node::find_output(const std::string& name, std::string_view type) {
   for (auto& o : impl_->outputs)
@@ -400,7 +403,8 @@ void build_stats(Node::Impl& s, flatbuffers::FlatBufferBuilder& b) {
   std::string state = s.stopping ? "stopping" : s.started ? "running" : readiness(s, &ready);
   if (!s.started && ready) state = "ready";
   b.Finish(msgs::CreateStats(b, b.CreateString(s.spec->id), static_cast<int>(::getpid()), s.instance,
-                             ns_to_s(now - s.created_ns), b.CreateString(state), b.CreateVector(topics)));
+                             ns_to_s(now - s.created_ns), b.CreateString(state), b.CreateVector(topics),
+                             s.graph_start_ns));
 }
 
 }  // namespace
@@ -440,10 +444,11 @@ int Node::run() {
       }
     });
 
-  auto do_start = [&] {
+  auto do_start = [&](std::int64_t graph_start) {
     if (s.started) return;
     s.started = true;
     s.start_ns = now_ns();
+    s.graph_start_ns = graph_start > 0 ? graph_start : s.start_ns;
     for (auto& cb : s.start_cbs) cb();
   };
 
@@ -577,7 +582,7 @@ int Node::run() {
       if (ready) {
         s.ready_reported = true;
         send_control(s, "ready");
-        if (!s.control) do_start();
+        if (!s.control) do_start(0);
       } else if (!s.control && now_ns() - s.created_ns > 3'000'000'000 && now_ns() - s.last_wait_log > 3'000'000'000) {
         s.last_wait_log = now_ns();
         s.logger->info("waiting: {}", waiting);
@@ -641,9 +646,13 @@ int Node::run() {
         zmq::message_t m;
         if (!s.control->recv(m, zmq::recv_flags::dontwait)) break;
         const std::string kind(static_cast<const char*>(m.data()), m.size());
-        while (m.more()) (void)s.control->recv(m, zmq::recv_flags::dontwait);
+        std::string arg;
+        while (m.more()) {
+          if (!s.control->recv(m, zmq::recv_flags::dontwait)) break;
+          arg.assign(static_cast<const char*>(m.data()), m.size());
+        }
         if (kind == "start")
-          do_start();
+          do_start(std::strtoll(arg.c_str(), nullptr, 10));
         else if (kind == "stop")
           stop(0);
       }

@@ -25,6 +25,7 @@ extern const std::size_t kFamilyCount;
 
 namespace {
 constexpr std::string_view kNamespace = "fires.msgs.";
+const reflection::Schema* reflection_schema_ptr() { return &reflection_schema(); }
 
 const reflection::Schema& load_schema() {
   flatbuffers::Verifier v(detail::kBfbs, detail::kBfbsSize);
@@ -136,7 +137,91 @@ void collect_family(std::string_view family, std::vector<std::string_view>& orde
   }
   order.push_back(family);
 }
+/// Which objects (recursively) hold vectors whose elements need 8-byte alignment; computed
+/// once, then read-only (safe from any thread).
+class AlignmentPlan {
+ public:
+  explicit AlignmentPlan(const reflection::Schema& s) : s_(s), needs_(s.objects()->size(), -1) {
+    for (int i = 0; i < static_cast<int>(needs_.size()); ++i) compute(i);
+  }
+
+  bool needs(int index) const { return needs_[index] == 1; }
+
+  bool check(int index, const flatbuffers::Table& table) const {
+    for (const auto* f : *s_.objects()->Get(index)->fields()) {
+      const auto* t = f->type();
+      if (!table.CheckField(f->offset())) continue;
+      if (t->base_type() == reflection::Vector) {
+        const auto* v = flatbuffers::GetFieldAnyV(table, *f);
+        if (wide_element(*t) && (reinterpret_cast<std::uintptr_t>(v->Data()) & 7u) != 0) return false;
+        if (is_table(t->element(), t->index()) && needs(t->index()))
+          for (flatbuffers::uoffset_t i = 0; i < v->size(); ++i)
+            if (!check(t->index(), *flatbuffers::GetAnyVectorElemPointer<const flatbuffers::Table>(v, i))) return false;
+      } else if (is_table(t->base_type(), t->index()) && needs(t->index())) {
+        if (!check(t->index(), *flatbuffers::GetFieldT(table, *f))) return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  bool is_table(reflection::BaseType bt, int index) const {
+    return bt == reflection::Obj && !s_.objects()->Get(index)->is_struct();
+  }
+
+  bool wide_element(const reflection::Type& t) const {
+    if (t.element() == reflection::Obj) {
+      const auto* o = s_.objects()->Get(t.index());
+      return o->is_struct() && o->minalign() >= 8;
+    }
+    return flatbuffers::GetTypeSize(t.element()) >= 8;
+  }
+
+  bool compute(int index) {
+    if (needs_[index] >= 0) return needs_[index] == 1;
+    needs_[index] = 0;  // provisional: breaks recursion through recursive types
+    bool n = false;
+    for (const auto* f : *s_.objects()->Get(index)->fields()) {
+      const auto* t = f->type();
+      if (t->base_type() == reflection::Vector) {
+        n |= wide_element(*t);
+        if (is_table(t->element(), t->index())) n |= compute(t->index());
+      } else if (is_table(t->base_type(), t->index())) {
+        n |= compute(t->index());
+      }
+    }
+    needs_[index] = n ? 1 : 0;
+    return n;
+  }
+
+  const reflection::Schema& s_;
+  std::vector<int> needs_;
+};
+
+const AlignmentPlan& alignment_plan() {
+  static const AlignmentPlan plan(reflection_schema());
+  return plan;
+}
+
+int object_index(const reflection::Object* obj) {
+  if (!obj) return -1;
+  const auto* objects = reflection_schema_ptr()->objects();
+  for (flatbuffers::uoffset_t i = 0; i < objects->size(); ++i)
+    if (objects->Get(i) == obj) return static_cast<int>(i);
+  return -1;
+}
 }  // namespace
+
+namespace detail {
+int alignment_check_index(std::string_view type_name) {
+  const int index = object_index(find_type(type_name));
+  return index >= 0 && alignment_plan().needs(index) ? index : -1;
+}
+
+bool vectors_aligned(int check_index, const std::uint8_t* data) {
+  return alignment_plan().check(check_index, *flatbuffers::GetAnyRoot(data));
+}
+}  // namespace detail
 
 const reflection::Schema& reflection_schema() {
   static const reflection::Schema& s = load_schema();
@@ -177,12 +262,7 @@ std::uint64_t schema_hash(std::string_view type_name) {
   const auto* obj = find_type(type_name);
   std::uint64_t h = 0;
   if (obj) {
-    const auto& s = reflection_schema();
-    const auto* objects = s.objects();
-    int index = -1;
-    for (flatbuffers::uoffset_t i = 0; i < objects->size(); ++i)
-      if (objects->Get(i) == obj) index = static_cast<int>(i);
-    h = Hasher(s).object(index);
+    h = Hasher(reflection_schema()).object(object_index(obj));
     if (h == 0) h = 1;  // 0 is reserved for "unknown"
   }
   cache.emplace(std::string(type_name), h);
@@ -193,7 +273,9 @@ bool verify_by_name(std::string_view type_name, const std::uint8_t* data, std::s
   const auto* obj = find_type(type_name);
   if (!obj || data == nullptr || size < sizeof(flatbuffers::uoffset_t) || aligned_copy_needed(data))
     return false;
-  return flatbuffers::Verify(reflection_schema(), *obj, data, size, 64, 1'000'000);
+  if (!flatbuffers::Verify(reflection_schema(), *obj, data, size, 64, 1'000'000)) return false;
+  const int check = detail::alignment_check_index(type_name);
+  return check < 0 || detail::vectors_aligned(check, data);
 }
 
 std::string schema_text(std::string_view type_name) {

@@ -72,7 +72,14 @@ TEST_CASE("tap --once prints one message as JSON; SIGINT stops the graph within 
 
   r = run_capture({test::bin("fires"), "tap", "counter/_stats", "--once", "--namespace", ns}, 20);
   REQUIRE(r.exit_code() == 0);
-  CHECK(json::parse(r.out)["data"]["node"] == "counter");
+  const auto counter_stats = json::parse(r.out)["data"];
+  CHECK(counter_stats["node"] == "counter");
+  r = run_capture({test::bin("fires"), "tap", "sink/_stats", "--once", "--namespace", ns}, 20);
+  REQUIRE(r.exit_code() == 0);
+  const auto sink_stats = json::parse(r.out)["data"];
+  // Every node of the launch shares one start epoch (the simulators' common motion clock).
+  CHECK(counter_stats["graph_start_ns"].get<std::int64_t>() > 0);
+  CHECK(sink_stats["graph_start_ns"] == counter_stats["graph_start_ns"]);
 
   r = run_capture({test::bin("fires"), "tap", "counter/outt", "--once", "--namespace", ns}, 20);
   CHECK(r.exit_code() == 2);

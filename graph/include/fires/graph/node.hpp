@@ -167,6 +167,10 @@ class Node {
   void request_stop(int exit_code = 0);
   bool started() const;
   bool stopping() const;
+  /// CLOCK_MONOTONIC ns at which the whole graph started (the launcher's readiness barrier;
+  /// the same value in every node of one launch, restarted nodes included). Simulators use it as
+  /// the common epoch of scripted motion. 0 before start; a standalone node uses its own start.
+  std::int64_t graph_start_ns() const;
 
   /// Runs the event loop until stopped; returns the exit code.
   int run();

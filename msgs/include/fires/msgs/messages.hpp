@@ -26,6 +26,15 @@
 
 namespace fires::msgs {
 
+namespace detail {
+/// True when every vector of 8-byte elements (doubles, Vec3...) in a verified buffer starts on
+/// an 8-byte boundary. FlatBuffers' verifier only checks 4-byte alignment of vectors, so a
+/// crafted buffer could otherwise make accessors read misaligned doubles (undefined behaviour).
+/// Index of the type's alignment check, or -1 when the type holds no such vector.
+int alignment_check_index(std::string_view type_name);
+bool vectors_aligned(int check_index, const std::uint8_t* data);
+}  // namespace detail
+
 /// A FlatBuffers table type generated from the fires.msgs schemas.
 template <class T>
 concept Message = std::is_base_of_v<flatbuffers::Table, T> && requires {
@@ -46,7 +55,8 @@ bool verify(const std::uint8_t* data, std::size_t size) {
   if (data == nullptr || size < sizeof(flatbuffers::uoffset_t) || size > FLATBUFFERS_MAX_BUFFER_SIZE)
     return false;
   flatbuffers::Verifier verifier(data, size, /*max_depth=*/64, /*max_tables=*/1'000'000);
-  return verifier.VerifyBuffer<T>(nullptr);
+  static const int check = detail::alignment_check_index(T::GetFullyQualifiedName());
+  return verifier.VerifyBuffer<T>(nullptr) && (check < 0 || detail::vectors_aligned(check, data));
 }
 
 /// True when a received buffer must be copied before reading: FlatBuffers reads scalars in
