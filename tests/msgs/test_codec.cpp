@@ -41,7 +41,7 @@ void check_family(const typename T::NativeTableType& obj) {
   REQUIRE(m::verify<T>(a.data(), a.size));
   REQUIRE(m::verify_by_name(name, a.data(), a.size));
   // Round trip through the object API reproduces every field.
-  auto back = flatbuffers::GetRoot<T>(a.data())->UnPack();
+  const std::unique_ptr<typename T::NativeTableType> back(flatbuffers::GetRoot<T>(a.data())->UnPack());
   CHECK(*back == obj);
   // JSON is valid and names the fields.
   const auto j = nlohmann::json::parse(m::to_json(name, a.data(), a.size));
@@ -70,7 +70,8 @@ void check_family(const typename T::NativeTableType& obj) {
     const Aligned x(c, c.size());
     // The reflection verifier may be stricter than the generated one; each must only accept
     // buffers that are safe to read with its own accessors.
-    if (m::verify<T>(x.data(), x.size)) (void)flatbuffers::GetRoot<T>(x.data())->UnPack();
+    if (m::verify<T>(x.data(), x.size))
+      (void)std::unique_ptr<typename T::NativeTableType>(flatbuffers::GetRoot<T>(x.data())->UnPack());
     if (m::verify_by_name(name, x.data(), x.size)) (void)m::to_json(name, x.data(), x.size);
   }
 }
