@@ -28,6 +28,9 @@ endif()
 add_compile_options(-Wall -Wextra)
 if(FIRES_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (<regex>,
+  # std::function) once sanitizer instrumentation is on; the Release build keeps the warning.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(FIRES_SANITIZE=1)
 endif()
