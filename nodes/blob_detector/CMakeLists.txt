@@ -1,0 +1,5 @@
+# blob_detector: bright spots → sub-pixel centroids (BlobList). Library fires_blob_detector (no
+# I/O), node fires-blob-detector.
+add_library(fires_blob_detector STATIC lib/blob_detector.cpp)
+target_include_directories(fires_blob_detector PUBLIC lib)
+target_link_libraries(fires_blob_detector PUBLIC Eigen3::Eigen opencv_core PRIVATE opencv_imgproc)

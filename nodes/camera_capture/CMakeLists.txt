@@ -1,0 +1,17 @@
+# camera_capture: camera models, rigs and calibrations (fires_vision_model, reused by the 3D
+# tracking nodes), the synthetic rig and Wiimote emulation (fires_camera_sim), V4L2 and file
+# sources (fires_camera_io), and the node fires-camera-capture.
+add_library(fires_vision_model STATIC lib/camera_model.cpp lib/rig.cpp lib/calibration.cpp)
+target_include_directories(fires_vision_model PUBLIC lib)
+target_compile_definitions(fires_vision_model PRIVATE FIRES_CONFIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}/config")
+target_link_libraries(fires_vision_model PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_calib3d yaml-cpp)
+
+add_library(fires_camera_sim STATIC lib/spot_renderer.cpp lib/synthetic_scene.cpp lib/synthetic_camera.cpp lib/wiimote.cpp)
+target_link_libraries(fires_camera_sim PUBLIC fires_vision_model fires_pen_motion PRIVATE yaml-cpp)
+
+add_library(fires_camera_io STATIC lib/v4l2_capture.cpp lib/file_source.cpp)
+target_include_directories(fires_camera_io PUBLIC lib)
+target_link_libraries(fires_camera_io PUBLIC opencv_core PRIVATE opencv_imgcodecs opencv_imgproc opencv_videoio)
+
+fires_doctest(test_camera_model SOURCES tests/test_camera_model.cpp LIBS fires_vision_model opencv_calib3d TIMEOUT 60 LABELS vision)
+fires_doctest(test_synthetic SOURCES tests/test_synthetic.cpp LIBS fires_camera_sim TIMEOUT 60 LABELS vision)
