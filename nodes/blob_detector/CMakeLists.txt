@@ -3,3 +3,6 @@
 add_library(fires_blob_detector STATIC lib/blob_detector.cpp)
 target_include_directories(fires_blob_detector PUBLIC lib)
 target_link_libraries(fires_blob_detector PUBLIC Eigen3::Eigen opencv_core PRIVATE opencv_imgproc)
+
+add_executable(fires-blob-detector blob_detector_main.cpp)
+target_link_libraries(fires-blob-detector PRIVATE fires_graph fires_blob_detector)

@@ -15,3 +15,6 @@ target_link_libraries(fires_camera_io PUBLIC opencv_core PRIVATE opencv_imgcodec
 
 fires_doctest(test_camera_model SOURCES tests/test_camera_model.cpp LIBS fires_vision_model opencv_calib3d TIMEOUT 60 LABELS vision)
 fires_doctest(test_synthetic SOURCES tests/test_synthetic.cpp LIBS fires_camera_sim TIMEOUT 60 LABELS vision)
+
+add_executable(fires-camera-capture camera_capture_main.cpp)
+target_link_libraries(fires-camera-capture PRIVATE fires_graph fires_camera_sim fires_camera_io)
