@@ -12,3 +12,7 @@ target_link_libraries(fires_pen_sim PUBLIC fires_pen_motion)
 fires_doctest(test_pen_motion SOURCES tests/test_motion.cpp LIBS fires_pen_motion TIMEOUT 60 LABELS pen)
 fires_doctest(test_pen_firmware SOURCES tests/test_firmware.cpp tests/test_imu_model.cpp tests/test_faults.cpp
               LIBS fires_pen_sim TIMEOUT 60 LABELS pen)
+
+# The simulator process: pty transport, ground-truth log, stand-alone loop or node.
+add_executable(fires-pen-sim src/sim_main.cpp src/simulator.cpp src/pty_port.cpp)
+target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_graph CLI11::CLI11)
