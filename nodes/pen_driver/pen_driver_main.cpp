@@ -57,6 +57,8 @@ class Driver {
     backoff_min_ = node.param<double>("reconnect_min");
     backoff_max_ = node.param<double>("reconnect_max");
     give_up_s_ = node.param<double>("give_up_after");
+    max_stall_s_ = node.param<double>("max_stall");
+    if (!(max_stall_s_ >= 0)) throw std::invalid_argument("max_stall must be ≥ 0 s");
     if (!(wait_s_ >= 0) || !(backoff_min_ > 0) || !(backoff_max_ >= backoff_min_) || !(give_up_s_ >= 0))
       throw std::invalid_argument("need wait_for_device ≥ 0, 0 < reconnect_min ≤ reconnect_max, give_up_after ≥ 0");
     scales_.accel.scale = node.param<double>("accel_scale");
@@ -245,8 +247,12 @@ class Driver {
   }
 
   void handle_imu(const Packet& p, std::int64_t now) {
-    const double elapsed = last_rx_ns_ ? ns_to_s(now - last_rx_ns_) / clock_.period_s() : NAN;
-    const auto step = tracker_.next(p.counter, elapsed);
+    // Time since the previous packet restores whole counter wraps (≥ 256 lost), after allowing
+    // for a radio stall of up to max_stall seconds that delays a packet without losing any.
+    const double elapsed_s = last_rx_ns_ ? ns_to_s(now - last_rx_ns_) : 0;
+    const double period = clock_.converged() ? clock_.period_s() : period_s_;  // settled estimate, else nominal
+    const double hint = elapsed_s > max_stall_s_ ? (elapsed_s - max_stall_s_) / period : NAN;
+    const auto step = tracker_.next(p.counter, hint);
     if (step.duplicate) return;
     last_rx_ns_ = now;
     lost_packets_ += step.lost;
@@ -346,6 +352,7 @@ class Driver {
   std::string device_, bdaddr_, what_;
   int channel_ = 1;
   double period_s_ = 0.01, wait_s_ = 10, backoff_min_ = 0.1, backoff_max_ = 2, give_up_s_ = 0, stats_period_ = 1;
+  double max_stall_s_ = 1.0;
   bool send_start_ = true;
   ImuScales scales_;
   ButtonMapper buttons_;
@@ -385,6 +392,7 @@ int main(int argc, char** argv) {
       .param("wait_for_device", 10.0, "at start, keep trying a missing device this long before failing (s)")
       .param("reconnect_min", 0.1, "first reconnect delay after a loss (s); doubles per failed attempt")
       .param("reconnect_max", 2.0, "longest reconnect delay (s)")
+      .param("max_stall", 1.0, "longest delivery stall (s) not mistaken for 256+ lost packets when counting counter wraps")
       .param("give_up_after", 0.0, "exit when a lost device stays away this long (s; 0 = keep trying)")
       .param("accel_scale", 9.80665 / 1024.0, "m/s² per accelerometer count (LIS3LV02DL: 1024 LSB/g)")
       .param("gyro_scale", 0.070 * deg, "rad/s per gyroscope count (L3G4200D at 2000 dps: 70 mdps/LSB)")

@@ -59,7 +59,9 @@ PenRig::PenRig(std::vector<std::string> sim_args, const std::string& driver_para
       "nodes:\n"
       "  - id: driver\n"
       "    executable: fires-pen-driver\n"
-      "    params: {device: \"" + link + "\", wait_for_device: 10, stats_period: 0.2" +
+      // max_stall 3 s: at the accelerated 1000 Hz a scheduling stall of the shared machine must not
+      // read as 256+ lost packets (the allowance is in seconds, the counter wraps every 0.256 s).
+      "    params: {device: \"" + link + "\", wait_for_device: 10, stats_period: 0.2, max_stall: 3" +
       (driver_params.empty() ? "" : ", " + driver_params) + "}\n"
       "    outputs: {imu: ImuSample, events: PenEvent, link: PenLinkStats}\n"
       "  - id: sink\n"

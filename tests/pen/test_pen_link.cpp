@@ -93,8 +93,9 @@ TEST_CASE("60 s at 100 Hz (accelerated ×10) decode bit-identical to the ground 
   MESSAGE("device_ns − sample instant: median " << percentile(dev_err, 0.5) << " ms, p1..p99 spread " << dev_spread
                                                 << " ms; host receive spread " << rx_spread << " ms; step error p99 "
                                                 << percentile(step_err, 0.99) << " ms");
-  // (The machine is shared: the spreads include scheduling delays of both processes.)
-  CHECK(dev_spread < 1.5);
+  // (The machine is shared: the receive spread includes scheduling delays of both processes, and
+  // a stall costs the device clock too; the deterministic accuracy test is test_pen_driver_lib.)
+  CHECK(dev_spread < 10);
   CHECK(dev_spread < rx_spread / 4);
   CHECK(percentile(step_err, 0.99) < 0.1);
   CHECK(std::abs(percentile(dev_err, 0.5)) < 2.0);

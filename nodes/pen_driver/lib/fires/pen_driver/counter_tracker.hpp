@@ -5,7 +5,10 @@
 // lost. A step alone cannot tell 3 lost packets from 259; when the caller passes how many packet
 // periods elapsed since the previous accepted packet, whole wraps are added back:
 // gap = d + 256·max(0, round((elapsed − d)/256)). The hint only ever adds wraps, because radio
-// stalls deliver packets in bunches (short arrival gaps across real losses).
+// stalls deliver packets in bunches (short arrival gaps across real losses). A stall also
+// delays a packet without any loss, so callers subtract the longest stall they tolerate from the
+// elapsed time first (the pen driver's `max_stall`); the estimate stays right while that
+// allowance and the excess of a stall over it are each below 128 periods.
 #pragma once
 
 #include <cmath>

@@ -48,6 +48,8 @@ class DeviceClock {
   double rate_hz() const { return 1.0 / period_; }
   /// Samples since reset().
   std::uint64_t samples() const { return count_; }
+  /// The window has filled once: the period estimate is settled (before, it may be far off).
+  bool converged() const { return count_ >= opt_.window; }
 
  private:
   Options opt_;

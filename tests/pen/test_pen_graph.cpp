@@ -1,0 +1,50 @@
+// config/pen-sim.yaml for real: validates, launches both nodes through the launcher, the driver
+// publishes decoded samples and link stats, the simulator node publishes ground truth, and
+// SIGINT stops everything (the pty link disappears).
+#include <doctest/doctest.h>
+#include <signal.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "fires/graph/process.hpp"
+#include "test_support.hpp"
+
+using namespace fires;
+using namespace fires::test;
+using nlohmann::json;
+
+TEST_CASE("config/pen-sim.yaml validates, runs, publishes decoded samples and ground truth, stops on SIGINT") {
+  auto v = run_capture({bin("fires"), "validate", source("config/pen-sim.yaml")}, 20);
+  CAPTURE(v.out + v.err);
+  REQUIRE(v.exit_code() == 0);
+
+  TempDir dir;
+  const std::string link = dir / "pen.tty";
+  const auto ns = unique_namespace("pensim");
+  Running launch({bin("fires"), "launch", source("config/pen-sim.yaml"), "--namespace", ns, "--set", "pensim.link=" + link,
+                  "--set", "driver.device=" + link, "--set", "pensim.time_scale=4", "--set", "pensim.init_time=0.2"});
+  REQUIRE(launch.wait_for_output("graph ready", 20));
+  auto r = run_capture({bin("fires"), "tap", "driver/imu", "--once", "--namespace", ns, "--timeout", "10"}, 20);
+  CAPTURE(launch.output());
+  CAPTURE(r.err);
+  REQUIRE(r.exit_code() == 0);
+  const auto imu = json::parse(r.out);
+  CHECK(imu["type"] == "fires.msgs.ImuSample");
+  CHECK(imu["data"]["session"] == 1);
+  CHECK(std::abs(imu["data"]["accel"]["x"].get<double>()) < 2 * 9.81);
+  r = run_capture({bin("fires"), "tap", "pensim/truth", "--once", "--namespace", ns, "--timeout", "10"}, 20);
+  REQUIRE(r.exit_code() == 0);
+  CHECK(json::parse(r.out)["data"]["camera_id"] == "imu");
+  r = run_capture({bin("fires"), "tap", "driver/link", "--once", "--namespace", ns, "--timeout", "10"}, 20);
+  REQUIRE(r.exit_code() == 0);
+  const auto st = json::parse(r.out)["data"];
+  CHECK(st["connected"] == true);
+  CHECK(st["lost_packets"] == 0);
+  CHECK(std::filesystem::exists(link));
+  launch.signal(SIGINT);
+  CHECK(launch.wait_exit(5) == 0);
+  CHECK_FALSE(std::filesystem::exists(link));
+  CHECK(launch.output().find("sent BT_STOP") != std::string::npos);
+}
