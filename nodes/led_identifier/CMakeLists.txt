@@ -6,3 +6,6 @@ target_link_libraries(fires_led_identifier PUBLIC Eigen3::Eigen)
 
 fires_doctest(test_led_identifier_lib SOURCES tests/test_identify.cpp
   LIBS fires_led_identifier fires_stereo_matcher TIMEOUT 120 LABELS tracking)
+
+add_executable(fires-led-identifier led_identifier_main.cpp)
+target_link_libraries(fires-led-identifier PRIVATE fires_graph fires_led_identifier fires_tracking_msgs)

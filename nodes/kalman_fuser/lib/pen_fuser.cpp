@@ -39,6 +39,9 @@ void FuserParams::validate() const {
   nonneg(vision_axis_floor, "vision_axis_floor");
   nonneg(vision_pitch_floor, "vision_pitch_floor");
   nonneg(max_dead_reckoning_s, "max_dead_reckoning_s");
+  nonneg(vision_gate, "vision_gate");
+  nonneg(vision_outlier_m, "vision_outlier_m");
+  nonneg(vision_gate_max_age_s, "vision_gate_max_age_s");
   if (!(imu_timeout_s > 0)) throw std::invalid_argument("fuser: imu_timeout_s must be > 0");
   if (!(gravity > 0)) throw std::invalid_argument("fuser: gravity must be > 0");
   if (!(up.norm() > 0.5) || !up.allFinite()) throw std::invalid_argument("fuser: up must be a unit vector");
@@ -124,10 +127,12 @@ void PenFuser::propagate(double dt, const Eigen::Vector3d& f, const Eigen::Vecto
 }
 
 template <int M>
-void PenFuser::correct(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
-                       const Eigen::Matrix<double, M, M>& R) {
+bool PenFuser::correct(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
+                       const Eigen::Matrix<double, M, M>& R, double gate, double min_outlier) {
   const Eigen::Matrix<double, M, M> S = H * P_ * H.transpose() + R;
-  const Eigen::Matrix<double, N, M> K = P_ * H.transpose() * S.inverse();
+  const Eigen::Matrix<double, M, M> Si = S.inverse();
+  if (gate > 0 && residual.dot(Si * residual) > gate && residual.template head<3>().norm() > min_outlier) return false;
+  const Eigen::Matrix<double, N, M> K = P_ * H.transpose() * Si;
   const VectorN dx = K * residual;
   p_tip_ += dx.segment<3>(0);
   v_tip_ += dx.segment<3>(3);
@@ -136,6 +141,7 @@ void PenFuser::correct(const Eigen::Matrix<double, M, 1>& residual, const Eigen:
   const MatrixN IKH = MatrixN::Identity() - K * H;
   P_ = IKH * P_ * IKH.transpose() + K * R * K.transpose();  // Joseph form
   P_ = 0.5 * (P_ + P_.transpose()).eval();
+  return true;
 }
 
 void PenFuser::gravity_update(const ImuInput& s) {
@@ -253,9 +259,9 @@ FusedPose PenFuser::add_vision(const VisionInput& v) {
   ori_.update_vision_pitch(pitch_v, g.dot(v.direction_cov * g) + p_.vision_pitch_floor);
 
   const double since = t - last_fix_t_;
-  last_fix_t_ = t;
-  last_fix_conf_ = v.confidence;
   if (!imu_present(t)) {
+    last_fix_t_ = t;
+    last_fix_conf_ = v.confidence;
     // Vision only: pass the measurement through; the tip filter restarts when the IMU returns.
     tip_init_ = false;
     FusedPose o;
@@ -287,6 +293,8 @@ FusedPose PenFuser::add_vision(const VisionInput& v) {
     P_.block<3, 3>(9, 9) = Eigen::Matrix3d::Identity() * p_.gyro_bias_sd * p_.gyro_bias_sd;
     last_omega_w_ = q_ * (last_imu_->gyro - bias_g_);
     tip_init_ = true;
+    last_fix_t_ = t;
+    last_fix_conf_ = v.confidence;
     return output(t, Source::Fused);
   }
 
@@ -302,7 +310,14 @@ FusedPose PenFuser::add_vision(const VisionInput& v) {
   Eigen::Matrix<double, 6, 6> R = Eigen::Matrix<double, 6, 6>::Zero();
   R.block<3, 3>(0, 0) = Rc;
   R.block<3, 3>(3, 3) = Rd;
-  correct<6>(r, H, R);
+  const double gate = since <= p_.vision_gate_max_age_s ? p_.vision_gate : 0.0;
+  if (!correct<6>(r, H, R, gate, p_.vision_outlier_m)) {
+    // An outlier: answer from the prediction, like a frame without a fix.
+    ++rejected_vision_;
+    return predict(t);
+  }
+  last_fix_t_ = t;
+  last_fix_conf_ = v.confidence;
   return output(t, Source::Fused);
 }
 

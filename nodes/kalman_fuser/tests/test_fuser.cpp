@@ -222,6 +222,7 @@ RunResult run_pen(double gap_s, std::uint64_t seed, double noise = 1.0) {
   r.fused_rmse = std::sqrt(se_f / nv);
   r.dr_rmse = r.dr_frames ? std::sqrt(se_d / r.dr_frames) : 0;
   r.fused_frames = nv;
+  MESSAGE("rejected vision fixes: " << fuser.rejected_vision() << ", late IMU: " << fuser.late_imu());
   return r;
 }
 

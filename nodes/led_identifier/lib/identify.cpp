@@ -266,17 +266,28 @@ TipEstimate estimate_tip(const std::array<std::optional<Eigen::Vector3d>, 4>& le
   const Eigen::Vector3d step = (fit == DirectionFit::KnownSpacing) ? u : dir;
   out.tip = Cp - step * e.tip_distance;
 
+  // First-order covariances. δC' = Σ δp_i / n; the slope error is δu = Σ w_i δp_i with
+  // w_i = (l_i − C)/S, and a unit direction only turns with its part across the axis, P⊥ δu.
+  // Tip: δtip = Σ A_i δp_i with A_i = I/n − (C+T) w_i I for the known-spacing fit (which steps
+  // with u itself) and A_i = I/n − (C+T) w_i P⊥ for the unit direction (the least-squares line,
+  // two LEDs): with depth-dominated point noise the two differ in shape, not just in size.
+  const Eigen::Matrix3d Pp = Eigen::Matrix3d::Identity() - dir * dir.transpose();
   double r2 = 0;
   for (int i = 0; i < 4; ++i) {
     const auto& q = leds[static_cast<std::size_t>(i)];
     if (!q) continue;
     const Eigen::Vector3d d = *q - Cp;
     r2 += (d - d.dot(dir) * dir).squaredNorm();
-    // tip ≈ Σ c_i p_i with c_i = 1/n − (C + T)(l_i − C)/S (exact for the known-spacing fit, the
-    // first-order value for the least-squares line).
-    const double ci = 1.0 / e.visible - e.tip_distance * (L[static_cast<std::size_t>(i)] - e.centroid) / S;
-    out.covariance += ci * ci * covariances[static_cast<std::size_t>(i)];
+    const double w = (L[static_cast<std::size_t>(i)] - e.centroid) / S;
+    const Eigen::Matrix3d& Si = covariances[static_cast<std::size_t>(i)];
+    const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() / e.visible -
+                              e.tip_distance * w * (fit == DirectionFit::KnownSpacing ? Eigen::Matrix3d::Identity() : Pp);
+    out.covariance += A * Si * A.transpose();
+    out.centroid_covariance += Si / (e.visible * e.visible);
+    out.direction_covariance += w * w * Si;
   }
+  out.direction_covariance = Pp * out.direction_covariance * Pp;
+  out.lever = e.tip_distance;
   out.residual = std::sqrt(r2 / e.visible);
   return out;
 }

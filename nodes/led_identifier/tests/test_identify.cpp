@@ -246,29 +246,34 @@ TEST_CASE("eq. 4.13 is exact on noise-free data for every configuration and both
                   std::invalid_argument);
 }
 
-TEST_CASE("eq. 4.13 under noise: the tip covariance predicts the error") {
+TEST_CASE("eq. 4.13 under noise: the tip covariance predicts the error (depth-dominated point noise)") {
   const PenGeometry pg;
   const led_identifier::TipTable table(pg);
   std::mt19937_64 rng(9);
-  std::normal_distribution<double> n(0, 0.001);
-  for (unsigned m : {0b1110u, 0b1111u, 0b0011u, 0b1001u}) {
-    double se = 0, predicted = 0;
-    const int N = 3000;
-    for (int k = 0; k < N; ++k) {
-      const Pen pen = random_pen(rng, pg, 0.5, 1.0);
-      std::array<std::optional<Eigen::Vector3d>, 4> leds;
-      std::array<Eigen::Matrix3d, 4> cov;
-      for (int i = 0; i < 4; ++i) {
-        cov[i] = Eigen::Matrix3d::Identity() * 1e-6;
-        if (m & (1u << i)) leds[i] = pen.leds[i] + Eigen::Vector3d(n(rng), n(rng), n(rng));
+  std::normal_distribution<double> n(0, 1);
+  // Triangulated points are noisiest in depth: σ = 0.2, 0.2, 1.5 mm.
+  const Eigen::Vector3d sd(0.0002, 0.0002, 0.0015);
+  const Eigen::Matrix3d C = sd.cwiseProduct(sd).asDiagonal();
+  for (auto fit : {led_identifier::DirectionFit::LeastSquaresLine, led_identifier::DirectionFit::KnownSpacing})
+    for (unsigned m : {0b1110u, 0b1111u, 0b0011u, 0b1001u}) {
+      double nees = 0;
+      const int N = 4000;
+      for (int k = 0; k < N; ++k) {
+        const Pen pen = random_pen(rng, pg, 0.5, 1.0);
+        std::array<std::optional<Eigen::Vector3d>, 4> leds;
+        std::array<Eigen::Matrix3d, 4> cov;
+        for (int i = 0; i < 4; ++i) {
+          cov[i] = C;
+          if (m & (1u << i)) leds[i] = pen.leds[i] + Eigen::Vector3d(sd.x() * n(rng), sd.y() * n(rng), sd.z() * n(rng));
+        }
+        const auto e = led_identifier::estimate_tip(leds, cov, table, fit);
+        const Eigen::Vector3d d = e.tip - pen.tip;
+        nees += d.dot(e.covariance.ldlt().solve(d));
       }
-      const auto e = led_identifier::estimate_tip(leds, cov, table, led_identifier::DirectionFit::KnownSpacing);
-      se += (e.tip - pen.tip).squaredNorm();
-      predicted += e.covariance.trace();
+      CAPTURE(m);
+      CAPTURE(int(fit));
+      CHECK(nees / N == doctest::Approx(3.0).epsilon(0.1));  // χ² with 3 dof
     }
-    CAPTURE(m);
-    CHECK(se / N == doctest::Approx(predicted / N).epsilon(0.1));
-  }
 }
 
 TEST_CASE("identification: every Fig. 4.4 configuration, noise-free, without interference") {

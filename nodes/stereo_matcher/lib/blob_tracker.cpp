@@ -41,11 +41,17 @@ void BlobTracker::update(double t, const std::vector<Eigen::Vector2d>& blobs) {
 
   std::vector<Eigen::Vector2d> vel(blobs.size(), Eigen::Vector2d::Zero());
   std::vector<bool> tracked(blobs.size(), false);
+  std::vector<std::vector<Sample>> hist(blobs.size());
   for (std::size_t i = 0; i < blobs.size(); ++i) {
-    if (prev_idx[i] < 0) continue;
-    vel[i] = (blobs[i] - cur_[static_cast<std::size_t>(prev_idx[i])]) / dt;
-    tracked[i] = true;
+    if (prev_idx[i] >= 0) {
+      vel[i] = (blobs[i] - cur_[static_cast<std::size_t>(prev_idx[i])]) / dt;
+      tracked[i] = true;
+      hist[i] = hist_[static_cast<std::size_t>(prev_idx[i])];
+      if (hist[i].size() >= 3) hist[i].erase(hist[i].begin());
+    }
+    hist[i].push_back({t, blobs[i]});
   }
+  hist_ = std::move(hist);
   cur_ = blobs;
   vel_ = std::move(vel);
   tracked_ = std::move(tracked);
@@ -56,8 +62,19 @@ void BlobTracker::update(double t, const std::vector<Eigen::Vector2d>& blobs) {
 
 std::vector<Eigen::Vector2d> BlobTracker::at(double t) const {
   std::vector<Eigen::Vector2d> out = cur_;
-  for (std::size_t i = 0; i < out.size(); ++i)
-    if (tracked_[i]) out[i] += vel_[i] * (t - t_);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (!tracked_[i]) continue;
+    const auto& h = hist_[i];
+    if (h.size() >= 3) {
+      const double t0 = h[0].t, t1 = h[1].t, t2 = h[2].t;
+      const double l0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2));
+      const double l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2));
+      const double l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));
+      out[i] = l0 * h[0].p + l1 * h[1].p + l2 * h[2].p;
+    } else {
+      out[i] += vel_[i] * (t - t_);
+    }
+  }
   return out;
 }
 

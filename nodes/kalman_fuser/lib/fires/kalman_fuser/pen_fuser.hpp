@@ -68,6 +68,13 @@ struct FuserParams {
   double vision_centroid_floor = 1e-8;
   double vision_axis_floor = 1e-6;
   double vision_pitch_floor = 1e-6;
+  /// Vision fixes whose normalised innovation (χ², 6 dof: centroid and axis) exceeds this and
+  /// whose centroid is more than vision_outlier_m from the prediction are rejected as outliers
+  /// (blended blobs, a wrong pairing); vision_gate 0 = accept all. The first fix after a gap
+  /// longer than vision_gate_max_age_s is always accepted (the prediction has drifted).
+  double vision_gate = 40.0;
+  double vision_outlier_m = 0.003;
+  double vision_gate_max_age_s = 0.1;
   /// Longest dead-reckoned span after the last vision fix, s.
   double max_dead_reckoning_s = 0.3;
   /// IMU considered present when its last sample is at most this old, s.
@@ -128,6 +135,7 @@ class PenFuser {
 
   std::uint64_t late_imu() const { return late_imu_; }
   std::uint64_t late_vision() const { return late_vision_; }
+  std::uint64_t rejected_vision() const { return rejected_vision_; }
   const OrientationFilter& orientation() const { return ori_; }
   /// True when an IMU sample at most imu_timeout_s old (relative to t) has been fused.
   bool imu_present(double t) const;
@@ -140,9 +148,11 @@ class PenFuser {
   void step_imu(const ImuInput& s);
   // Propagates the tip filter over dt with specific force f and body rate w (pen frame).
   void propagate(double dt, const Eigen::Vector3d& f, const Eigen::Vector3d& w);
+  /// Returns false (and changes nothing) when the normalised innovation exceeds `gate` (> 0)
+  /// and the first three residuals are longer than `min_outlier`.
   template <int M>
-  void correct(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
-               const Eigen::Matrix<double, M, M>& R);
+  bool correct(const Eigen::Matrix<double, M, 1>& residual, const Eigen::Matrix<double, M, N>& H,
+               const Eigen::Matrix<double, M, M>& R, double gate = 0, double min_outlier = 0);
   void gravity_update(const ImuInput& s);
   void orientation_measurements(const ImuInput& s);
   FusedPose output(double t, Source src) const;
@@ -162,7 +172,7 @@ class PenFuser {
   MatrixN P_ = MatrixN::Identity();
   double last_fix_t_ = -1e300;
   double last_fix_conf_ = 0;
-  std::uint64_t late_imu_ = 0, late_vision_ = 0;
+  std::uint64_t late_imu_ = 0, late_vision_ = 0, rejected_vision_ = 0;
 };
 
 }  // namespace fires::kalman_fuser

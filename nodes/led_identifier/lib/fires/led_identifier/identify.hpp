@@ -97,6 +97,11 @@ struct TipEstimate {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
   /// First-order covariance of the tip from the point covariances, m².
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  /// First-order covariances of the LED centroid C' (m²) and of the unit direction.
+  Eigen::Matrix3d centroid_covariance = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d direction_covariance = Eigen::Matrix3d::Zero();
+  /// C + T of eq. 4.13: distance from the tip to C' along the axis, m.
+  double lever = 0;
   /// RMS distance of the LEDs to the fitted line, m.
   double residual = 0;
   std::uint8_t mask = 0;

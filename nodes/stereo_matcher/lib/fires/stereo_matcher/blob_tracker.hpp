@@ -3,13 +3,14 @@
 //
 // Each camera's blobs are tracked from frame to frame: the previous frame's blobs are predicted
 // with their last velocity, then associated with the current ones by mutual nearest neighbour
-// within a gate. A tracked blob's image velocity is its displacement over the frame interval, so
-// moving it to an instant between the two frames is a linear interpolation of its track, and to
-// an instant a little after the current frame a short extrapolation. The stereo pair is brought
-// to the earlier of the two exposure times: the later camera's blobs are interpolated back along
-// their tracks (between its previous and current frame), which needs no waiting and, at an offset
-// of up to half a frame, adds no extrapolation error. A blob without a track (first frame, newly
-// appeared) keeps its position and is reported as not aligned.
+// within a gate. A track keeps its last three positions; moving a blob to another instant is the
+// quadratic (Lagrange) interpolation through them — a linear one leaves ½·a·δ₁·δ₂ of image
+// motion, which the stereo baseline turns into z/b times as much depth error (1.4 mm at 0.7 m for
+// 1 m/s² on the Minoru rig) — or the linear one while a track has only two positions. The stereo
+// pair is brought to the earlier of the two exposure times: the later camera's blobs are
+// interpolated back along their tracks (between its previous and current frame), which needs no
+// waiting and, at an offset of up to half a frame, no extrapolation. A blob without a track
+// (first frame, newly appeared) keeps its position and is reported as not aligned.
 #pragma once
 
 #include <vector>
@@ -31,7 +32,8 @@ class BlobTracker {
 
   /// A new frame of this camera at time t (s, increasing). Frames out of order reset the tracks.
   void update(double t, const std::vector<Eigen::Vector2d>& blobs);
-  /// Current frame's blobs moved linearly along their tracks to time t; untracked blobs stay.
+  /// Current frame's blobs moved along their tracks to time t (quadratic through the last three
+  /// positions, linear with two); untracked blobs stay.
   std::vector<Eigen::Vector2d> at(double t) const;
   /// Per current blob: image velocity, px/s (zero when untracked), and whether it is tracked.
   const std::vector<Eigen::Vector2d>& velocities() const { return vel_; }
@@ -39,6 +41,14 @@ class BlobTracker {
   /// Index of the associated blob in the previous frame (−1 when none).
   const std::vector<int>& previous_index() const { return prev_idx_; }
   double time() const { return t_; }
+  /// Isotropic variance (px²) to add to blob i's covariance when it is moved to time t without
+  /// a track: (max_speed·|t − time()|)², 0 for tracked blobs. A blob seen for the first time
+  /// keeps its own instant's position; this says how far the pen may have moved meanwhile.
+  double untracked_variance(std::size_t i, double t, double max_speed_px_s) const {
+    if (i >= tracked_.size() || tracked_[i]) return 0.0;
+    const double d = max_speed_px_s * (t - t_);
+    return d * d;
+  }
   bool has_frame() const { return has_; }
 
  private:
@@ -48,6 +58,12 @@ class BlobTracker {
   std::vector<Eigen::Vector2d> cur_, vel_;
   std::vector<bool> tracked_;
   std::vector<int> prev_idx_;
+  struct Sample {
+    double t;
+    Eigen::Vector2d p;
+  };
+  /// Per current blob: its last positions, oldest first (at most 3, the current one last).
+  std::vector<std::vector<Sample>> hist_;
 };
 
 }  // namespace fires::stereo_matcher

@@ -1,0 +1,189 @@
+// tracking_experiment.hpp — shared parts of the thesis §7.1 accuracy experiments (bar-test,
+// tip-test, fusion-test): the working volume of issue 8, an in-process stereo rig that renders
+// emitters with the vision side's sensor model and detects them with its blob detector (or
+// emulates the Wiimote's on-board tracking), the tracking chain's libraries applied exactly as
+// the nodes apply them, the ideal single-frame bound, statistics and histogram plots.
+//
+// Working volume (issue 8): depth z uniform in [0.2, 1.5] m, x within ±0.3 z, y within ±0.2 z
+// (left camera frame), the bar / pen axis at an angle to the image plane uniform in [−45°, 45°]
+// with uniform azimuth, moving smoothly (minimum-jerk moves) between such poses.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "fires/led_identifier/identify.hpp"
+#include "fires/pen/motion.hpp"
+#include "fires/stereo_matcher/blob_tracker.hpp"
+#include "fires/stereo_matcher/match.hpp"
+#include "fires/triangulator/stereo_geometry.hpp"
+#include "fires/triangulator/triangulate.hpp"
+#include "fires/vision/blob_detector.hpp"
+#include "fires/vision/rig.hpp"
+#include "fires/vision/spot_renderer.hpp"
+#include "fires/vision/wiimote.hpp"
+
+namespace fires::experiments {
+
+/// A pose of the working volume: `centre` (the point of the bar/pen that is sampled in the
+/// volume) and the unit axis.
+struct VolumePose {
+  Eigen::Vector3d centre;
+  Eigen::Vector3d axis;
+  double roll = 0;
+};
+VolumePose random_volume_pose(std::mt19937_64& rng);
+
+/// A motion through `poses` random volume poses: minimum-jerk moves at a mean speed of
+/// `speed` m/s (at least `min_move_s` each), the pen frame's origin placed so that the point
+/// `centre_offset` along the axis is the sampled centre. Long enough for `duration_s`.
+pen::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centre_offset, double speed = 0.25,
+                             double min_move_s = 0.6);
+
+/// One camera frame's blobs.
+struct CameraBlobs {
+  std::vector<stereo_matcher::BlobObs> blobs;
+  std::int64_t mid_ns = 0;
+};
+
+/// The simulated rig in process: per camera the frame clock with its exposure offset, the spot
+/// model, and either the image renderer + blob detector (images rigs) or the Wiimote emulation.
+class StereoRig {
+ public:
+  StereoRig(const vision::Rig& rig, std::uint64_t seed, double fps = 0);
+  const vision::Rig& rig() const { return rig_; }
+  const triangulator::StereoGeometry& geometry() const { return geom_; }
+  double fps() const { return fps_; }
+  /// Exposure mid-point of frame k of camera c, ns (frame clock origin 0).
+  std::int64_t mid_ns(int camera, std::uint64_t k) const;
+  /// Renders the emitters (world points) into camera c and detects the blobs. Emitters behind the
+  /// camera or whose spot centre is outside the image (margin 2 px) are not rendered.
+  CameraBlobs observe(int camera, std::uint64_t k, const std::vector<Eigen::Vector3d>& emitters);
+  /// Ideal projection of a world point into camera c (distortion included).
+  std::optional<Eigen::Vector2d> project(int camera, const Eigen::Vector3d& p) const;
+  /// True when the point projects inside camera c's image with `margin` px to spare.
+  bool visible(int camera, const Eigen::Vector3d& p, double margin = 3) const;
+  bool is_wiimote() const { return rig_.is_wiimote(); }
+
+ private:
+  vision::Rig rig_;
+  triangulator::StereoGeometry geom_;
+  double fps_;
+  std::vector<vision::SpotRenderer> renderers_;
+  std::vector<vision::BlobDetector> detectors_;
+  std::vector<vision::WiimoteCamera> wiimotes_;
+  std::vector<std::uint8_t> image_;
+};
+
+/// The chain's front half as the nodes run it: blob tracks, desynchronisation compensation,
+/// epipolar matching, triangulation. Feed consecutive frame pairs.
+class FrontEnd {
+ public:
+  /// untracked_speed_px_s: the matcher's param of the same name.
+  FrontEnd(const triangulator::StereoGeometry& g, triangulator::Method method, stereo_matcher::MatcherParams mp = {},
+           bool align = true, double untracked_speed_px_s = 300.0);
+  struct Result {
+    std::vector<led_identifier::Candidate> candidates;
+    std::vector<stereo_matcher::BlobObs> left, right;  // after alignment
+    std::int64_t t_ref_ns = 0;
+    /// Blobs of the later camera without a track (not moved to t_ref).
+    int unaligned = 0;
+  };
+  Result process(const CameraBlobs& left, const CameraBlobs& right, const std::optional<stereo_matcher::OrderPrior>& prior);
+
+ private:
+  const triangulator::StereoGeometry& g_;
+  triangulator::Method method_;
+  stereo_matcher::MatcherParams mp_;
+  bool align_;
+  double untracked_speed_px_s_;
+  stereo_matcher::BlobTracker tl_, tr_;
+};
+
+/// Measured blob-centroid error statistics by depth (bins of 0.1 m), for the ideal bound.
+class CentroidNoise {
+ public:
+  /// `reported`: the detector's covariance of that blob (for the calibration ratio).
+  void add(double depth, const Eigen::Vector2d& error, const Eigen::Matrix2d& reported = Eigen::Matrix2d::Zero());
+  /// RMS per axis at this depth (nearest populated bin; falls back to the overall RMS).
+  Eigen::Vector2d sigma(double depth) const;
+  Eigen::Vector2d overall() const;
+  nlohmann::json to_json() const;
+  std::size_t count() const { return n_; }
+
+ private:
+  static constexpr int kBins = 40;
+  std::array<Eigen::Vector2d, kBins> sum2_{};
+  std::array<std::size_t, kBins> cnt_{};
+  Eigen::Vector2d all2_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d reported_ = Eigen::Vector2d::Zero();
+  std::size_t n_ = 0;
+};
+
+/// Monte Carlo of the ideal single-frame bound: projections of the true points perturbed only
+/// by Gaussian centroid noise (per axis, px), perfect matching; triangulated like the chain.
+std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangulator::Method method,
+                                                 const std::vector<Eigen::Vector3d>& truth, const CentroidNoise& noise,
+                                                 std::mt19937_64& rng);
+
+/// A depth group of an experiment.
+struct Group {
+  double lo = 0, hi = 0;
+  std::vector<double> error;        // signed or unsigned, m
+  std::vector<double> ideal_error;  // same for the ideal bound
+};
+double pct_within(const std::vector<double>& e, double bound);
+double rmse(const std::vector<double>& e);
+std::vector<Group> depth_groups();
+/// Index of the group for depth z, −1 outside.
+int group_of(const std::vector<Group>& g, double z);
+
+/// Histogram of the groups' errors (mm) in [lo, hi] like thesis Fig. 7.1, one colour per group;
+/// written atomically (temp file + rename). Throws std::runtime_error when it cannot be written.
+void histogram_png(const std::string& path, const std::vector<Group>& groups, double lo_mm, double hi_mm, int bins,
+                   const std::string& title, const std::string& xlabel);
+
+/// Common command line: --seed, --rig, --frames, --trajectory, --out, --json, --method.
+struct Options {
+  std::uint64_t seed = 1;
+  std::string rig = "minoru-sim";
+  long frames = 15000;
+  std::string trajectory;
+  std::string out_dir = ".";
+  bool json_only = false;
+  std::string method = "midpoint";
+  double fps = 0;
+  /// Scale of the rig's exposure offsets (camera desynchronisation), like fires-camera-capture's.
+  double desync = 1.0;
+  /// Move the later camera's blobs to the earlier exposure (the matcher's `align`).
+  bool align = true;
+};
+/// The rig file with the options applied (desync scale).
+vision::Rig load_rig(const Options& o);
+/// Parses argv (CLI11). Returns the exit code to use when parsing ended the program (help: 0,
+/// bad usage: 2), or -1 to continue.
+int parse_options(int argc, char** argv, const std::string& name, const std::string& description, Options& o,
+                  const std::function<void(CLI::App&)>& extra = {});
+
+/// Prints progress on stderr at most every second: "NAME: done/total".
+class Progress {
+ public:
+  Progress(std::string name, long total) : name_(std::move(name)), total_(total) {}
+  void tick(long done);
+  void done();
+
+ private:
+  std::string name_;
+  long total_;
+  std::int64_t last_ns_ = 0;
+};
+
+}  // namespace fires::experiments

@@ -1,0 +1,306 @@
+// fusion-test — the tip error of vision alone, of the Kalman fuser (thesis §4.1.4) and of its
+// dead-reckoned spans on a moving trajectory with occlusions. In process: the synthetic rig's
+// images and the blob detector, the chain's matcher, triangulator and LED identifier (eq. 4.13),
+// the smart pen's IMU model (fires-pen-sim's physics: lever arm, bias, noise, 16-bit counts) read
+// back through the pen driver's conversion, and the fuser.
+//
+// Occlusions: every `--occlusion-every` seconds the pen disappears from both cameras for a span
+// cycling through 0.1, 0.2, 0.3 and 0.45 s (the last one longer than the 0.3 s the fuser may
+// dead-reckon), so the run has vision-only frames, fused frames, dead-reckoned frames and frames
+// with no estimate at all.
+//
+//   build/bin/fusion-test --seed 1 --rig minoru-sim --frames 3000 --out /tmp
+// Last stdout line: {"experiment":"fusion-test","vision_rmse_mm":a,"fused_rmse_mm":b,
+// "dead_reckoned_rmse_mm":c, ...}
+#include <cstdio>
+#include <iostream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "fires/graph/clock.hpp"
+#include "fires/kalman_fuser/pen_fuser.hpp"
+#include "fires/pen/imu_model.hpp"
+#include "fires/pen_driver/imu_convert.hpp"
+#include "tracking_experiment.hpp"
+
+using namespace fires;
+using namespace fires::experiments;
+using nlohmann::json;
+
+namespace {
+
+// A drawing session at 0.5–1 m: figure-eights, circles and lines, pen tilted like a pen.
+pen::PenMotion drawing_motion(double duration_s) {
+  using namespace fires::pen;
+  MotionBuilder b(pose_from_axis({0, 0.02, 0.7}, {0.2, -0.9, -0.4}, 0.2));
+  b.hold(1.0);
+  int k = 0;
+  while (b.end_time() < duration_s) {
+    const double z = 0.55 + 0.1 * (k % 4);
+    switch (k % 3) {
+      case 0:
+        b.figure_eight({.center = {0.0, 0.02, z}, .width = 0.16, .height = 0.08, .normal = {0, 0, 1}, .period_s = 4.0, .turns = 1, .ease = true},
+                       true);
+        break;
+      case 1:
+        b.circle({.center = {0.03, 0.0, z}, .radius = 0.05, .normal = {0, 0.3, 1}, .period_s = 3.0, .turns = 1, .ease = true}, true);
+        break;
+      default: b.polyline({{-0.06, 0.04, z}, {0.06, 0.04, z}, {0.06, -0.03, z + 0.03}}, 0.15, true); break;
+    }
+    ++k;
+  }
+  return b.build();
+}
+
+struct SpanStats {
+  std::vector<double> e;
+  void add(double x) { e.push_back(x); }
+};
+
+void plot_timeline(const std::string& path, const std::vector<std::array<double, 4>>& rows, double t0, double t1) {
+  // rows: t, vision error (mm or NaN), fused error, dead-reckoned error
+  const int W = 1100, H = 420, L = 70, R = 20, T = 40, B = 50;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double ymax = 8.0;
+  auto X = [&](double t) { return L + static_cast<int>((t - t0) / (t1 - t0) * (W - L - R)); };
+  auto Y = [&](double mm) { return H - B - static_cast<int>(std::min(mm, ymax) / ymax * (H - T - B)); };
+  cv::rectangle(img, {L, T}, {W - R, H - B}, cv::Scalar(0, 0, 0));
+  for (int k = 0; k <= 8; ++k) {
+    cv::putText(img, std::to_string(k), {L - 25, Y(k) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::line(img, {L - 4, Y(k)}, {L, Y(k)}, cv::Scalar(0, 0, 0));
+  }
+  const cv::Scalar col[3] = {cv::Scalar(160, 160, 160), cv::Scalar(40, 40, 220), cv::Scalar(220, 80, 40)};
+  for (int s = 0; s < 3; ++s) {
+    cv::Point prev(-1, -1);
+    for (const auto& r : rows) {
+      if (r[0] < t0 || r[0] > t1) continue;
+      const double v = r[static_cast<std::size_t>(s + 1)];
+      if (!std::isfinite(v)) {
+        prev = {-1, -1};
+        continue;
+      }
+      const cv::Point p(X(r[0]), Y(v));
+      if (prev.x >= 0) cv::line(img, prev, p, col[s], s == 0 ? 1 : 2, cv::LINE_AA);
+      else cv::circle(img, p, 1, col[s], -1);
+      prev = p;
+    }
+  }
+  cv::putText(img, "tip error (mm): vision only (grey), fused (red), dead reckoned (blue)", {L, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.6,
+              cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "time (s) %.0f - %.0f", t0, t1);
+  cv::putText(img, buf, {W / 2 - 60, H - 15}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  const std::string tmp = path + ".tmp.png";
+  if (!cv::imwrite(tmp, img) || std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  o.frames = 3000;
+  double occlusion_every = 2.0, imu_rate = 100.0, imu_offset_ms = 0.0;
+  std::string fit_name = "ls-line";
+  if (const int rc = parse_options(argc, argv, "fusion-test", "vision-only vs fused vs dead-reckoned tip error with occlusions", o,
+                                   [&](CLI::App& app) {
+                                     app.add_option("--occlusion-every", occlusion_every, "seconds between occlusions")->capture_default_str();
+                                     app.add_option("--imu-rate", imu_rate, "IMU samples per second")->capture_default_str();
+                                     app.add_option("--imu-time-offset-ms", imu_offset_ms,
+                                                    "error of the IMU time stamps (device clock estimate), ms")
+                                         ->capture_default_str();
+                                     app.add_option("--direction-fit", fit_name, "ls-line | known-spacing")->capture_default_str();
+                                   });
+      rc >= 0)
+    return rc;
+  try {
+    if (!(occlusion_every > 1.0)) throw std::invalid_argument("--occlusion-every must exceed 1 s");
+    if (!(imu_rate >= 10)) throw std::invalid_argument("--imu-rate must be at least 10 Hz");
+    const vision::Rig rig = load_rig(o);
+    const auto method = triangulator::parse_method(o.method);
+    StereoRig srig(rig, o.seed, o.fps);
+    const double fps = srig.fps();
+    const double duration = static_cast<double>(o.frames) / fps + 1.0;
+    const pen::PenMotion motion = o.trajectory.empty() ? drawing_motion(duration) : pen::PenMotion::from_spec(o.trajectory);
+    const pen::PenGeometry pg;
+    led_identifier::PenGeometry lg;
+    lg.tip_led_offset = pg.tip_led_offset;
+    lg.d1 = pg.d1;
+    lg.d2 = pg.d2;
+    lg.d3 = pg.d3;
+    const led_identifier::TipTable table(lg);
+    stereo_matcher::MatcherParams mp;
+    if (rig.is_wiimote()) {
+      mp.max_epipolar_px = 6;
+      mp.sigma_floor_px = 0.5;
+    }
+    FrontEnd fe(srig.geometry(), method, mp, o.align);
+
+    pen::ImuModelConfig ic;
+    ic.seed = o.seed;
+    pen::ImuModel imu(ic);
+    const pen_driver::ImuScales scales;
+    kalman_fuser::FuserParams fp;
+    fp.imu_position = ic.imu_position;
+    kalman_fuser::PenFuser fuser(fp);
+
+    const double spans[] = {0.1, 0.2, 0.3, 0.45};
+    auto occluded = [&](double t) {
+      const double phase = std::fmod(t, occlusion_every);
+      const int idx = static_cast<int>(t / occlusion_every) % 4;
+      return t > 1.5 && phase < spans[idx];
+    };
+
+    SpanStats vis_e, fused_e, dr_e, vis_aligned_e;
+    std::array<SpanStats, 3> dr_by_age;  // 0–0.1, 0.1–0.2, 0.2–0.3 s since the last fix
+    long invalid = 0, vision_frames = 0, occluded_frames = 0, mis = 0;
+    double nees_sum = 0, led_nees = 0;
+    long led_n = 0;  // consistency of the vision tip covariance (3 when calibrated)
+    long nees_n = 0;
+    std::vector<std::array<double, 4>> rows;
+    std::optional<Eigen::Vector3d> last_dir, last_tip;
+    std::uint64_t imu_k = 0;
+    const double imu_dt = 1.0 / imu_rate;
+    Progress prog("fusion-test", o.frames);
+    for (long k = 0; k < o.frames; ++k) {
+      prog.tick(k);
+      std::array<std::vector<Eigen::Vector3d>, 2> em;
+      for (int c = 0; c < 2; ++c) {
+        const double t = ns_to_s(srig.mid_ns(c, static_cast<std::uint64_t>(k)) - 1'000'000'000);
+        if (occluded(t)) continue;
+        const auto L = motion.at(t).leds(pg);
+        em[static_cast<std::size_t>(c)].assign(L.begin(), L.end());
+      }
+      const CameraBlobs bl = srig.observe(0, static_cast<std::uint64_t>(k), em[0]);
+      const CameraBlobs br = srig.observe(1, static_cast<std::uint64_t>(k), em[1]);
+      const Eigen::Vector3d prior_dir = last_dir ? *last_dir : Eigen::Vector3d(0, -1, 0);
+      const auto res = fe.process(bl, br, stereo_matcher::OrderPrior{prior_dir, last_tip ? *last_tip : Eigen::Vector3d(0, 0, 0.7)});
+      const double t_ref = ns_to_s(res.t_ref_ns - 1'000'000'000);
+      // The IMU samples up to the frame instant (the fuser orders them itself).
+      while (imu_k * imu_dt <= t_ref + 0.02) {
+        const double ti = static_cast<double>(imu_k) * imu_dt;
+        const auto counts = imu.measure(imu.truth(motion.at(ti)));
+        kalman_fuser::ImuInput in;
+        in.t = ti + imu_offset_ms * 1e-3;
+        in.accel = scales.accel.to_pen(counts.accel);
+        in.gyro = scales.gyro.to_pen(counts.gyro);
+        fuser.add_imu(in);
+        ++imu_k;
+      }
+      const auto id = led_identifier::identify(res.candidates, lg, {}, prior_dir);
+      kalman_fuser::VisionInput v;
+      v.t = t_ref;
+      v.valid = id.visible >= 2;
+      if (v.valid) {
+        std::array<std::optional<Eigen::Vector3d>, 4> pos;
+        std::array<Eigen::Matrix3d, 4> cov;
+        for (int a = 0; a < 4; ++a) {
+          cov[static_cast<std::size_t>(a)] = Eigen::Matrix3d::Identity() * 1e-6;
+          const int ci = id.candidate[static_cast<std::size_t>(a)];
+          if (ci < 0) continue;
+          pos[static_cast<std::size_t>(a)] = res.candidates[static_cast<std::size_t>(ci)].position;
+          cov[static_cast<std::size_t>(a)] = res.candidates[static_cast<std::size_t>(ci)].covariance;
+        }
+        const auto est = led_identifier::estimate_tip(pos, cov, table, led_identifier::parse_direction_fit(fit_name));
+        v.tip = est.tip;
+        v.direction = est.direction;
+        v.tip_cov = est.covariance;
+        v.direction_cov = est.direction_covariance;
+        v.centroid_cov = est.centroid_covariance;
+        v.lever = est.lever;
+        last_dir = est.direction;
+        last_tip = est.tip;
+      }
+      const kalman_fuser::FusedPose f = fuser.add_vision(v);
+      const Eigen::Vector3d truth = motion.at(t_ref).tip;
+      if (id.visible >= 2 && t_ref > 2.0) {
+        const auto L = motion.at(t_ref).leds(pg);
+        for (int a = 0; a < 4; ++a) {
+          const int ci = id.candidate[static_cast<std::size_t>(a)];
+          if (ci < 0) continue;
+          const auto& c = res.candidates[static_cast<std::size_t>(ci)];
+          const Eigen::Vector3d e = c.position - L[static_cast<std::size_t>(a)];
+          led_nees += e.dot(c.covariance.ldlt().solve(e));
+          ++led_n;
+        }
+      }
+      const bool occ = occluded(t_ref);
+      occluded_frames += occ ? 1 : 0;
+      std::array<double, 4> row{t_ref, NAN, NAN, NAN};
+      if (t_ref > 2.0) {  // after the filters settled
+        if (v.valid) {
+          ++vision_frames;
+          const double ev = (v.tip - truth).norm();
+          if (ev > 0.02) ++mis;
+          vis_e.add(ev);
+          if (res.unaligned == 0) vis_aligned_e.add(ev);
+          nees_sum += (v.tip - truth).dot(v.tip_cov.ldlt().solve(v.tip - truth));
+          ++nees_n;
+          row[1] = ev * 1e3;
+          if (f.valid && f.source == kalman_fuser::Source::Fused) {
+            fused_e.add((f.tip - truth).norm());
+            row[2] = (f.tip - truth).norm() * 1e3;
+          }
+        } else if (f.valid && f.source == kalman_fuser::Source::DeadReckoned) {
+          const double e = (f.tip - truth).norm();
+          dr_e.add(e);
+          dr_by_age[static_cast<std::size_t>(std::clamp(static_cast<int>(f.since_vision_s / 0.1), 0, 2))].add(e);
+          row[3] = e * 1e3;
+        } else {
+          ++invalid;
+        }
+        rows.push_back(row);
+      }
+    }
+    prog.done();
+
+    json j;
+    j["experiment"] = "fusion-test";
+    j["rig"] = rig.name;
+    j["frames"] = o.frames;
+    j["fps"] = fps;
+    j["imu_rate_hz"] = imu_rate;
+    j["seed"] = o.seed;
+    j["desync"] = o.desync;
+    j["align"] = o.align;
+    j["vision_rmse_mm"] = rmse(vis_e.e) * 1e3;
+    j["fused_rmse_mm"] = rmse(fused_e.e) * 1e3;
+    j["dead_reckoned_rmse_mm"] = rmse(dr_e.e) * 1e3;
+    // Vision frames whose later-camera blobs all had a track (the first frame after an occlusion
+    // has none: it is triangulated across the cameras' exposure offset).
+    j["vision_rmse_mm_tracked_blobs"] = rmse(vis_aligned_e.e) * 1e3;
+    j["vision_frames_untracked_blobs"] = vis_e.e.size() - vis_aligned_e.e.size();
+    j["vision_frames"] = vision_frames;
+    j["fused_frames"] = fused_e.e.size();
+    j["dead_reckoned_frames"] = dr_e.e.size();
+    j["no_estimate_frames"] = invalid;
+    j["occluded_frames"] = occluded_frames;
+    j["vision_outliers_over_20mm"] = mis;
+    // Consistency of the published covariances: mean normalised squared error (3 = calibrated).
+    j["led_point_nees"] = led_n ? led_nees / static_cast<double>(led_n) : 0.0;
+    j["vision_tip_nees"] = nees_n ? nees_sum / static_cast<double>(nees_n) : 0.0;
+    j["max_dead_reckoning_s"] = fp.max_dead_reckoning_s;
+    json age = json::array();
+    for (int a = 0; a < 3; ++a)
+      age.push_back({{"since_fix_s", {0.1 * a, 0.1 * (a + 1)}}, {"frames", dr_by_age[static_cast<std::size_t>(a)].e.size()},
+                     {"rmse_mm", rmse(dr_by_age[static_cast<std::size_t>(a)].e) * 1e3}});
+    j["dead_reckoned_by_age"] = age;
+    j["late_imu"] = fuser.late_imu();
+    j["rejected_vision"] = fuser.rejected_vision();
+    const std::string png = o.out_dir + "/fusion-test-" + rig.name + ".png";
+    plot_timeline(png, rows, 2.0, std::min(22.0, rows.empty() ? 22.0 : rows.back()[0]));
+    j["plots"] = {png};
+    if (!o.json_only)
+      std::printf("fusion test on %s: vision %.3f mm RMS (%ld frames), fused %.3f mm (%zu), dead reckoned %.3f mm (%zu), no estimate %ld\n",
+                  rig.name.c_str(), rmse(vis_e.e) * 1e3, vision_frames, rmse(fused_e.e) * 1e3, fused_e.e.size(), rmse(dr_e.e) * 1e3,
+                  dr_e.e.size(), invalid);
+    std::cout << j.dump() << std::endl;
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "fusion-test: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fusion-test: " << e.what() << "\n";
+    return 1;
+  }
+}

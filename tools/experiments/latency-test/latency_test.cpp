@@ -1,0 +1,255 @@
+// latency-test — capture-to-preview latency of the running tracking chain
+// (config/sim-tracking.yaml) at several camera rates on the simulated rig.
+//
+// For each rate the graph is launched (`fires launch`, its own namespace and pen tty) with the
+// pen drawing a figure-eight; the tool subscribes to every stage's output like `fires tap` and
+// measures, per message, now − source_ns (source_ns = the capture instant of the oldest sensor
+// data used: the earlier camera's exposure start). For the smoothed preview it also reports the
+// pipeline-added latency: preview publish − the instant both frames of the pair were complete
+// (source_ns + the pair's exposure offset + the exposure time), i.e. what the processes add on
+// top of the cameras' own exposure and desynchronisation.
+//
+//   build/bin/latency-test --rates 30,100,120 --seconds 8
+// Last stdout line: {"experiment":"latency-test","rates":[{"hz":h,"p50_ms":a,"p99_ms":b,"max_ms":c,
+//   "pipeline_added_p50_ms":..,"pipeline_added_p99_ms":..,"stages":[...]}]}
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "fires/graph/clock.hpp"
+#include "fires/graph/discovery.hpp"
+#include "fires/graph/process.hpp"
+#include "fires/graph/wire.hpp"
+#include "fires/msgs/messages.hpp"
+
+using namespace fires;
+using nlohmann::json;
+
+namespace {
+
+struct Series {
+  std::vector<double> v;  // s
+  json summary() const {
+    if (v.empty()) return {{"messages", 0}};
+    auto s = v;
+    std::sort(s.begin(), s.end());
+    auto q = [&](double p) { return s[std::min(s.size() - 1, static_cast<std::size_t>(p * static_cast<double>(s.size())))] * 1e3; };
+    return {{"messages", s.size()}, {"p50_ms", q(0.5)}, {"p99_ms", q(0.99)}, {"max_ms", s.back() * 1e3}};
+  }
+};
+
+std::string self_dir() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : p.parent_path().string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string rates_text = "30,100,120", rig = "minoru-sim", graph = FIRES_SOURCE_DIR "/config/sim-tracking.yaml", trajectory;
+  double seconds = 8;
+  std::uint64_t seed = 1;
+  long frames = 0;
+  bool json_only = false;
+  std::string out_dir = ".";
+  CLI::App app("latency of the tracking chain: capture source_ns → smoothed preview publish, per camera rate", "latency-test");
+  app.add_option("--rates", rates_text, "camera rates, Hz, comma separated")->capture_default_str();
+  app.add_option("--seconds", seconds, "drawing time per rate, s")->capture_default_str()->check(CLI::Range(1.0, 600.0));
+  app.add_option("--frames", frames, "frames per rate instead of --seconds (at the rate)");
+  app.add_option("--rig", rig, "rig (minoru-sim)")->capture_default_str();
+  app.add_option("--seed", seed, "sensor noise seed of both cameras")->capture_default_str();
+  app.add_option("--graph", graph, "the graph to launch")->capture_default_str();
+  app.add_option("--trajectory", trajectory, "pen motion (.yaml/.csv); default: hold 2 s, then a figure-eight drawn for --seconds");
+  app.add_option("--out", out_dir, "directory for the run files (motion, curves)")->capture_default_str();
+  app.add_flag("--json", json_only, "print only the JSON summary");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "latency-test: " << e.what() << " (try --help)\n";
+    return 2;
+  }
+  std::vector<double> rates;
+  {
+    std::stringstream ss(rates_text);
+    std::string tok;
+    while (std::getline(ss, tok, ',')) {
+      try {
+        const double r = std::stod(tok);
+        if (!(r >= 1 && r <= 240)) throw std::invalid_argument("range");
+        rates.push_back(r);
+      } catch (const std::exception&) {
+        std::cerr << "latency-test: --rates: '" << tok << "' is not a rate in [1, 240] Hz\n";
+        return 2;
+      }
+    }
+  }
+  if (!std::filesystem::exists(graph)) {
+    std::cerr << "latency-test: graph file " << graph << " does not exist\n";
+    return 2;
+  }
+  const std::string fires_bin = self_dir() + "/fires";
+  json result;
+  result["experiment"] = "latency-test";
+  result["rig"] = rig;
+  result["graph"] = graph;
+  result["cpus"] = static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN));
+  json rates_json = json::array();
+  try {
+    for (double hz : rates) {
+      const double draw_s = frames > 0 ? static_cast<double>(frames) / hz : seconds;
+      std::string motion = trajectory;
+      const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(static_cast<int>(hz));
+      if (motion.empty()) {
+        motion = out_dir + "/latency-motion-" + tag + ".yaml";
+        std::ofstream f(motion);
+        f << "start: {tip: [0, 0.02, 0.6], axis: [0.2, -0.9, -0.4], roll: 0}\n"
+          << "segments:\n  - hold: 2.0\n"
+          << "  - figure_eight: {center: [0, 0.02, 0.6], width: 0.15, height: 0.08, normal: [0, 0, 1], period: "
+          << draw_s << ", turns: 1, draw: true}\n  - hold: 1.0\n";
+        if (!f) throw std::runtime_error("cannot write " + motion);
+      }
+      const std::string ns = "latency-" + tag;
+      const std::string tty = "/tmp/fires-latency-" + tag + ".tty";
+      const std::string curves = out_dir + "/latency-curves-" + tag + ".jsonl";
+      char hzbuf[32];
+      std::snprintf(hzbuf, sizeof hzbuf, "%g", hz);
+      std::vector<std::string> args = {fires_bin, "launch", graph, "--namespace", ns};
+      auto set = [&](const std::string& kv) {
+        args.push_back("--set");
+        args.push_back(kv);
+      };
+      for (const char* cam : {"camleft", "camright"}) {
+        set(std::string(cam) + ".fps=" + hzbuf);
+        set(std::string(cam) + ".motion=" + motion);
+        set(std::string(cam) + ".rig=" + rig);
+        set(std::string(cam) + ".seed=" + std::to_string(seed + (cam[3] == 'r' ? 1 : 0)));
+      }
+      set("pensim.motion=" + motion);
+      set("pensim.link=" + tty);
+      set("pen.device=" + tty);
+      set("matcher.rig=" + rig);
+      set("triangulator.rig=" + rig);
+      set("recorder.path=" + curves);
+      std::fprintf(stderr, "latency-test: %g Hz: launching %s\n", hz, graph.c_str());
+      SpawnOptions so;
+      so.argv = args;
+      so.merge_stderr = true;
+      Subprocess launcher(so);
+      std::string log;
+      const std::int64_t t_launch = now_ns();
+      while (log.find("graph ready") == std::string::npos) {
+        read_available(launcher.stdout_fd(), log);
+        if (!launcher.running()) throw std::runtime_error("the graph stopped before it was ready:\n" + log);
+        if (now_ns() - t_launch > 30'000'000'000) throw std::runtime_error("the graph was not ready within 30 s:\n" + log);
+        ::usleep(20000);
+      }
+      // Every stage's output, as `fires tap` finds them.
+      const std::vector<std::string> stages = {"blobleft/blobs", "blobright/blobs", "matcher/matches", "triangulator/points",
+                                               "identifier/pose", "fuser/pose", "smoother/preview"};
+      std::vector<std::unique_ptr<wire::TopicSubscriber>> subs;
+      for (const auto& t : stages) {
+        std::string err;
+        const auto loc = graph::locate_topic(t, "", ns, err);
+        if (!loc) throw std::runtime_error("cannot find " + t + ": " + err);
+        subs.push_back(std::make_unique<wire::TopicSubscriber>(loc->topic, loc->endpoint, "", "latency-" + tag + "/in", 10000));
+      }
+      std::map<std::string, Series> per_stage;
+      Series added, added_rx;
+      std::map<std::int64_t, double> pair_offset;  // source_ns → |exposure offset| of the pair
+      double exposure_s = 0.004;
+      const std::int64_t t_end = now_ns() + static_cast<std::int64_t>((3.0 + draw_s + 1.0) * 1e9);
+      std::vector<zmq::pollitem_t> items;
+      for (auto& s : subs) items.push_back({static_cast<void*>(s->socket()), 0, ZMQ_POLLIN, 0});
+      while (now_ns() < t_end && launcher.running()) {
+        read_available(launcher.stdout_fd(), log);
+        zmq::poll(items.data(), items.size(), std::chrono::milliseconds(20));
+        for (std::size_t i = 0; i < subs.size(); ++i) {
+          while (auto ev = subs[i]->receive()) {
+            if (ev->kind != wire::EventKind::Data) continue;
+            const auto* env = ev->data->envelope;
+            const std::int64_t src = env->source_ns();
+            const double lat = static_cast<double>(ev->data->receive_ns - src) * 1e-9;
+            per_stage[stages[i]].v.push_back(lat);
+            if (stages[i] == "blobleft/blobs") {
+              const auto* bl = flatbuffers::GetRoot<msgs::BlobList>(ev->data->payload);
+              if (bl->exposure_s() > 0) exposure_s = bl->exposure_s();
+            } else if (stages[i] == "matcher/matches") {
+              const auto* sm = flatbuffers::GetRoot<msgs::StereoMatches>(ev->data->payload);
+              pair_offset[src] = std::abs(sm->time_offset_s());
+              while (pair_offset.size() > 2000) pair_offset.erase(pair_offset.begin());
+            } else if (stages[i] == "smoother/preview") {
+              const auto it = pair_offset.find(src);
+              if (it != pair_offset.end()) {
+                const double available = static_cast<double>(src) * 1e-9 + it->second + exposure_s;
+                added.v.push_back(static_cast<double>(env->publish_ns()) * 1e-9 - available);
+                added_rx.v.push_back(static_cast<double>(ev->data->receive_ns) * 1e-9 - available);
+              }
+            }
+          }
+        }
+      }
+      launcher.signal(SIGINT);
+      if (!launcher.wait_for(10)) {
+        launcher.signal(SIGKILL);
+        launcher.wait_for(5);
+      }
+      read_available(launcher.stdout_fd(), log);
+      subs.clear();
+      json r;
+      r["hz"] = hz;
+      const json pv = per_stage["smoother/preview"].summary();
+      if (!pv.contains("p50_ms")) throw std::runtime_error("no preview message arrived at " + std::string(hzbuf) + " Hz:\n" + log);
+      r["p50_ms"] = pv["p50_ms"];
+      r["p99_ms"] = pv["p99_ms"];
+      r["max_ms"] = pv["max_ms"];
+      r["preview_messages"] = pv["messages"];
+      const json ad = added.summary(), adr = added_rx.summary();
+      r["pipeline_added_p50_ms"] = ad.value("p50_ms", NAN);
+      r["pipeline_added_p99_ms"] = ad.value("p99_ms", NAN);
+      r["pipeline_added_max_ms"] = ad.value("max_ms", NAN);
+      r["pipeline_added_at_receive_p50_ms"] = adr.value("p50_ms", NAN);
+      r["pipeline_added_at_receive_p99_ms"] = adr.value("p99_ms", NAN);
+      json st = json::array();
+      for (const auto& s : stages) {
+        json x = per_stage[s].summary();
+        x["topic"] = s;
+        st.push_back(x);
+      }
+      r["stages"] = st;
+      rates_json.push_back(r);
+      std::error_code ec;
+      if (trajectory.empty()) std::filesystem::remove(motion, ec);
+      if (!json_only) {
+        std::printf("%g Hz: capture -> preview p50 %.2f ms, p99 %.2f ms, max %.2f ms; pipeline-added p50 %.2f ms, p99 %.2f ms\n", hz,
+                    r["p50_ms"].get<double>(), r["p99_ms"].get<double>(), r["max_ms"].get<double>(),
+                    r["pipeline_added_p50_ms"].get<double>(), r["pipeline_added_p99_ms"].get<double>());
+        std::printf("  %-22s %9s %9s %9s %8s\n", "stage (now - source_ns)", "p50 ms", "p99 ms", "max ms", "msgs");
+        for (const auto& x : st)
+          if (x.contains("p50_ms"))
+            std::printf("  %-22s %9.2f %9.2f %9.2f %8d\n", x["topic"].get<std::string>().c_str(), x["p50_ms"].get<double>(),
+                        x["p99_ms"].get<double>(), x["max_ms"].get<double>(), x["messages"].get<int>());
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "latency-test: " << e.what() << "\n";
+    return 1;
+  }
+  result["rates"] = rates_json;
+  std::cout << result.dump() << std::endl;
+  return 0;
+}
