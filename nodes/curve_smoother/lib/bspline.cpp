@@ -97,7 +97,8 @@ FitResult fit_bspline(const std::vector<Eigen::Vector3d>& points, const std::vec
   for (double& u : out.params) u /= L;
 
   const int p = 3;
-  const int spans = std::max(1, std::min(static_cast<int>(std::lround(L / params.span_length)), std::max(1, m - 3)));
+  // At least ~3 samples per span: a span with fewer is held only by the regulariser and rings.
+  const int spans = std::max(1, std::min(static_cast<int>(std::lround(L / params.span_length)), std::max(1, (m - 1) / 3)));
   const int n = spans + p;  // control points
   BSpline& s = out.spline;
   s.degree = p;

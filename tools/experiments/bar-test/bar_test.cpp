@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       std::array<Eigen::Vector3d, 2> truth;
     };
     std::vector<Scored> scored;
-    long not_visible = 0, not_found = 0, mismatched = 0;
+    long not_visible = 0, not_found = 0, far_off = 0;
     const Eigen::Vector3d a_pen(0, 0, 0), b_pen(kBar, 0, 0);
     Progress prog("bar-test", o.frames);
     for (long k = 0; k < o.frames; ++k) {
@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       } else {
         const Eigen::Vector3d p = c[static_cast<std::size_t>(bi)].position, q = c[static_cast<std::size_t>(bj)].position;
         const double d1 = std::min((p - truth[0]).norm() + (q - truth[1]).norm(), (p - truth[1]).norm() + (q - truth[0]).norm());
-        if (d1 > 0.02) ++mismatched;
+        if (d1 > 0.02) ++far_off;  // a wrong pairing, or a point more than 2 cm off (Wiimote pixel locking)
         groups[static_cast<std::size_t>(g)].error.push_back((p - q).norm() - kBar);
       }
       scored.push_back({g, truth});
@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
     j["bar_length_mm"] = kBar * 1e3;
     j["skipped_not_in_view"] = not_visible;
     j["pairs_not_found"] = not_found;
-    j["mismatched"] = mismatched;
+    j["points_off_over_20mm"] = far_off;
     j["centroid_noise"] = noise.to_json();
     json gj = json::array();
     std::vector<double> upto, upto_ideal;
@@ -150,6 +150,7 @@ int main(int argc, char** argv) {
                     {"within_1mm_pct", pct_within(g.error, 0.001)},
                     {"within_2mm_pct", pct_within(g.error, 0.002)},
                     {"rmse_mm", rmse(g.error) * 1e3},
+                    {"no_result", failures(g.error)},
                     {"ideal_within_1mm_pct", pct_within(g.ideal_error, 0.001)},
                     {"ideal_within_2mm_pct", pct_within(g.ideal_error, 0.002)},
                     {"ideal_rmse_mm", rmse(g.ideal_error) * 1e3}});

@@ -148,6 +148,7 @@ void CentroidNoise::add(double depth, const Eigen::Vector2d& e, const Eigen::Mat
   const int b = std::clamp(static_cast<int>(depth / 0.1), 0, kBins - 1);
   sum2_[static_cast<std::size_t>(b)] += e.cwiseProduct(e);
   ++cnt_[static_cast<std::size_t>(b)];
+  errors_[static_cast<std::size_t>(b)].push_back(e);
   all2_ += e.cwiseProduct(e);
   ++n_;
 }
@@ -164,6 +165,19 @@ Eigen::Vector2d CentroidNoise::sigma(double depth) const {
       return (sum2_[static_cast<std::size_t>(s)] / static_cast<double>(cnt_[static_cast<std::size_t>(s)])).cwiseSqrt();
     }
   return overall();
+}
+
+Eigen::Vector2d CentroidNoise::draw(double depth, std::mt19937_64& rng) const {
+  const int b = std::clamp(static_cast<int>(depth / 0.1), 0, kBins - 1);
+  for (int d = 0; d < kBins; ++d)
+    for (int s : {b - d, b + d}) {
+      if (s < 0 || s >= kBins || cnt_[static_cast<std::size_t>(s)] < 20) continue;
+      const auto& v = errors_[static_cast<std::size_t>(s)];
+      return v[std::uniform_int_distribution<std::size_t>(0, v.size() - 1)(rng)];
+    }
+  std::normal_distribution<double> n(0, 1);
+  const Eigen::Vector2d o = overall();
+  return {o.x() * n(rng), o.y() * n(rng)};
 }
 
 nlohmann::json CentroidNoise::to_json() const {
@@ -183,7 +197,6 @@ nlohmann::json CentroidNoise::to_json() const {
 std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangulator::Method method,
                                                  const std::vector<Eigen::Vector3d>& truth, const CentroidNoise& noise,
                                                  std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0, 1);
   std::vector<Eigen::Vector3d> out;
   const auto& g = rig.geometry();
   for (const auto& p : truth) {
@@ -193,8 +206,7 @@ std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangula
       continue;
     }
     const Eigen::Vector2d sl = noise.sigma(p.z()), sr = noise.sigma(g.to_right(p).z());
-    triangulator::PixelPair pp{*pl + Eigen::Vector2d(sl.x() * n(rng), sl.y() * n(rng)),
-                               *pr + Eigen::Vector2d(sr.x() * n(rng), sr.y() * n(rng)),
+    triangulator::PixelPair pp{*pl + noise.draw(p.z(), rng), *pr + noise.draw(g.to_right(p).z(), rng),
                                Eigen::Matrix2d(sl.cwiseProduct(sl).asDiagonal()), Eigen::Matrix2d(sr.cwiseProduct(sr).asDiagonal())};
     const auto t = triangulator::triangulate(g, method, pp);
     out.push_back(t ? t->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
@@ -206,15 +218,23 @@ std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangula
 
 double pct_within(const std::vector<double>& e, double bound) {
   if (e.empty()) return 0;
-  const auto n = std::count_if(e.begin(), e.end(), [bound](double x) { return std::abs(x) <= bound; });
+  const auto n = std::count_if(e.begin(), e.end(), [bound](double x) { return std::isfinite(x) && std::abs(x) <= bound; });
   return 100.0 * static_cast<double>(n) / static_cast<double>(e.size());
 }
 
 double rmse(const std::vector<double>& e) {
-  if (e.empty()) return 0;
   double s = 0;
-  for (double x : e) s += x * x;
-  return std::sqrt(s / static_cast<double>(e.size()));
+  std::size_t n = 0;
+  for (double x : e)
+    if (std::isfinite(x)) {
+      s += x * x;
+      ++n;
+    }
+  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+}
+
+std::size_t failures(const std::vector<double>& e) {
+  return static_cast<std::size_t>(std::count_if(e.begin(), e.end(), [](double x) { return !std::isfinite(x); }));
 }
 
 std::vector<Group> depth_groups() { return {{0.0, 0.5, {}, {}}, {0.5, 1.0, {}, {}}, {1.0, 1.5, {}, {}}}; }

@@ -108,9 +108,14 @@ class FrontEnd {
   stereo_matcher::BlobTracker tl_, tr_;
 };
 
-/// Measured blob-centroid error statistics by depth (bins of 0.1 m), for the ideal bound.
+/// Measured blob-centroid errors by depth (bins of 0.1 m), for the ideal bound. The bound's
+/// Monte Carlo draws from the measured errors themselves (bootstrap from the depth bin), so
+/// their distribution — a narrow core with a few wide errors (blended spots, pixel locking) — is
+/// kept; a Gaussian of the same RMS would put too much mass in between.
 class CentroidNoise {
  public:
+  /// One measured error drawn at random from the bin of `depth` (nearest bin with ≥ 20 errors).
+  Eigen::Vector2d draw(double depth, std::mt19937_64& rng) const;
   /// `reported`: the detector's covariance of that blob (for the calibration ratio).
   void add(double depth, const Eigen::Vector2d& error, const Eigen::Matrix2d& reported = Eigen::Matrix2d::Zero());
   /// RMS per axis at this depth (nearest populated bin; falls back to the overall RMS).
@@ -123,13 +128,15 @@ class CentroidNoise {
   static constexpr int kBins = 40;
   std::array<Eigen::Vector2d, kBins> sum2_{};
   std::array<std::size_t, kBins> cnt_{};
+  std::array<std::vector<Eigen::Vector2d>, kBins> errors_;
   Eigen::Vector2d all2_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d reported_ = Eigen::Vector2d::Zero();
   std::size_t n_ = 0;
 };
 
-/// Monte Carlo of the ideal single-frame bound: projections of the true points perturbed only
-/// by Gaussian centroid noise (per axis, px), perfect matching; triangulated like the chain.
+/// Monte Carlo of the ideal single-frame bound: projections of the true points (both cameras at
+/// one instant) perturbed only by the measured centroid errors (CentroidNoise::draw), perfect
+/// matching; triangulated like the chain. Non-finite when a point does not project.
 std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangulator::Method method,
                                                  const std::vector<Eigen::Vector3d>& truth, const CentroidNoise& noise,
                                                  std::mt19937_64& rng);
@@ -140,8 +147,12 @@ struct Group {
   std::vector<double> error;        // signed or unsigned, m
   std::vector<double> ideal_error;  // same for the ideal bound
 };
+/// Percentage of |e| ≤ bound (non-finite entries count as outside).
 double pct_within(const std::vector<double>& e, double bound);
+/// RMS over the finite entries.
 double rmse(const std::vector<double>& e);
+/// Non-finite entries (frames without a result).
+std::size_t failures(const std::vector<double>& e);
 std::vector<Group> depth_groups();
 /// Index of the group for depth z, −1 outside.
 int group_of(const std::vector<Group>& g, double z);

@@ -4,6 +4,11 @@
 // the smart pen's IMU model (fires-pen-sim's physics: lever arm, bias, noise, 16-bit counts) read
 // back through the pen driver's conversion, and the fuser.
 //
+// Strokes: the drawing motion holds the draw button for each figure; the fused poses of each
+// stroke go through the curve smoother's final chain (curve_smoother::finalize, default
+// parameters) and the curve's RMS distance to the true tip path is compared with the per-frame
+// tip errors of the same stroke (temporal fusion goal of issue 8: curve ≤ 0.5 × per-frame).
+//
 // Occlusions: every `--occlusion-every` seconds the pen disappears from both cameras for a span
 // cycling through 0.1, 0.2, 0.3 and 0.45 s (the last one longer than the 0.3 s the fuser may
 // dead-reckon), so the run has vision-only frames, fused frames, dead-reckoned frames and frames
@@ -18,6 +23,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "fires/curve_smoother/stroke.hpp"
 #include "fires/graph/clock.hpp"
 #include "fires/kalman_fuser/pen_fuser.hpp"
 #include "fires/pen/imu_model.hpp"
@@ -102,6 +108,7 @@ int main(int argc, char** argv) {
   o.frames = 3000;
   double occlusion_every = 2.0, imu_rate = 100.0, imu_offset_ms = 0.0;
   std::string fit_name = "ls-line";
+  double window = curve_smoother::SmootherParams{}.window_s, span = curve_smoother::SmootherParams{}.span_length;
   if (const int rc = parse_options(argc, argv, "fusion-test", "vision-only vs fused vs dead-reckoned tip error with occlusions", o,
                                    [&](CLI::App& app) {
                                      app.add_option("--occlusion-every", occlusion_every, "seconds between occlusions")->capture_default_str();
@@ -110,11 +117,14 @@ int main(int argc, char** argv) {
                                                     "error of the IMU time stamps (device clock estimate), ms")
                                          ->capture_default_str();
                                      app.add_option("--direction-fit", fit_name, "ls-line | known-spacing")->capture_default_str();
+                                     app.add_option("--window", window, "curve smoother: Gaussian window, s")->capture_default_str();
+                                     app.add_option("--span", span, "curve smoother: B-spline span, m")->capture_default_str();
                                    });
       rc >= 0)
     return rc;
   try {
-    if (!(occlusion_every > 1.0)) throw std::invalid_argument("--occlusion-every must exceed 1 s");
+    if (!(occlusion_every > 1.0 || occlusion_every == 0))
+      throw std::invalid_argument("--occlusion-every must exceed 1 s (0 = no occlusions)");
     if (!(imu_rate >= 10)) throw std::invalid_argument("--imu-rate must be at least 10 Hz");
     const vision::Rig rig = load_rig(o);
     const auto method = triangulator::parse_method(o.method);
@@ -146,6 +156,7 @@ int main(int argc, char** argv) {
 
     const double spans[] = {0.1, 0.2, 0.3, 0.45};
     auto occluded = [&](double t) {
+      if (occlusion_every == 0) return false;
       const double phase = std::fmod(t, occlusion_every);
       const int idx = static_cast<int>(t / occlusion_every) % 4;
       return t > 1.5 && phase < spans[idx];
@@ -160,6 +171,19 @@ int main(int argc, char** argv) {
     std::vector<std::array<double, 4>> rows;
     std::optional<Eigen::Vector3d> last_dir, last_tip;
     std::uint64_t imu_k = 0;
+    // Strokes (draw button of the scripted motion) through the curve smoother.
+    curve_smoother::SmootherParams sp;
+    sp.window_s = window;
+    sp.span_length = span;
+    curve_smoother::StrokeRecorder strokes(sp);
+    struct StrokeEval {
+      double t0 = 0, t1 = 0;
+      std::vector<double> vision_err, vision_path_dist;
+    };
+    std::vector<StrokeEval> evals;
+    bool drawing = false;
+    std::vector<curve_smoother::RawStroke> finished;
+    auto to_ns = [](double t) { return static_cast<std::int64_t>(std::llround(t * 1e9)); };
     const double imu_dt = 1.0 / imu_rate;
     Progress prog("fusion-test", o.frames);
     for (long k = 0; k < o.frames; ++k) {
@@ -213,6 +237,19 @@ int main(int argc, char** argv) {
       }
       const kalman_fuser::FusedPose f = fuser.add_vision(v);
       const Eigen::Vector3d truth = motion.at(t_ref).tip;
+      const bool draw_now = (motion.buttons_at(t_ref) & 1) != 0;
+      if (draw_now && !drawing) {
+        strokes.begin(to_ns(t_ref), 1);
+        evals.push_back({t_ref, t_ref, {}, {}});
+      }
+      if (!draw_now && drawing) {
+        strokes.end(to_ns(t_ref));
+        evals.back().t1 = t_ref;
+      }
+      drawing = draw_now;
+      if (f.valid) strokes.add({to_ns(t_ref), f.tip, f.confidence});
+      for (auto& s : strokes.take_finished(to_ns(t_ref))) finished.push_back(std::move(s));
+      if (drawing && v.valid) evals.back().vision_err.push_back((v.tip - truth).norm());
       if (id.visible >= 2 && t_ref > 2.0) {
         const auto L = motion.at(t_ref).leds(pg);
         for (int a = 0; a < 4; ++a) {
@@ -253,7 +290,56 @@ int main(int argc, char** argv) {
       }
     }
     prog.done();
-
+    if (drawing) {
+      strokes.end(to_ns(1e6));
+      evals.back().t1 = motion.duration();
+    }
+    for (auto& s : strokes.take_finished(std::numeric_limits<std::int64_t>::max())) finished.push_back(std::move(s));
+    // Curves against the true tip path of their stroke.
+    auto path_of = [&](double t0, double t1) {
+      std::vector<Eigen::Vector3d> p;
+      for (double t = t0; t <= t1; t += 0.001) p.push_back(motion.at(t).tip);
+      return p;
+    };
+    auto distance_to = [](const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& q) {
+      double d = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 1; i < path.size(); ++i) {
+        const Eigen::Vector3d ab = path[i] - path[i - 1];
+        const double L2 = ab.squaredNorm();
+        const double u = L2 > 0 ? std::clamp((q - path[i - 1]).dot(ab) / L2, 0.0, 1.0) : 0.0;
+        d = std::min(d, (path[i - 1] + u * ab - q).norm());
+      }
+      return d;
+    };
+    json stroke_json = json::array();
+    std::vector<double> all_curve, all_vision, smooth_curve, smooth_vision;
+    static const char* kinds[] = {"figure-eight", "circle", "polyline (sharp corner)"};
+    for (std::size_t i = 0; i < finished.size() && i < evals.size(); ++i) {
+      const auto& e = evals[i];
+      if (e.t0 < 2.0) continue;  // filters still settling
+      const auto c = curve_smoother::finalize(finished[i], sp);
+      if (!c) continue;
+      const auto path = path_of(e.t0, e.t1);
+      std::vector<double> d;
+      for (const auto& q : c->points) d.push_back(distance_to(path, q));
+      const double curve_rms = rmse(d), vision_rms = rmse(e.vision_err);
+      all_curve.insert(all_curve.end(), d.begin(), d.end());
+      all_vision.insert(all_vision.end(), e.vision_err.begin(), e.vision_err.end());
+      // The built-in drawing session cycles figure-eight, circle, polyline.
+      const std::string kind = o.trajectory.empty() ? kinds[i % 3] : "trajectory";
+      if (o.trajectory.empty() && i % 3 != 2) {
+        smooth_curve.insert(smooth_curve.end(), d.begin(), d.end());
+        smooth_vision.insert(smooth_vision.end(), e.vision_err.begin(), e.vision_err.end());
+      }
+      stroke_json.push_back({{"kind", kind},
+                             {"t_s", {e.t0, e.t1}},
+                             {"depth_m", motion.at(0.5 * (e.t0 + e.t1)).tip.z()},
+                             {"curve_rms_to_path_mm", curve_rms * 1e3},
+                             {"per_frame_tip_rmse_mm", vision_rms * 1e3},
+                             {"ratio", vision_rms > 0 ? curve_rms / vision_rms : 0.0},
+                             {"curve_points", c->points.size()},
+                             {"poses", c->raw_samples}});
+    }
     json j;
     j["experiment"] = "fusion-test";
     j["rig"] = rig.name;
@@ -285,6 +371,12 @@ int main(int argc, char** argv) {
       age.push_back({{"since_fix_s", {0.1 * a, 0.1 * (a + 1)}}, {"frames", dr_by_age[static_cast<std::size_t>(a)].e.size()},
                      {"rmse_mm", rmse(dr_by_age[static_cast<std::size_t>(a)].e) * 1e3}});
     j["dead_reckoned_by_age"] = age;
+    j["strokes"] = stroke_json;
+    j["curve_rms_to_path_mm"] = rmse(all_curve) * 1e3;
+    j["per_frame_tip_rmse_in_strokes_mm"] = rmse(all_vision) * 1e3;
+    j["curve_to_per_frame_ratio"] = rmse(all_vision) > 0 ? rmse(all_curve) / rmse(all_vision) : 0.0;
+    j["curve_to_per_frame_ratio_smooth_strokes"] = rmse(smooth_vision) > 0 ? rmse(smooth_curve) / rmse(smooth_vision) : 0.0;
+    j["smoother_window_s"] = sp.window_s;
     j["late_imu"] = fuser.late_imu();
     j["rejected_vision"] = fuser.rejected_vision();
     const std::string png = o.out_dir + "/fusion-test-" + rig.name + ".png";

@@ -175,6 +175,7 @@ int main(int argc, char** argv) {
                       {"under_1mm_pct", pct_within(g.error, 0.001)},
                       {"under_2mm_pct", pct_within(g.error, 0.002)},
                       {"rmse_mm", rmse(g.error) * 1e3},
+                      {"no_result", failures(g.error)},
                       {"ideal_under_1mm_pct", pct_within(g.ideal_error, 0.001)},
                       {"ideal_under_2mm_pct", pct_within(g.ideal_error, 0.002)},
                       {"ideal_rmse_mm", rmse(g.ideal_error) * 1e3}});

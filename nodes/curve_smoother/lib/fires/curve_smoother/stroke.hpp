@@ -27,7 +27,7 @@ namespace fires::curve_smoother {
 
 struct SmootherParams {
   /// Final smoothing: Gaussian window, s; kernel points; passes (thesis: 300 points, 3 passes).
-  double window_s = 0.15;
+  double window_s = 0.08;
   int kernel_taps = 300;
   int passes = 3;
   /// Distance-threshold sampling, m.
