@@ -58,6 +58,8 @@ class Matcher {
     default_up_ = node.param<bool>("default_prior_up");
     untracked_speed_ = node.param<double>("untracked_speed_px_s");
     if (!(untracked_speed_ >= 0)) throw std::invalid_argument("untracked_speed_px_s must be >= 0");
+    max_untracked_shift_ = node.param<double>("max_untracked_shift_px");
+    if (!(max_untracked_shift_ >= 0)) throw std::invalid_argument("max_untracked_shift_px must be >= 0");
     tracker_l_ = stereo_matcher::BlobTracker({node.param<double>("track_gate_px"), 0.2});
     tracker_r_ = tracker_l_;
   }
@@ -157,12 +159,29 @@ class Matcher {
         v[i] = m::Blob(to_msg(moved[i]), m::Cov2(c.xx() + extra, c.xy(), c.yy() + extra), v[i].area(), v[i].peak());
       }
     }
+    // Blobs of the later camera that could not be moved to t_ref and may have moved more than
+    // max_untracked_shift_px meanwhile (the first frame after the pen reappears) are left out of
+    // the matching: triangulated across the exposure offset they would be centimetres off.
     std::vector<stereo_matcher::BlobObs> ol, orr;
-    for (const auto& b : lb) ol.push_back({to_eigen(b.centroid()), to_eigen(b.covariance())});
-    for (const auto& b : rb) orr.push_back({to_eigen(b.centroid()), to_eigen(b.covariance())});
+    std::vector<int> lmap, rmap;
+    for (int side = 0; side < 2; ++side) {
+      const auto& v = side == 0 ? lb : rb;
+      const bool is_later = (side == 1) == right_later;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (align_ && is_later && std::sqrt(later.untracked_variance(i, secs(t_ref), untracked_speed_)) > max_untracked_shift_) {
+          continue;
+        }
+        (side == 0 ? lmap : rmap).push_back(static_cast<int>(i));
+        (side == 0 ? ol : orr).push_back({to_eigen(v[i].centroid()), to_eigen(v[i].covariance())});
+      }
+    }
     std::uint8_t prior_source = 0;
     const auto pr = prior(t_ref, prior_source);
-    const auto matches = stereo_matcher::match(geom_, ol, orr, p_, pr);
+    auto matches = stereo_matcher::match(geom_, ol, orr, p_, pr);
+    for (auto& x : matches) {
+      x.left = lmap[static_cast<std::size_t>(x.left)];
+      x.right = rmap[static_cast<std::size_t>(x.right)];
+    }
 
     auto& b = out_.builder();
     std::vector<m::StereoMatch> sm;
@@ -198,7 +217,7 @@ class Matcher {
   stereo_matcher::MatcherParams p_;
   Eigen::Vector3d up_;
   bool align_ = true;
-  double max_offset_s_ = 0, prior_timeout_s_ = 0.25, period_s_ = 0, untracked_speed_ = 300;
+  double max_offset_s_ = 0, prior_timeout_s_ = 0.25, period_s_ = 0, untracked_speed_ = 300, max_untracked_shift_ = 0.5;
   bool default_up_ = true;
   stereo_matcher::BlobTracker tracker_l_, tracker_r_;
   Frame left_, right_;
@@ -233,6 +252,8 @@ int main(int argc, char** argv) {
       .param("max_pair_offset", 0.0, "largest exposure offset of a left/right pair, s (0 = 0.55 frame periods)")
       .param("track_gate_px", 30.0, "blob-track association gate, px")
       .param("untracked_speed_px_s", 300.0, "image speed assumed for a blob without a track (widens its covariance), px/s")
+      .param("max_untracked_shift_px", 0.5,
+             "a later-camera blob without a track that may have moved more than this (speed x offset) is not matched, px")
       .param("prior_timeout", 0.25, "a pose or IMU sample older than this is not used as prior, s")
       .param("default_prior_up", true, "without pose or IMU, assume the LEDs are above the tip")
       .param("world_up", std::vector<double>{0, -1, 0}, "up in the world (left camera) frame");

@@ -106,8 +106,13 @@ CameraBlobs StereoRig::observe(int camera, std::uint64_t k, const std::vector<Ei
 // ---- the chain's front half ---------------------------------------------------------------
 
 FrontEnd::FrontEnd(const triangulator::StereoGeometry& g, triangulator::Method method, stereo_matcher::MatcherParams mp,
-                   bool align, double untracked_speed_px_s)
-    : g_(g), method_(method), mp_(mp), align_(align), untracked_speed_px_s_(untracked_speed_px_s) {}
+                   bool align, double untracked_speed_px_s, double max_untracked_shift_px)
+    : g_(g),
+      method_(method),
+      mp_(mp),
+      align_(align),
+      untracked_speed_px_s_(untracked_speed_px_s),
+      max_untracked_shift_px_(max_untracked_shift_px) {}
 
 FrontEnd::Result FrontEnd::process(const CameraBlobs& left, const CameraBlobs& right,
                                    const std::optional<stereo_matcher::OrderPrior>& prior) {
@@ -131,12 +136,32 @@ FrontEnd::Result FrontEnd::process(const CameraBlobs& left, const CameraBlobs& r
       if (!later.tracked()[i]) ++r.unaligned;
     }
   }
-  for (const auto& m : stereo_matcher::match(g_, r.left, r.right, mp_, prior)) {
-    triangulator::PixelPair pp{r.left[static_cast<std::size_t>(m.left)].px, r.right[static_cast<std::size_t>(m.right)].px,
-                               r.left[static_cast<std::size_t>(m.left)].cov, r.right[static_cast<std::size_t>(m.right)].cov};
+  // Blobs of the later camera that could not be moved to t_ref and may have moved more than
+  // max_untracked_shift_px in the meantime are left out of the matching (the matcher's rule).
+  std::vector<int> lmap, rmap;
+  std::vector<stereo_matcher::BlobObs> ml, mr;
+  const auto& later = right_later ? tr_ : tl_;
+  for (int side = 0; side < 2; ++side) {
+    const auto& v = side == 0 ? r.left : r.right;
+    auto& map = side == 0 ? lmap : rmap;
+    auto& use = side == 0 ? ml : mr;
+    const bool is_later = (side == 1) == right_later;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (align_ && is_later && std::sqrt(later.untracked_variance(i, ns_to_s(r.t_ref_ns), untracked_speed_px_s_)) > max_untracked_shift_px_) {
+        ++r.dropped;
+        continue;
+      }
+      map.push_back(static_cast<int>(i));
+      use.push_back(v[i]);
+    }
+  }
+  for (const auto& m : stereo_matcher::match(g_, ml, mr, mp_, prior)) {
+    const int li = lmap[static_cast<std::size_t>(m.left)], ri = rmap[static_cast<std::size_t>(m.right)];
+    triangulator::PixelPair pp{r.left[static_cast<std::size_t>(li)].px, r.right[static_cast<std::size_t>(ri)].px,
+                               r.left[static_cast<std::size_t>(li)].cov, r.right[static_cast<std::size_t>(ri)].cov};
     const auto t = triangulator::triangulate(g_, method_, pp);
     if (!t || t->depth_left < 0.05 || t->depth_right < 0.05 || !(t->reprojection_error_px <= 3.0)) continue;
-    r.candidates.push_back({t->position, t->covariance, m.left, m.right, m.cost});
+    r.candidates.push_back({t->position, t->covariance, li, ri, m.cost});
   }
   return r;
 }

@@ -87,15 +87,17 @@ class StereoRig {
 /// epipolar matching, triangulation. Feed consecutive frame pairs.
 class FrontEnd {
  public:
-  /// untracked_speed_px_s: the matcher's param of the same name.
+  /// untracked_speed_px_s, max_untracked_shift_px: the matcher's params of the same names.
   FrontEnd(const triangulator::StereoGeometry& g, triangulator::Method method, stereo_matcher::MatcherParams mp = {},
-           bool align = true, double untracked_speed_px_s = 300.0);
+           bool align = true, double untracked_speed_px_s = 300.0, double max_untracked_shift_px = 0.5);
   struct Result {
     std::vector<led_identifier::Candidate> candidates;
     std::vector<stereo_matcher::BlobObs> left, right;  // after alignment
     std::int64_t t_ref_ns = 0;
-    /// Blobs of the later camera without a track (not moved to t_ref).
+    /// Blobs of the later camera without a track (not moved to t_ref), and those of them left out
+    /// of the matching.
     int unaligned = 0;
+    int dropped = 0;
   };
   Result process(const CameraBlobs& left, const CameraBlobs& right, const std::optional<stereo_matcher::OrderPrior>& prior);
 
@@ -104,7 +106,7 @@ class FrontEnd {
   triangulator::Method method_;
   stereo_matcher::MatcherParams mp_;
   bool align_;
-  double untracked_speed_px_s_;
+  double untracked_speed_px_s_, max_untracked_shift_px_;
   stereo_matcher::BlobTracker tl_, tr_;
 };
 
