@@ -414,11 +414,15 @@ int Node::run() {
   const std::string& me = s.spec->id;
 
   // Runtime timers: heartbeats to the launcher, statistics on _stats, input timeouts.
-  every(s.graph.heartbeat_interval_s, [this, &s] {
+  auto heartbeat = [&s] {
     flatbuffers::FlatBufferBuilder b(1024);
     build_stats(s, b);
     send_control(s, "hb", b.GetBufferPointer(), b.GetSize());
-  });
+  };
+  // The first heartbeat goes out at once: from here on the launcher's health check applies
+  // (before it, the node gets the startup timeout to load and connect).
+  heartbeat();
+  every(s.graph.heartbeat_interval_s, heartbeat);
   every(s.graph.stats_interval_s, [&s] {
     auto& b = s.stats_port->fbb;
     b.Clear();
