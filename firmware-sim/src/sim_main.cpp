@@ -102,7 +102,7 @@ std::vector<Opt> options() {
       {"gravity", v3(imu.gravity), "gravity in the world (left camera) frame, m/s²", [](SimConfig& c, const ParamValue& v) { c.imu.gravity = vec3(v, "gravity"); }},
       {"earth_field", v3(imu.earth_field), "earth magnetic field in the world frame, T",
        [](SimConfig& c, const ParamValue& v) { c.imu.earth_field = vec3(v, "earth_field"); }},
-      {"motion_origin_ns", i(0), "CLOCK_MONOTONIC ns of motion time 0, shared with the synthetic cameras (0 = at start)",
+      {"motion_origin_ns", i(0), "CLOCK_MONOTONIC ns of motion time 0 (0 = the graph start epoch as a node, the start stand-alone)",
        [](SimConfig& c, const ParamValue& v) { c.motion_origin_ns = std::get<std::int64_t>(v); }},
   };
 #undef DBL
@@ -286,8 +286,8 @@ int run_as_node(int argc, char** argv) {
         if (auto a = weak_arm.lock()) (*a)();
       });
     };
-    node.on_start([sim, arm]() {
-      (*sim)->start(now_ns());
+    node.on_start([&node, sim, arm]() {
+      (*sim)->start(now_ns(), node.graph_start_ns());  // motion time 0 = the graph's common epoch
       (*arm)();
     });
     node.on_stop([sim]() {

@@ -151,11 +151,11 @@ void Simulator::log_line(const std::string& json) {
   std::fputc('\n', log_);
 }
 
-void Simulator::start(std::int64_t now_ns) {
+void Simulator::start(std::int64_t now_ns, std::int64_t motion_origin_ns) {
   start_ns_ = now_ns;
   tokens_ns_ = now_ns;
   last_now_ = now_ns;
-  const std::int64_t origin = cfg_.motion_origin_ns ? cfg_.motion_origin_ns : now_ns;
+  const std::int64_t origin = cfg_.motion_origin_ns ? cfg_.motion_origin_ns : motion_origin_ns ? motion_origin_ns : now_ns;
   motion_offset_ = static_cast<double>(now_ns - origin) * 1e-9 * cfg_.time_scale;
   started_ = true;
   J j;
@@ -166,6 +166,7 @@ void Simulator::start(std::int64_t now_ns) {
       .num("clock_ppm", cfg_.clock_ppm)
       .num("period_s", period_)
       .str("motion", cfg_.motion)
+      .integer("motion_origin_ns", origin)
       .num("motion_offset_s", motion_offset_)
       .num("idle_timeout_s", cfg_.timing.idle_timeout_s)
       .num("long_press_s", cfg_.timing.long_press_s)

@@ -42,7 +42,8 @@ struct SimConfig {
   /// Pace bytes at 230400 baud (23040 bytes/s) like the pen's UART.
   bool baud_limit = true;
   ImuModelConfig imu;
-  /// CLOCK_MONOTONIC ns of motion time 0 (0 = when the simulator starts).
+  /// CLOCK_MONOTONIC ns of motion time 0 (0 = the graph's start epoch in node mode, else when the
+  /// simulator starts). The synthetic cameras use the same epoch, so both see one motion.
   std::int64_t motion_origin_ns = 0;
 };
 
@@ -80,7 +81,9 @@ class Simulator {
   Simulator(SimConfig cfg, Hooks hooks);
   ~Simulator();
 
-  void start(std::int64_t now_ns);
+  /// Starts the run at now_ns. motion_origin_ns: CLOCK_MONOTONIC of motion time 0 when the
+  /// configuration leaves it 0 (node mode passes the graph's common start epoch); 0 = now.
+  void start(std::int64_t now_ns, std::int64_t motion_origin_ns = 0);
   void service(std::int64_t now_ns);
   void on_readable(std::int64_t now_ns);
   std::int64_t next_wake_ns() const;

@@ -16,6 +16,3 @@ target_link_libraries(fires_pen_device PUBLIC PkgConfig::BLUEZ)
 add_executable(fires-pen-driver pen_driver_main.cpp)
 target_link_libraries(fires-pen-driver PRIVATE fires_graph fires_pen_driver fires_pen_device)
 
-# Benchmark of the decoder (source in tools/bench/, run by tools/bench/pen_parser.sh).
-add_executable(fires-bench-pen-parser ${CMAKE_SOURCE_DIR}/tools/bench/pen_parser_bench.cpp)
-target_link_libraries(fires-bench-pen-parser PRIVATE fires_pen_driver fires_pen_device CLI11::CLI11)

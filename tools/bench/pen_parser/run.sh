@@ -2,9 +2,9 @@
 # Pen stream decoder throughput on a recorded byte stream with ~1 % corrupted packets, against
 # the link it decodes (230400 baud 8N1 = 23.04 KB/s). Records 100 simulated seconds from
 # fires-pen-sim (accelerated 20×: 10 000 packets) through a real pty, then decodes the recording.
-#   tools/bench/pen_parser.sh [BUILD_DIR]
+#   tools/bench/pen_parser/run.sh [BUILD_DIR]
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/../../.."
 build=${1:-build}
 bin=$build/bin
 tmp=$(mktemp -d)

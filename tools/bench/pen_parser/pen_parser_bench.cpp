@@ -2,7 +2,7 @@
 // decoder's throughput on a recording against the link's own rate (230400 baud 8N1 = 23 KB/s).
 //   fires-bench-pen-parser record --device /tmp/pen.tty --seconds 5 --out stream.bin
 //   fires-bench-pen-parser parse --in stream.bin [--min-time 2] [--json]
-// tools/bench/pen_parser.sh runs both against fires-pen-sim with 1 % corrupted packets.
+// tools/bench/pen_parser/run.sh runs both against fires-pen-sim with 1 % corrupted packets.
 #include <poll.h>
 #include <unistd.h>
 
