@@ -5,7 +5,7 @@ target_link_libraries(fires_pen_test_harness PUBLIC fires_test_main fires_graph 
 fires_doctest(test_pen_link SOURCES test_pen_link.cpp LIBS fires_pen_test_harness fires_pen_driver TIMEOUT 120 LABELS pen)
 add_dependencies(test_pen_link fires-pen-sim fires-pen-driver)
 foreach(t pen_sim_states pen_errors pen_graph)
-  fires_doctest(test_${t} SOURCES test_${t}.cpp LIBS fires_pen_test_harness TIMEOUT 120 LABELS pen)
+  fires_doctest(test_${t} SOURCES test_${t}.cpp LIBS fires_pen_test_harness fires_pen_motion TIMEOUT 120 LABELS pen)
   add_dependencies(test_${t} fires-pen-sim fires-pen-driver fires)
 endforeach()
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/graph/process.hpp"
+#include "fires/pen/motion.hpp"
 #include "test_support.hpp"
 
 using namespace fires;
@@ -34,9 +35,20 @@ TEST_CASE("config/pen-sim.yaml validates, runs, publishes decoded samples and gr
   CHECK(imu["type"] == "fires.msgs.ImuSample");
   CHECK(imu["data"]["session"] == 1);
   CHECK(std::abs(imu["data"]["accel"]["x"].get<double>()) < 2 * 9.81);
+  // Ground truth follows the shared motion model on the graph's common clock: motion time =
+  // (time_ns − graph_start_ns)·time_scale, as a synthetic camera evaluating the same motion uses.
+  r = run_capture({bin("fires"), "tap", "pensim/_stats", "--once", "--namespace", ns, "--timeout", "10"}, 20);
+  REQUIRE(r.exit_code() == 0);
+  const auto epoch = json::parse(r.out)["data"]["graph_start_ns"].get<std::int64_t>();
+  CHECK(epoch > 0);
   r = run_capture({bin("fires"), "tap", "pensim/truth", "--once", "--namespace", ns, "--timeout", "10"}, 20);
   REQUIRE(r.exit_code() == 0);
-  CHECK(json::parse(r.out)["data"]["camera_id"] == "imu");
+  const auto truth = json::parse(r.out)["data"];
+  CHECK(truth["camera_id"] == "imu");
+  const double t = static_cast<double>(truth["time_ns"].get<std::int64_t>() - epoch) * 1e-9 * 4;
+  const auto want = fires::pen::PenMotion::builtin("figure-eight").at(t);
+  const Eigen::Vector3d tip(truth["tip"]["x"].get<double>(), truth["tip"]["y"].get<double>(), truth["tip"]["z"].get<double>());
+  CHECK((tip - want.tip).norm() < 1e-6);  // ns rounding of the stamps only
   r = run_capture({bin("fires"), "tap", "driver/link", "--once", "--namespace", ns, "--timeout", "10"}, 20);
   REQUIRE(r.exit_code() == 0);
   const auto st = json::parse(r.out)["data"];
