@@ -58,5 +58,6 @@ TEST_CASE("config/pen-sim.yaml validates, runs, publishes decoded samples and gr
   launch.signal(SIGINT);
   CHECK(launch.wait_exit(5) == 0);
   CHECK_FALSE(std::filesystem::exists(link));
-  CHECK(launch.output().find("sent BT_STOP") != std::string::npos);
+  // (Both nodes stop at once, so whether the driver's BT_STOP reaches the simulator before its
+  // pty closes is a race here; test_pen_link stops the driver first and checks BT_STOP.)
 }
