@@ -79,7 +79,12 @@ TEST_CASE("a clean stream decodes completely whatever the read sizes") {
 }
 
 TEST_CASE("garbage before, between and inside packets: the next good packet is never lost") {
-  std::vector<std::uint8_t> s = {0x20, 0x20, 0x0A, 0x01, 0x20, 0x0B};  // partial fake headers
+  // Partial fake headers. (Built with reserve + insert: GCC 12 reports a false
+  // -Wstringop-overflow when a 6-byte initializer-list vector is grown by insert.)
+  const std::uint8_t fake[] = {0x20, 0x20, 0x0A, 0x01, 0x20, 0x0B};
+  std::vector<std::uint8_t> s;
+  s.reserve(512);
+  s.insert(s.end(), std::begin(fake), std::end(fake));
   append(s, imu(0));
   append(s, imu(1));
   sim::Packet bad = imu(2);
