@@ -1,0 +1,336 @@
+// The vision nodes as real processes under the real launcher: the synthetic stereo pipeline
+// (frames, ground truth, blob lists, shared epoch, desynchronisation, interference), the files
+// source's timing, V4L2 errors (and a v4l2loopback stream when the machine has one), the
+// emulated Wiimote node, and the shipped graphs.
+#include <doctest/doctest.h>
+#include <dirent.h>
+#include <fcntl.h>
+#include <linux/videodev2.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "fires/pen/motion.hpp"
+#include "test_support.hpp"
+
+using namespace fires;
+using nlohmann::json;
+
+namespace {
+
+json run_graph(const std::string& graph, const std::vector<std::string>& sets, const test::TempDir& tmp, double timeout = 60) {
+  const std::string out = tmp / "rec.json";
+  std::vector<std::string> argv = {test::bin("fires"), "launch", graph, "--namespace", test::unique_namespace("vis"), "--set",
+                                   "rec.out=" + out};
+  for (const auto& s : sets) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  test::Running launch(argv);
+  const int code = launch.wait_exit(timeout);
+  CAPTURE(launch.output());
+  REQUIRE(code == 0);
+  return json::parse(test::read_file(out));
+}
+
+double dist(const json& a, double x, double y) { return std::hypot(a[0].get<double>() - x, a[1].get<double>() - y); }
+
+bool finite_pixel(const json& p) { return !p.is_null() && !p[0].is_null() && !p[1].is_null(); }
+
+}  // namespace
+
+TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on one epoch; the right camera lags 0.3 frame") {
+  test::TempDir tmp;
+  const std::string scene = test::source("tests/vision/graphs/pipeline-scene.yaml");
+  const json r = run_graph(test::source("tests/vision/graphs/sim-pipeline.yaml"),
+                           {"cam_left.scene=" + scene, "cam_right.scene=" + scene}, tmp);
+  const auto g0 = r["graph_start_ns"].get<std::int64_t>();
+  REQUIRE(g0 > 0);
+  const double period_ns = 1e9 / 30;
+  double sq = 0;
+  int n_led = 0, n_interf = 0, interf_found = 0;
+  for (const std::string side : {"", "_b"}) {
+    const auto& frames = r["frames" + side];
+    const auto& truth = r["truth" + side];
+    const auto& blobs = r["blobs" + side];
+    REQUIRE(frames.size() == 30);
+    REQUIRE(truth.size() == 30);
+    REQUIRE(blobs.size() == 30);
+    const double offset = side.empty() ? 0.0 : 0.3;
+    for (std::size_t k = 0; k < 30; ++k) {
+      const auto& f = frames[k];
+      const auto& t = truth[k];
+      const auto& b = blobs[k];
+      CHECK(f["frame_index"] == k);
+      CHECK(f["width"] == 640);
+      CHECK(f["height"] == 480);
+      CHECK(f["dropped_before"] == 0);
+      CHECK(f["aligned16"] == true);
+      const auto start = f["exposure_start_ns"].get<std::int64_t>();
+      // Frame clock on the common epoch, with the right camera's exposure offset.
+      CHECK(std::abs(static_cast<double>(start - g0) - (static_cast<double>(k) + offset) * period_ns) < 2.0);
+      CHECK(f["env"]["source_ns"] == start);
+      CHECK(t["exposure_start_ns"] == start);
+      CHECK(t["env"]["source_ns"] == start);
+      CHECK(b["env"]["source_ns"] == start);
+      CHECK(b["exposure_start_ns"] == start);
+      CHECK(b["frame_index"] == k);
+      // The motion clock starts at the graph start (time scale 1).
+      CHECK(t["motion_time_s"].get<double>() == doctest::Approx(static_cast<double>(t["time_ns"].get<std::int64_t>() - g0) * 1e-9).epsilon(1e-9));
+      // Published after the exposure ended, never before.
+      CHECK(f["env"]["publish_ns"].get<std::int64_t>() >= start + 4'000'000);
+      const auto& px = side.empty() ? t["pixels_left"] : t["pixels_right"];
+      std::vector<std::array<double, 2>> emitters;
+      for (const auto& p : px)
+        if (finite_pixel(p)) emitters.push_back({p[0].get<double>(), p[1].get<double>()});
+      for (const auto& p : t["interference"]) emitters.push_back({p[0].get<double>(), p[1].get<double>()});
+      auto isolated = [&](double x, double y, double d) {
+        int close = 0;
+        for (const auto& e : emitters) close += std::hypot(e[0] - x, e[1] - y) < d;
+        return close == 1;  // itself only
+      };
+      auto nearest = [&](double x, double y) {
+        double best = 1e9;
+        for (const auto& bl : b["blobs"]) best = std::min(best, dist(bl, x, y));
+        return best;
+      };
+      auto inside = [](double x, double y) { return x > 6 && y > 6 && x < 633 && y < 473; };
+      for (const auto& p : px) {
+        if (!finite_pixel(p)) continue;
+        const double x = p[0], y = p[1];
+        if (!inside(x, y) || !isolated(x, y, 8)) continue;
+        const double e = nearest(x, y);
+        CHECK(e < 0.25);
+        sq += e * e;
+        ++n_led;
+      }
+      for (const auto& p : t["interference"]) {
+        const double x = p[0], y = p[1];
+        if (!inside(x, y) || !isolated(x, y, 3)) continue;
+        ++n_interf;
+        interf_found += nearest(x, y) < 0.5;
+      }
+    }
+  }
+  const double rms = std::sqrt(sq / std::max(1, n_led));
+  std::printf("sim pipeline: %d isolated LED centroids, RMS %.4f px; %d/%d interference spots found as blobs\n", n_led, rms,
+              interf_found, n_interf);
+  CHECK(n_led > 150);
+  CHECK(rms <= 0.05);
+  CHECK(n_interf > 30);
+  CHECK(interf_found == n_interf);
+  // Both cameras rendered the same pen: frame k of the right camera is 0.3 frame later in motion time.
+  CHECK(r["truth_b"][5]["motion_time_s"].get<double>() - r["truth"][5]["motion_time_s"].get<double>() ==
+        doctest::Approx(0.3 / 30).epsilon(1e-6));
+}
+
+TEST_CASE("files source: an image sequence is replayed at its rate, and at its own timing from a timestamps file") {
+  test::TempDir tmp;
+  const int n = 10;
+  for (int k = 0; k < n; ++k) {
+    cv::Mat img(48, 64, CV_8UC1, cv::Scalar(10 + 20 * k));
+    img.at<std::uint8_t>(0, 0) = static_cast<std::uint8_t>(k);
+    char name[32];
+    std::snprintf(name, sizeof name, "/f_%03d.png", k);
+    REQUIRE(cv::imwrite(tmp.path() + name, img));
+  }
+  const std::string pattern = tmp.path() + "/f_*.png";
+  SUBCASE("at a given fps") {
+    const json r = run_graph(test::source("tests/vision/graphs/files.yaml"), {"cam.files=[" + pattern + "]", "cam.fps=20"}, tmp);
+    const auto& f = r["frames"];
+    REQUIRE(f.size() == n);
+    const auto g0 = r["graph_start_ns"].get<std::int64_t>();
+    const auto p0 = f[0]["env"]["publish_ns"].get<std::int64_t>();
+    for (int k = 0; k < n; ++k) {
+      CHECK(f[k]["frame_index"] == k);
+      CHECK(f[k]["width"] == 64);
+      CHECK(f[k]["height"] == 48);
+      CHECK(f[k]["head"][0] == k);                  // the k-th file, in order
+      CHECK(f[k]["head"][1] == 10 + 20 * k);
+      CHECK(f[k]["env"]["source_ns"].get<std::int64_t>() - g0 == 50'000'000LL * k);  // exact schedule
+      // Paced in real time: published within 15 ms of the schedule.
+      const double lag_ms = static_cast<double>(f[k]["env"]["publish_ns"].get<std::int64_t>() - p0) * 1e-6 - 50.0 * k;
+      CHECK(std::abs(lag_ms) < 15.0);
+    }
+  }
+  SUBCASE("at its own timing") {
+    const double times[n] = {100.0, 100.03, 100.1, 100.25, 100.26, 100.4, 100.5, 100.52, 100.7, 100.75};
+    std::string ts = "# seconds\n";
+    for (double t : times) ts += std::to_string(t) + "\n";
+    test::write_file(tmp / "times.txt", ts);
+    const json r =
+        run_graph(test::source("tests/vision/graphs/files.yaml"), {"cam.files=[" + pattern + "]", "cam.fps=0", "cam.timestamps=" + tmp / "times.txt"}, tmp);
+    const auto& f = r["frames"];
+    REQUIRE(f.size() == n);
+    const auto g0 = r["graph_start_ns"].get<std::int64_t>();
+    for (int k = 0; k < n; ++k) {
+      CHECK(f[k]["head"][0] == k);
+      CHECK(std::abs(static_cast<double>(f[k]["env"]["source_ns"].get<std::int64_t>() - g0) - (times[k] - times[0]) * 1e9) < 1e3);
+    }
+  }
+  SUBCASE("bad inputs are one clear sentence and exit 2") {
+    auto r = run_capture({test::bin("fires-camera-capture"), "--graph", test::source("tests/vision/graphs/files.yaml"), "--id", "cam"}, 20);
+    CHECK(r.exit_code() == 2);
+    CHECK(r.err.find("no file matches '/nonexistent/*.png'") != std::string::npos);
+    r = run_capture({test::bin("fires-camera-capture"), "--graph", test::source("tests/vision/graphs/files.yaml"), "--id", "cam", "--set",
+                     "files=[" + pattern + "]", "--set", "fps=0"},
+                    20);
+    CHECK(r.exit_code() == 2);
+    CHECK(r.err.find("needs fps > 0 or a timestamps file") != std::string::npos);
+  }
+}
+
+TEST_CASE("v4l2: missing, non-device and non-V4L2 devices are clear errors (exit 2)") {
+  const std::string g = test::source("tests/vision/graphs/v4l2.yaml");
+  auto run = [&](const std::string& dev) {
+    return run_capture({test::bin("fires-camera-capture"), "--graph", g, "--id", "cam", "--set", "device=" + dev}, 20);
+  };
+  auto r = run("/dev/video-fires-missing");
+  CHECK(r.exit_code() == 2);
+  CHECK(r.err.find("camera device '/dev/video-fires-missing' does not exist") != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  test::TempDir tmp;
+  test::write_file(tmp / "notadevice", "x");
+  r = run(tmp / "notadevice");
+  CHECK(r.exit_code() == 2);
+  CHECK(r.err.find("is not a character device") != std::string::npos);
+  r = run("/dev/null");
+  CHECK(r.exit_code() == 2);
+  CHECK(r.err.find("camera device '/dev/null' is not a V4L2 device") != std::string::npos);
+  r = run_capture({test::bin("fires-camera-capture"), "--graph", g, "--id", "cam", "--set", "device=/dev/null", "--set",
+                   "controls=[exposure]"},
+                  20);
+  CHECK(r.exit_code() == 2);
+  CHECK(r.err.find("control 'exposure' must be NAME=VALUE") != std::string::npos);
+}
+
+TEST_CASE("v4l2: streams through a v4l2loopback device when the machine has one") {
+  // Find a loopback device (driver "v4l2 loopback").
+  std::string dev;
+  if (DIR* d = ::opendir("/dev")) {
+    while (dirent* e = ::readdir(d)) {
+      const std::string name = e->d_name;
+      if (name.rfind("video", 0) != 0) continue;
+      const int fd = ::open(("/dev/" + name).c_str(), O_RDWR | O_NONBLOCK);
+      if (fd < 0) continue;
+      v4l2_capability cap{};
+      if (::ioctl(fd, VIDIOC_QUERYCAP, &cap) == 0 && std::string(reinterpret_cast<char*>(cap.driver)) == "v4l2 loopback") dev = "/dev/" + name;
+      ::close(fd);
+      if (!dev.empty()) break;
+    }
+    ::closedir(d);
+  }
+  if (dev.empty()) {
+    MESSAGE("skipped: no v4l2loopback device (/dev/video* with driver 'v4l2 loopback'); `modprobe v4l2loopback` to run this test");
+    return;
+  }
+  // Writer: 640×480 GREY frames at 30 Hz, pixel (0,0) = frame number.
+  const int out = ::open(dev.c_str(), O_WRONLY);
+  REQUIRE(out >= 0);
+  v4l2_format fmt{};
+  fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
+  fmt.fmt.pix.width = 640;
+  fmt.fmt.pix.height = 480;
+  fmt.fmt.pix.pixelformat = V4L2_PIX_FMT_GREY;
+  fmt.fmt.pix.bytesperline = 640;
+  fmt.fmt.pix.sizeimage = 640 * 480;
+  fmt.fmt.pix.field = V4L2_FIELD_NONE;
+  REQUIRE(::ioctl(out, VIDIOC_S_FMT, &fmt) == 0);
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    std::vector<std::uint8_t> img(640 * 480, 40);
+    for (std::uint8_t k = 0; !stop; ++k) {
+      img[0] = k;
+      (void)!::write(out, img.data(), img.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(33));
+    }
+  });
+  test::TempDir tmp;
+  const json r = run_graph(test::source("tests/vision/graphs/v4l2.yaml"), {"cam.device=" + dev, "cam.pixel_format=GREY"}, tmp);
+  stop = true;
+  writer.join();
+  ::close(out);
+  const auto& f = r["frames"];
+  REQUIRE(f.size() == 20);
+  for (std::size_t k = 1; k < f.size(); ++k) {
+    CHECK(f[k]["exposure_start_ns"].get<std::int64_t>() > f[k - 1]["exposure_start_ns"].get<std::int64_t>());
+    CHECK(f[k]["width"] == 640);
+  }
+}
+
+TEST_CASE("wiimote-sim node: ≤ 4 integer blob reports per frame at 100 Hz on the 1024×768 grid, matching the truth") {
+  test::TempDir tmp;
+  const json r = run_graph(test::source("tests/vision/graphs/wiimote.yaml"), {}, tmp);
+  const auto& blobs = r["blobs"];
+  const auto& truth = r["truth"];
+  REQUIRE(blobs.size() == 50);
+  REQUIRE(truth.size() == 50);
+  const auto g0 = r["graph_start_ns"].get<std::int64_t>();
+  int reports = 0;
+  for (std::size_t k = 0; k < blobs.size(); ++k) {
+    const auto& b = blobs[k];
+    CHECK(b["width"] == 1024);
+    CHECK(b["height"] == 768);
+    CHECK(b["env"]["source_ns"].get<std::int64_t>() - g0 == static_cast<std::int64_t>(k) * 10'000'000);
+    CHECK(b["blobs"].size() <= 4);
+    int visible = 0;
+    for (const auto& p : truth[k]["pixels_left"]) visible += finite_pixel(p);
+    CHECK(b["blobs"].size() == static_cast<std::size_t>(visible));
+    for (const auto& bl : b["blobs"]) {
+      const double x = bl[0], y = bl[1];
+      CHECK(x == std::floor(x));
+      CHECK(y == std::floor(y));
+      double best = 1e9;
+      for (const auto& p : truth[k]["pixels_left"])
+        if (finite_pixel(p)) best = std::min(best, dist(p, x, y));
+      CHECK(best < 8.0);
+      ++reports;
+    }
+  }
+  CHECK(reports >= 100);  // the circle motion keeps 3 LEDs in the 45° view
+}
+
+TEST_CASE("shipped graphs: config/sim-cameras.yaml, minoru.yaml and wiimote-sim.yaml validate; sim-cameras runs") {
+  for (const char* g : {"config/sim-cameras.yaml", "config/minoru.yaml", "config/wiimote-sim.yaml"}) {
+    const auto r = run_capture({test::bin("fires"), "validate", test::source(g)}, 30);
+    CAPTURE(g);
+    CAPTURE(r.err);
+    CHECK(r.exit_code() == 0);
+  }
+  test::TempDir tmp;
+  const auto ns = test::unique_namespace("simcam");
+  const std::string link = tmp / "pen.tty";
+  test::Running launch({test::bin("fires"), "launch", test::source("config/sim-cameras.yaml"), "--namespace", ns, "--set",
+                        "pensim.link=" + link, "--set", "driver.device=" + link});
+  REQUIRE(launch.wait_for_output("graph ready", 30));
+  auto r = run_capture({test::bin("fires"), "tap", "blob_left/blobs", "--once", "--namespace", ns}, 20);
+  CAPTURE(r.err);
+  REQUIRE(r.exit_code() == 0);
+  const auto blobs = json::parse(r.out)["data"];
+  CHECK(blobs["width"] == 640);
+  CHECK(blobs["blobs"].size() >= 2);
+  // The camera's ground truth and the pen simulator's describe the same motion.
+  r = run_capture({test::bin("fires"), "tap", "cam_left/truth", "--once", "--namespace", ns}, 20);
+  REQUIRE(r.exit_code() == 0);
+  const auto cam_truth = json::parse(r.out)["data"];
+  r = run_capture({test::bin("fires"), "tap", "pensim/truth", "--once", "--namespace", ns}, 20);
+  REQUIRE(r.exit_code() == 0);
+  const auto pen_truth = json::parse(r.out)["data"];
+  const auto epoch = cam_truth["time_ns"].get<std::int64_t>() - std::llround(cam_truth["motion_time_s"].get<double>() * 1e9);
+  const auto motion = pen::PenMotion::from_spec("figure-eight");
+  const auto s = motion.at(static_cast<double>(pen_truth["time_ns"].get<std::int64_t>() - epoch) * 1e-9);
+  const Eigen::Vector3d pen_tip(pen_truth["tip"]["x"], pen_truth["tip"]["y"], pen_truth["tip"]["z"]);
+  const double mm = (pen_tip - s.tip).norm() * 1000;
+  std::printf("sim-cameras: pen simulator vs camera motion at the same instant: %.3f mm apart\n", mm);
+  CHECK(mm < 5.0);
+  launch.signal(SIGINT);
+  CHECK(launch.wait_exit(10) == 0);
+}
