@@ -6,3 +6,5 @@ target_link_libraries(fires_blob_detector PUBLIC Eigen3::Eigen opencv_core PRIVA
 
 add_executable(fires-blob-detector blob_detector_main.cpp)
 target_link_libraries(fires-blob-detector PRIVATE fires_graph fires_blob_detector)
+
+fires_doctest(test_blob_detector SOURCES tests/test_blob_detector.cpp LIBS fires_blob_detector fires_camera_sim opencv_imgproc TIMEOUT 60 LABELS vision)

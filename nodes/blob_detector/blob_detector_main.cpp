@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       .param("max_blobs", 16, "blobs per frame at most (the brightest are kept)")
       .param("electrons_per_dn", 0.0, "sensor gain for the shot-noise term of the covariance (0 = background noise only)")
       .param("deblend", true, "split overlapping spots (local maxima, elongation)")
-      .param("split_excess", 1.0, "elongation λ1 − λ2 (px²) beyond which a spot is split in two");
+      .param("split_excess", 1.0, "elongation λ1 − λ2 (px²) beyond which a spot is split in two")
+      .param("refine_iterations", 40, "aperture refinement steps (0 = thresholded centroid, biased)");
   return run_node(argc, argv, iface, [](Node& node) {
     vision::BlobDetectorParams p;
     p.threshold = node.param<double>("threshold");
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     p.electrons_per_dn = node.param<double>("electrons_per_dn");
     p.deblend = node.param<bool>("deblend");
     p.split_excess = node.param<double>("split_excess");
+    p.refine_iterations = static_cast<int>(node.param<std::int64_t>("refine_iterations"));
     auto det = std::make_shared<vision::BlobDetector>(p);  // validates (std::invalid_argument → exit 2)
     auto out = node.output<m::BlobList>("blobs");
     auto bad = std::make_shared<std::uint64_t>(0);

@@ -16,8 +16,9 @@ namespace {
 constexpr double kMinSigma = 0.35, kMaxSigma = 8.0;
 constexpr double kMinRadius = 2.0, kMaxRadius = 12.0;
 constexpr double kConverged = 1e-4;  // px
-constexpr int kMaxIterations = 40;
 constexpr int kFreezeRadiusAfter = 12;
+/// Split by elongation only when (λ₁ − λ₂) / (λ₁ + λ₂) exceeds this (two equal spots 3 px apart: 0.43 at σ 1.2 px).
+constexpr double kSplitMinRatio = 0.25;
 
 /// A spot's flux must stand 5 σ above the noise summed over its aperture.
 bool significant_flux(double flux, double radius, double noise) {
@@ -57,6 +58,7 @@ void BlobDetectorParams::validate() const {
   if (!(electrons_per_dn >= 0)) bad("electrons_per_dn must be ≥ 0");
   if (!(split_excess > 0)) bad("split_excess must be > 0");
   if (!(split_min_separation > 0)) bad("split_min_separation must be > 0");
+  if (refine_iterations < 0 || refine_iterations > 1000) bad("refine_iterations must be in [0, 1000]");
 }
 
 BlobDetector::BlobDetector(BlobDetectorParams params) : p_(params) { p_.validate(); }
@@ -163,7 +165,7 @@ Detection BlobDetector::detect(const std::uint8_t* img, int w, int h, int stride
         ++out.components;
         const int* st = stats_.ptr<int>(l);
         const int first_spot = static_cast<int>(spots.size());
-        process_component(img, w, h, stride, labels_, l, xa, ya, st, bg, noise, thr, out);
+        process_component(img, w, h, stride, labels_, l, xa, ya, st, bg, noise, out);
         // process_component appended its seeds to pending_.
         for (auto& s : pending_) {
           spots.push_back(s);
@@ -180,11 +182,11 @@ Detection BlobDetector::detect(const std::uint8_t* img, int w, int h, int stride
   }
   if (spots.empty()) return out;
 
-  refine(img, w, h, stride, spots, bg, noise, kMaxIterations);
+  refine(img, w, h, stride, spots, bg, noise, p_.refine_iterations);
 
   // Deblending by elongation: split a spot in two along its major axis when its weighted
   // covariance is stretched by more than split_excess; keep the split only when it holds up.
-  if (p_.deblend) {
+  if (p_.deblend && p_.refine_iterations > 0) {
     std::vector<char> tried(spots.size(), 0);
     for (int round = 0; round < 8; ++round) {
       bool changed = false;
@@ -197,7 +199,10 @@ Detection BlobDetector::detect(const std::uint8_t* img, int w, int h, int stride
         double l1, l2;
         Eigen::Vector2d e;
         principal(s.shape, &l1, &l2, &e);
-        if (!(l1 - l2 > p_.split_excess)) continue;
+        // Elongated both absolutely and relative to the spot's size (a large, clipped, saturated
+        // spot is never perfectly round), and not saturated (its flat top hides the dip).
+        if (!(l1 - l2 > p_.split_excess) || !((l1 - l2) > kSplitMinRatio * (l1 + l2))) continue;
+        if (comp_saturated[static_cast<std::size_t>(spot_comp[j])]) continue;
         const double off = std::sqrt(l1 - l2);
         std::vector<SpotModel> trial = spots;
         SpotModel a = s, b = s;
@@ -209,7 +214,7 @@ Detection BlobDetector::detect(const std::uint8_t* img, int w, int h, int stride
         a.flux = b.flux = 0.5 * s.flux;
         trial[j] = a;
         trial.push_back(b);
-        refine(img, w, h, stride, trial, bg, noise, kMaxIterations);
+        refine(img, w, h, stride, trial, bg, noise, p_.refine_iterations);
         const SpotModel& ta = trial[j];
         const SpotModel& tb = trial.back();
         const double total = ta.flux + tb.flux;
@@ -267,7 +272,7 @@ Detection BlobDetector::detect(const std::uint8_t* img, int w, int h, int stride
 }
 
 void BlobDetector::process_component(const std::uint8_t* img, int w, int h, int stride, const cv::Mat& labels, int label,
-                                     int roi_x, int roi_y, const int* st, double bg, double noise, double thr, Detection& out) {
+                                     int roi_x, int roi_y, const int* st, double bg, double noise, Detection& out) {
   pending_.clear();
   const int bx = st[cv::CC_STAT_LEFT], by = st[cv::CC_STAT_TOP], bw = st[cv::CC_STAT_WIDTH], bh = st[cv::CC_STAT_HEIGHT];
   const int area = st[cv::CC_STAT_AREA];
@@ -344,29 +349,50 @@ void BlobDetector::process_component(const std::uint8_t* img, int w, int h, int 
     }
     std::sort(seeds.begin(), seeds.end(), [](const Seed& a, const Seed& b) { return a.v > b.v; });
     const double inv_gain = p_.electrons_per_dn > 0 ? 1.0 / p_.electrons_per_dn : 0.0;
+    // Prominence: a maximum is a separate spot only when every path to a brighter kept one dips
+    // by more than `need` — flood the component from it over pixels ≥ v − need; reaching a kept
+    // seed means no such dip (this also merges the maxima of one saturated plateau).
     std::vector<Seed> kept;
+    const int bx0 = bx + roi_x, by0 = by + roi_y;
+    std::vector<std::int8_t> mark(static_cast<std::size_t>(bw) * bh);
+    std::vector<int> stack;
     for (const auto& s : seeds) {
-      bool ok = true;
-      const double need = std::max(3.0, 3.0 * std::sqrt(noise * noise + std::max(0.0, s.v - bg) * inv_gain));
-      for (const auto& k : kept) {
-        const double len = std::hypot(k.x - s.x, k.y - s.y);
-        const int steps = std::max(2, static_cast<int>(std::ceil(2 * len)));
-        double lo = s.v;
-        for (int i = 1; i < steps; ++i) {
-          const double t = static_cast<double>(i) / steps;
-          lo = std::min(lo, static_cast<double>(at(static_cast<int>(std::lround(s.x + t * (k.x - s.x))),
-                                                   static_cast<int>(std::lround(s.y + t * (k.y - s.y))))));
-        }
-        if (s.v - lo < need) {
-          ok = false;
-          break;
-        }
+      if (kept.empty()) {
+        kept.push_back(s);
+        continue;
       }
-      if (ok) kept.push_back(s);
+      const double sig = std::max(0.0, s.v - bg);
+      const double need = std::max({3.0, 3.0 * std::sqrt(noise * noise + sig * inv_gain), 0.05 * sig});
+      const double floor_v = s.v - need;
+      std::fill(mark.begin(), mark.end(), 0);
+      for (const auto& k : kept) mark[static_cast<std::size_t>((k.y - by0) * bw + (k.x - bx0))] = 2;
+      bool reached = false;
+      stack.assign(1, (s.y - by0) * bw + (s.x - bx0));
+      mark[static_cast<std::size_t>(stack[0])] = 1;
+      while (!stack.empty() && !reached) {
+        const int q = stack.back();
+        stack.pop_back();
+        const int qx = q % bw, qy = q / bw;
+        for (int dy = -1; dy <= 1 && !reached; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = qx + dx, ny = qy + dy;
+            if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= bw || ny >= bh) continue;
+            auto& mk = mark[static_cast<std::size_t>(ny * bw + nx)];
+            if (mk == 1) continue;
+            if (labels.ptr<int>(by + ny)[bx + nx] != label) continue;
+            if (at(nx + bx0, ny + by0) < floor_v) continue;
+            if (mk == 2) {
+              reached = true;
+              break;
+            }
+            mk = 1;
+            stack.push_back(ny * bw + nx);
+          }
+      }
+      if (!reached) kept.push_back(s);
     }
     seeds = std::move(kept);
   }
-  (void)thr;
   if (seeds.size() <= 1) {
     SpotModel s;
     // Intensity-weighted centroid of the thresholded pixels: the (biased) starting point.
@@ -458,7 +484,9 @@ void BlobDetector::refine(const std::uint8_t* img, int w, int h, int stride, std
 
   for (auto& s : spots) s.valid = true;
   update_neighbours();
-  for (int it = 0; it < max_iter; ++it) {
+  // max_iter = 0: one measuring pass at the starting centres, which stay where they are.
+  const bool move = max_iter > 0;
+  for (int it = 0; it < std::max(1, max_iter); ++it) {
     double max_shift = 0;
     std::vector<SpotModel> next = spots;
     for (std::size_t j = 0; j < n; ++j) {
@@ -502,13 +530,13 @@ void BlobDetector::refine(const std::uint8_t* img, int w, int h, int stride, std
         s.valid = false;
         continue;
       }
-      const Eigen::Vector2d shift(Sx / S, Sy / S);
+      const Eigen::Vector2d shift = move ? Eigen::Vector2d(Sx / S, Sy / S) : Eigen::Vector2d::Zero();
       s.c = cur.c + shift;
       // Second moments about the new centre.
       const double mxx = Sxx / S - shift.x() * shift.x(), myy = Syy / S - shift.y() * shift.y(), mxy = Sxy / S - shift.x() * shift.y();
       s.shape << mxx, mxy, mxy, myy;
       s.sigma = std::clamp(std::sqrt(std::max(0.5 * (mxx + myy), 0.0)), kMinSigma, kMaxSigma);
-      if (it < kFreezeRadiusAfter && !s.fixed_radius) s.radius = aperture_radius(s.sigma);
+      if (move && it < kFreezeRadiusAfter && !s.fixed_radius) s.radius = aperture_radius(s.sigma);
       s.flux = S;
       s.peak = peak;
       // Centroid covariance (about the estimate; the shift is second order).

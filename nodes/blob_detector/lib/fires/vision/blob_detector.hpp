@@ -11,9 +11,11 @@
 //     costs ~1.6 ms, the regions ~10 µs).
 //  4. Rejection by area, aspect ratio of the moment ellipse, peak and compactness (pixel count /
 //     area of the moment ellipse: 1 for a filled disk).
-//  5. Deblending: local maxima separated by a dip deeper than 3 noise σ seed separate spots; a
+//  5. Deblending: local maxima separated from every brighter one by a dip deeper than 3 noise σ
+//     (and 5 % of their height) seed separate spots; a
 //     spot whose intensity-weighted covariance is elongated by more than `split_excess` px²
-//     (λ₁ − λ₂; two equal spots d apart give d²/4) is split along its major axis. Overlapping
+//     (λ₁ − λ₂; two equal spots d apart give d²/4) and by more than 25 % of λ₁ + λ₂, and is not
+//     saturated, is split along its major axis (kept if both parts hold up). Overlapping
 //     spots share pixels by EM ownership (Gaussian models).
 //  6. Centroid: intensity-weighted mean of (I − b) over a soft-edged circular aperture of radius
 //     3σ + 1 (pixel weight clamp(R + ½ − r, 0, 1)) around the current estimate, b the local
@@ -59,6 +61,9 @@ struct BlobDetectorParams {
   double split_excess = 1.0;
   /// A split is kept when the parts are at least this far apart (px) and each carries ≥ 5 % of the flux.
   double split_min_separation = 1.5;
+  /// Aperture refinement steps at most; 0 reports the intensity-weighted centroid of the
+  /// thresholded pixels (biased; for comparison) and disables deblending by elongation.
+  int refine_iterations = 40;
 
   /// Throws std::invalid_argument naming the first bad value.
   void validate() const;
@@ -128,7 +133,7 @@ class BlobDetector {
     bool fixed_radius = false;
   };
   void process_component(const std::uint8_t* img, int w, int h, int stride, const cv::Mat& labels, int label,
-                         int roi_x, int roi_y, const int* stats, double bg, double noise, double thr, Detection& out);
+                         int roi_x, int roi_y, const int* stats, double bg, double noise, Detection& out);
   void refine(const std::uint8_t* img, int w, int h, int stride, std::vector<SpotModel>& spots, double bg_global,
               double noise, int max_iter);
 
