@@ -18,3 +18,4 @@ fires_doctest(test_synthetic SOURCES tests/test_synthetic.cpp LIBS fires_camera_
 
 add_executable(fires-camera-capture camera_capture_main.cpp)
 target_link_libraries(fires-camera-capture PRIVATE fires_graph fires_camera_sim fires_camera_io)
+fires_doctest(test_sources SOURCES tests/test_sources.cpp LIBS fires_camera_io opencv_imgcodecs opencv_imgproc opencv_videoio TIMEOUT 60 LABELS vision)

@@ -27,11 +27,11 @@ namespace fires::vision {
 
 struct FileSourceOptions {
   /// Glob patterns, image files, or a single video file.
-  std::vector<std::string> inputs;
+  std::vector<std::string> inputs = {};
   /// Playback rate; 0 = the source's own timing.
   double fps = 0;
   /// Image sequences with fps = 0: one time (s) per image.
-  std::string timestamps;
+  std::string timestamps = {};
   /// Start over at the end (times keep increasing).
   bool loop = false;
 };

@@ -45,7 +45,7 @@ struct V4l2Options {
   std::string pixel_format = "auto";
   int buffers = 4;
   /// Controls to set after opening, as (name, value); applied in order.
-  std::vector<std::pair<std::string, std::int64_t>> controls;
+  std::vector<std::pair<std::string, std::int64_t>> controls = {};
 };
 
 struct V4l2Frame {
