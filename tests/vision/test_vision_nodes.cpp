@@ -132,6 +132,37 @@ TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on on
         doctest::Approx(0.3 / 30).epsilon(1e-6));
 }
 
+TEST_CASE("the synthetic rig also runs at 120 Hz (latency benchmarks)") {
+  test::TempDir tmp;
+  const json r = run_graph(test::source("tests/vision/graphs/sim-pipeline.yaml"),
+                           {"cam_left.fps=120", "cam_right.fps=120", "cam_left.frames=60", "cam_right.frames=60"}, tmp);
+  const auto g0 = r["graph_start_ns"].get<std::int64_t>();
+  for (const std::string side : {"", "_b"}) {
+    const auto& frames = r["frames" + side];
+    const auto& blobs = r["blobs" + side];
+    REQUIRE(frames.size() == 60);
+    REQUIRE(blobs.size() == 60);
+    const double offset = side.empty() ? 0.0 : 0.3;
+    std::uint64_t skipped = 0;
+    double worst_latency_ms = 0;
+    for (std::size_t k = 0; k < 60; ++k) {
+      const auto& f = frames[k];
+      const auto idx = f["frame_index"].get<std::uint64_t>();
+      skipped += f["dropped_before"].get<std::uint64_t>();
+      CHECK(std::abs(static_cast<double>(f["exposure_start_ns"].get<std::int64_t>() - g0) - (static_cast<double>(idx) + offset) * 1e9 / 120) < 2.0);
+      CHECK(blobs[k]["frame_index"] == idx);
+      CHECK(blobs[k]["blobs"].size() >= 2);
+      // Frame complete → blob list received.
+      const double lat = static_cast<double>(blobs[k]["env"]["receive_ns"].get<std::int64_t>() - f["exposure_start_ns"].get<std::int64_t>()) * 1e-6 - 4.0;
+      worst_latency_ms = std::max(worst_latency_ms, lat);
+    }
+    std::printf("120 Hz %s camera: %llu frame(s) skipped of %llu, worst exposure-end → blob list %.1f ms\n", side.empty() ? "left" : "right",
+                static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(60 + skipped), worst_latency_ms);
+    CHECK(skipped <= 6);  // a loaded machine may make the renderer skip a few; it says so
+    CHECK(frames.back()["frame_index"].get<std::uint64_t>() == 59 + skipped);
+  }
+}
+
 TEST_CASE("files source: an image sequence is replayed at its rate, and at its own timing from a timestamps file") {
   test::TempDir tmp;
   const int n = 10;
