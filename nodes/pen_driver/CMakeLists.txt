@@ -15,3 +15,4 @@ target_link_libraries(fires_pen_device PUBLIC PkgConfig::BLUEZ)
 
 add_executable(fires-pen-driver pen_driver_main.cpp)
 target_link_libraries(fires-pen-driver PRIVATE fires_graph fires_pen_driver fires_pen_device)
+
