@@ -153,7 +153,8 @@ class AlignmentPlan {
       if (!table.CheckField(f->offset())) continue;
       if (t->base_type() == reflection::Vector) {
         const auto* v = flatbuffers::GetFieldAnyV(table, *f);
-        if (wide_element(*t) && (reinterpret_cast<std::uintptr_t>(v->Data()) & 7u) != 0) return false;
+        // An empty vector has no element to misread, and FlatBuffers does not align it.
+        if (wide_element(*t) && v->size() > 0 && (reinterpret_cast<std::uintptr_t>(v->Data()) & 7u) != 0) return false;
         if (is_table(t->element(), t->index()) && needs(t->index()))
           for (flatbuffers::uoffset_t i = 0; i < v->size(); ++i)
             if (!check(t->index(), *flatbuffers::GetAnyVectorElemPointer<const flatbuffers::Table>(v, i))) return false;

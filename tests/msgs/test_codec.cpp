@@ -328,3 +328,47 @@ TEST_CASE("JSON prints enums by name and non-finite numbers as null") {
   CHECK(j["source"] == "Fused");
   CHECK(j["residual"].is_null());
 }
+
+TEST_CASE("empty vectors of 8-byte structs verify wherever FlatBuffers put them") {
+  // FlatBuffers does not align an empty vector, so its (element-less) data may sit at 4 mod 8;
+  // a message with no blobs or no matches must still be accepted. Every mix of empty and
+  // non-empty vectors, with and without the optional structs, shifts where they land.
+  int checked = 0;
+  for (int nl = 0; nl < 3; ++nl)
+    for (int nr = 0; nr < 3; ++nr)
+      for (int nm = 0; nm < 3; ++nm)
+        for (int with_prior = 0; with_prior < 2; ++with_prior) {
+          CAPTURE(nl);
+          CAPTURE(nr);
+          CAPTURE(nm);
+          CAPTURE(with_prior);
+          flatbuffers::FlatBufferBuilder b;
+          const std::vector<m::Blob> lb(static_cast<std::size_t>(nl)), rb(static_cast<std::size_t>(nr));
+          std::vector<m::StereoMatch> sm;
+          for (int i = 0; i < nm; ++i) sm.emplace_back(0, 0, 0.1, 0.5, static_cast<std::int16_t>(i));
+          const auto vl = b.CreateVectorOfStructs(lb);
+          const auto vr = b.CreateVectorOfStructs(rb);
+          const auto vm = b.CreateVectorOfStructs(sm);
+          m::StereoMatchesBuilder mb(b);
+          mb.add_left_blobs(vl);
+          mb.add_right_blobs(vr);
+          mb.add_matches(vm);
+          mb.add_unaligned_blobs(3);
+          const m::Vec3 dir(0, -1, 0), pt(0, 0, 0.5);
+          if (with_prior) {
+            mb.add_direction_prior(&dir);
+            mb.add_prior_point(&pt);
+          }
+          mb.add_prior_source(1);
+          b.Finish(mb.Finish());
+          const std::vector<std::uint8_t> bytes(b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize());
+          const Aligned a(bytes, bytes.size());
+          CHECK(m::verify<m::StereoMatches>(a.data(), a.size));
+          CHECK(m::verify_by_name("fires.msgs.StereoMatches", a.data(), a.size));
+          const auto* root = flatbuffers::GetRoot<m::StereoMatches>(a.data());
+          CHECK(root->left_blobs()->size() == static_cast<unsigned>(nl));
+          CHECK(root->matches()->size() == static_cast<unsigned>(nm));
+          ++checked;
+        }
+  CHECK(checked == 54);
+}
