@@ -109,6 +109,7 @@ int main(int argc, char** argv) {
   double occlusion_every = 2.0, imu_rate = 100.0, imu_offset_ms = 0.0;
   std::string fit_name = "ls-line";
   double window = curve_smoother::SmootherParams{}.window_s, span = curve_smoother::SmootherParams{}.span_length;
+  double min_confidence = curve_smoother::SmootherParams{}.min_confidence;
   if (const int rc = parse_options(argc, argv, "fusion-test", "vision-only vs fused vs dead-reckoned tip error with occlusions", o,
                                    [&](CLI::App& app) {
                                      app.add_option("--occlusion-every", occlusion_every, "seconds between occlusions")->capture_default_str();
@@ -119,6 +120,10 @@ int main(int argc, char** argv) {
                                      app.add_option("--direction-fit", fit_name, "ls-line | known-spacing")->capture_default_str();
                                      app.add_option("--window", window, "curve smoother: Gaussian window, s")->capture_default_str();
                                      app.add_option("--span", span, "curve smoother: B-spline span, m")->capture_default_str();
+                                     app.add_option("--min-confidence", min_confidence,
+                                                    "curve smoother: poses below this confidence are left out of the curve")
+                                         ->capture_default_str()
+                                         ->check(CLI::Range(0.0, 1.0));
                                    });
       rc >= 0)
     return rc;
@@ -175,6 +180,7 @@ int main(int argc, char** argv) {
     curve_smoother::SmootherParams sp;
     sp.window_s = window;
     sp.span_length = span;
+    sp.min_confidence = min_confidence;
     curve_smoother::StrokeRecorder strokes(sp);
     struct StrokeEval {
       double t0 = 0, t1 = 0;
@@ -377,6 +383,7 @@ int main(int argc, char** argv) {
     j["curve_to_per_frame_ratio"] = rmse(all_vision) > 0 ? rmse(all_curve) / rmse(all_vision) : 0.0;
     j["curve_to_per_frame_ratio_smooth_strokes"] = rmse(smooth_vision) > 0 ? rmse(smooth_curve) / rmse(smooth_vision) : 0.0;
     j["smoother_window_s"] = sp.window_s;
+    j["smoother_min_confidence"] = sp.min_confidence;
     j["late_imu"] = fuser.late_imu();
     j["rejected_vision"] = fuser.rejected_vision();
     const std::string png = o.out_dir + "/fusion-test-" + rig.name + ".png";
