@@ -306,8 +306,11 @@ void setup_files(Node& node) {
     std::int64_t origin = 0, count = 0;
   };
   auto st = std::make_shared<State>();
+  // The step re-arms itself through a weak reference (a strong one would be a cycle); the
+  // on_start callback below owns it.
   auto step = std::make_shared<std::function<void()>>();
-  *step = [&node, src, frames, id, max_frames, st, step]() mutable {
+  std::weak_ptr<std::function<void()>> weak_step = step;
+  *step = [&node, src, frames, id, max_frames, st, weak_step]() mutable {
     const auto& f = *st->pending;
     const std::int64_t at = st->origin + static_cast<std::int64_t>(std::llround(f.t * 1e9));
     publish_frame(frames, id, f.index, f.gray.ptr(), f.gray.cols, f.gray.rows, static_cast<int>(f.gray.step), at, 0.0, 0.0, 0);
@@ -324,7 +327,7 @@ void setup_files(Node& node) {
       return;
     }
     const std::int64_t next = st->origin + static_cast<std::int64_t>(std::llround(st->pending->t * 1e9));
-    node.after(std::max(0.0, static_cast<double>(next - now_ns()) * 1e-9), *step);
+    if (auto self = weak_step.lock()) node.after(std::max(0.0, static_cast<double>(next - now_ns()) * 1e-9), [self] { (*self)(); });
   };
   node.log().info("files: {} ({}x{})", src->is_video() ? "video " + o.inputs[0] : std::to_string(src->size()) + " images",
                   src->width(), src->height());

@@ -10,7 +10,9 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "fires/graph/clock.hpp"
 #include "fires/pen/motion.hpp"
 #include "test_support.hpp"
 
@@ -44,6 +47,59 @@ json run_graph(const std::string& graph, const std::vector<std::string>& sets, c
 double dist(const json& a, double x, double y) { return std::hypot(a[0].get<double>() - x, a[1].get<double>() - y); }
 
 bool finite_pixel(const json& p) { return !p.is_null() && !p[0].is_null() && !p[1].is_null(); }
+
+/// The control for the timing checks: a thread of this process paced on the same frame clock
+/// for the whole run, doing about the work of one synthetic frame per tick (≈ 0.5 ms; bench-vision
+/// renders ≈ 2200 stereo pairs/s), and skipping to the latest tick when it wakes a period or more
+/// late — as the camera node's frame pump does. What the machine's other load does to it, it does
+/// to the node: the node may skip what the control skipped (×3, plus 6, for the variance of a
+/// few dozen events), and nothing more.
+class PacedControl {
+ public:
+  explicit PacedControl(double fps) : period_ns_(static_cast<std::int64_t>(std::llround(1e9 / fps))) {
+    thread_ = std::thread([this] { run(); });
+  }
+  ~PacedControl() { finish(); }
+  PacedControl(const PacedControl&) = delete;
+  PacedControl& operator=(const PacedControl&) = delete;
+  void finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  /// Share of the control's ticks that were skipped, in [0, 1].
+  double skipped_share() const { return ticks_ + skipped_ > 0 ? static_cast<double>(skipped_) / static_cast<double>(ticks_ + skipped_) : 0.0; }
+  /// The node's allowance for a run of n frames.
+  std::uint64_t allowed_skips(std::uint64_t n) const { return 6 + static_cast<std::uint64_t>(std::ceil(3 * skipped_share() * static_cast<double>(n))); }
+  std::uint64_t skipped() const { return skipped_; }
+  std::uint64_t ticks() const { return ticks_; }
+  /// The latest wake-up of the control, ms after its deadline.
+  double worst_late_ms() const { return static_cast<double>(worst_late_ns_) * 1e-6; }
+
+ private:
+  void run() {
+    std::int64_t next = now_ns();
+    while (!stop_) {
+      next += period_ns_;
+      for (std::int64_t t = now_ns(); t < next; t = now_ns())
+        std::this_thread::sleep_for(std::chrono::nanoseconds(next - t));
+      const std::int64_t late = now_ns() - next;
+      worst_late_ns_ = std::max(worst_late_ns_, late);
+      if (late >= period_ns_) {
+        const std::int64_t missed = late / period_ns_;
+        skipped_ += static_cast<std::uint64_t>(missed);
+        next += missed * period_ns_;
+      }
+      ++ticks_;
+      for (const std::int64_t until = now_ns() + 500'000; now_ns() < until;) {
+      }
+    }
+  }
+  std::int64_t period_ns_;
+  std::atomic<bool> stop_{false};
+  std::uint64_t ticks_ = 0, skipped_ = 0;  // read after finish()
+  std::int64_t worst_late_ns_ = 0;
+  std::thread thread_;
+};
 
 }  // namespace
 
@@ -134,8 +190,10 @@ TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on on
 
 TEST_CASE("the synthetic rig also runs at 120 Hz (latency benchmarks)") {
   test::TempDir tmp;
+  PacedControl control(120);
   const json r = run_graph(test::source("tests/vision/graphs/sim-pipeline.yaml"),
                            {"cam_left.fps=120", "cam_right.fps=120", "cam_left.frames=60", "cam_right.frames=60"}, tmp);
+  control.finish();
   const auto g0 = r["graph_start_ns"].get<std::int64_t>();
   for (const std::string side : {"", "_b"}) {
     const auto& frames = r["frames" + side];
@@ -156,9 +214,17 @@ TEST_CASE("the synthetic rig also runs at 120 Hz (latency benchmarks)") {
       const double lat = static_cast<double>(blobs[k]["env"]["receive_ns"].get<std::int64_t>() - f["exposure_start_ns"].get<std::int64_t>()) * 1e-6 - 4.0;
       worst_latency_ms = std::max(worst_latency_ms, lat);
     }
-    std::printf("120 Hz %s camera: %llu frame(s) skipped of %llu, worst exposure-end → blob list %.1f ms\n", side.empty() ? "left" : "right",
-                static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(60 + skipped), worst_latency_ms);
-    CHECK(skipped <= 6);  // a loaded machine may make the renderer skip a few; it says so
+    std::printf("120 Hz %s camera: %llu frame(s) skipped of %llu, worst exposure-end → blob list %.1f ms; paced control skipped %llu of %llu\n",
+                side.empty() ? "left" : "right", static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(60 + skipped),
+                worst_latency_ms, static_cast<unsigned long long>(control.skipped()),
+                static_cast<unsigned long long>(control.skipped() + control.ticks()));
+    // Keeping up is a performance property: a loaded machine (or the sanitizer build, 2–5×
+    // slower) makes the renderer skip frames — it must say so, which is checked exactly below.
+#ifdef FIRES_SANITIZE
+    CHECK(skipped <= 60);
+#else
+    CHECK(skipped <= control.allowed_skips(60 + skipped));
+#endif
     CHECK(frames.back()["frame_index"].get<std::uint64_t>() == 59 + skipped);
   }
 }
@@ -175,7 +241,13 @@ TEST_CASE("files source: an image sequence is replayed at its rate, and at its o
   }
   const std::string pattern = tmp.path() + "/f_*.png";
   SUBCASE("at a given fps") {
+    PacedControl control(20);
     const json r = run_graph(test::source("tests/vision/graphs/files.yaml"), {"cam.files=[" + pattern + "]", "cam.fps=20"}, tmp);
+    control.finish();
+    // Paced in real time: published within 15 ms of the schedule, plus twice what the machine's
+    // load made a paced thread of this process wake late in the same run.
+    const double tolerance_ms = 15.0 + 2 * control.worst_late_ms();
+    CAPTURE(control.worst_late_ms());
     const auto& f = r["frames"];
     REQUIRE(f.size() == n);
     const auto g0 = r["graph_start_ns"].get<std::int64_t>();
@@ -187,9 +259,8 @@ TEST_CASE("files source: an image sequence is replayed at its rate, and at its o
       CHECK(f[k]["head"][0] == k);                  // the k-th file, in order
       CHECK(f[k]["head"][1] == 10 + 20 * k);
       CHECK(f[k]["env"]["source_ns"].get<std::int64_t>() - g0 == 50'000'000LL * k);  // exact schedule
-      // Paced in real time: published within 15 ms of the schedule.
       const double lag_ms = static_cast<double>(f[k]["env"]["publish_ns"].get<std::int64_t>() - p0) * 1e-6 - 50.0 * k;
-      CHECK(std::abs(lag_ms) < 15.0);
+      CHECK(std::abs(lag_ms) < tolerance_ms);
     }
   }
   SUBCASE("at its own timing") {
@@ -299,18 +370,32 @@ TEST_CASE("v4l2: streams through a v4l2loopback device when the machine has one"
 
 TEST_CASE("wiimote-sim node: ≤ 4 integer blob reports per frame at 100 Hz on the 1024×768 grid, matching the truth") {
   test::TempDir tmp;
+  PacedControl control(100);
   const json r = run_graph(test::source("tests/vision/graphs/wiimote.yaml"), {}, tmp);
+  control.finish();
   const auto& blobs = r["blobs"];
   const auto& truth = r["truth"];
   REQUIRE(blobs.size() == 50);
   REQUIRE(truth.size() == 50);
   const auto g0 = r["graph_start_ns"].get<std::int64_t>();
   int reports = 0;
+  std::uint64_t skipped = 0;
   for (std::size_t k = 0; k < blobs.size(); ++k) {
     const auto& b = blobs[k];
+    const auto idx = b["frame_index"].get<std::uint64_t>();
+    // A node woken late skips to the latest complete frame; the report keeps that frame's index.
+    if (k > 0) {
+      const auto prev = blobs[k - 1]["frame_index"].get<std::uint64_t>();
+      REQUIRE(idx > prev);
+      skipped += idx - prev - 1;
+    } else {
+      skipped += idx;
+    }
+    CHECK(truth[k]["frame_index"] == idx);
     CHECK(b["width"] == 1024);
     CHECK(b["height"] == 768);
-    CHECK(b["env"]["source_ns"].get<std::int64_t>() - g0 == static_cast<std::int64_t>(k) * 10'000'000);
+    // The 100 Hz frame clock on the common epoch, exactly.
+    CHECK(b["env"]["source_ns"].get<std::int64_t>() - g0 == static_cast<std::int64_t>(idx) * 10'000'000);
     CHECK(b["blobs"].size() <= 4);
     int visible = 0;
     for (const auto& p : truth[k]["pixels_left"]) visible += finite_pixel(p);
@@ -327,6 +412,10 @@ TEST_CASE("wiimote-sim node: ≤ 4 integer blob reports per frame at 100 Hz on t
     }
   }
   CHECK(reports >= 100);  // the circle motion keeps 3 LEDs in the 45° view
+  std::printf("wiimote-sim: %llu of %llu frames skipped; paced control skipped %llu of %llu\n", static_cast<unsigned long long>(skipped),
+              static_cast<unsigned long long>(50 + skipped), static_cast<unsigned long long>(control.skipped()),
+              static_cast<unsigned long long>(control.skipped() + control.ticks()));
+  CHECK(skipped <= control.allowed_skips(50 + skipped));
 }
 
 TEST_CASE("shipped graphs: config/sim-cameras.yaml, minoru.yaml and wiimote-sim.yaml validate; sim-cameras runs") {
