@@ -106,10 +106,12 @@ class PacedControl {
 TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on one epoch; the right camera lags 0.3 frame") {
   test::TempDir tmp;
   const std::string scene = test::source("tests/vision/graphs/pipeline-scene.yaml");
+  PacedControl control(30);
   const json r = run_graph(test::source("tests/vision/graphs/sim-pipeline.yaml"),
                            {"cam_left.scene=" + scene, "cam_right.scene=" + scene}, tmp);
   const auto g0 = r["graph_start_ns"].get<std::int64_t>();
   REQUIRE(g0 > 0);
+  control.finish();
   const double period_ns = 1e9 / 30;
   double sq = 0;
   int n_led = 0, n_interf = 0, interf_found = 0;
@@ -121,24 +123,29 @@ TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on on
     REQUIRE(truth.size() == 30);
     REQUIRE(blobs.size() == 30);
     const double offset = side.empty() ? 0.0 : 0.3;
+    std::uint64_t skipped = 0, expected_index = 0;
     for (std::size_t k = 0; k < 30; ++k) {
       const auto& f = frames[k];
       const auto& t = truth[k];
       const auto& b = blobs[k];
-      CHECK(f["frame_index"] == k);
+      // A node woken a frame late skips to the latest complete frame and says how many it skipped.
+      const auto idx = f["frame_index"].get<std::uint64_t>();
+      CHECK(idx == expected_index + f["dropped_before"].get<std::uint64_t>());
+      skipped += idx - expected_index;
+      expected_index = idx + 1;
+      CHECK(t["frame_index"] == idx);
       CHECK(f["width"] == 640);
       CHECK(f["height"] == 480);
-      CHECK(f["dropped_before"] == 0);
       CHECK(f["aligned16"] == true);
       const auto start = f["exposure_start_ns"].get<std::int64_t>();
       // Frame clock on the common epoch, with the right camera's exposure offset.
-      CHECK(std::abs(static_cast<double>(start - g0) - (static_cast<double>(k) + offset) * period_ns) < 2.0);
+      CHECK(std::abs(static_cast<double>(start - g0) - (static_cast<double>(idx) + offset) * period_ns) < 2.0);
       CHECK(f["env"]["source_ns"] == start);
       CHECK(t["exposure_start_ns"] == start);
       CHECK(t["env"]["source_ns"] == start);
       CHECK(b["env"]["source_ns"] == start);
       CHECK(b["exposure_start_ns"] == start);
-      CHECK(b["frame_index"] == k);
+      CHECK(b["frame_index"] == idx);
       // The motion clock starts at the graph start (time scale 1).
       CHECK(t["motion_time_s"].get<double>() == doctest::Approx(static_cast<double>(t["time_ns"].get<std::int64_t>() - g0) * 1e-9).epsilon(1e-9));
       // Published after the exposure ended, never before.
@@ -175,6 +182,10 @@ TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on on
         interf_found += nearest(x, y) < 0.5;
       }
     }
+    std::printf("30 Hz %s camera: %llu frame(s) skipped; paced control skipped %llu of %llu\n", side.empty() ? "left" : "right",
+                static_cast<unsigned long long>(skipped), static_cast<unsigned long long>(control.skipped()),
+                static_cast<unsigned long long>(control.skipped() + control.ticks()));
+    CHECK(skipped <= control.allowed_skips(30 + skipped));
   }
   const double rms = std::sqrt(sq / std::max(1, n_led));
   std::printf("sim pipeline: %d isolated LED centroids, RMS %.4f px; %d/%d interference spots found as blobs\n", n_led, rms,
@@ -183,9 +194,16 @@ TEST_CASE("synthetic stereo pipeline: frames, ground truth and blobs agree on on
   CHECK(rms <= 0.05);
   CHECK(n_interf > 30);
   CHECK(interf_found == n_interf);
-  // Both cameras rendered the same pen: frame k of the right camera is 0.3 frame later in motion time.
-  CHECK(r["truth_b"][5]["motion_time_s"].get<double>() - r["truth"][5]["motion_time_s"].get<double>() ==
-        doctest::Approx(0.3 / 30).epsilon(1e-6));
+  // Both cameras rendered the same pen: frame k of the right camera is 0.3 frame later in motion
+  // time (compared on a frame index both cameras published).
+  bool compared = false;
+  for (const auto& tl : r["truth"])
+    for (const auto& tr : r["truth_b"])
+      if (!compared && tl["frame_index"] == tr["frame_index"]) {
+        CHECK(tr["motion_time_s"].get<double>() - tl["motion_time_s"].get<double>() == doctest::Approx(0.3 / 30).epsilon(1e-6));
+        compared = true;
+      }
+  CHECK(compared);
 }
 
 TEST_CASE("the synthetic rig also runs at 120 Hz (latency benchmarks)") {

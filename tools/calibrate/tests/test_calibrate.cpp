@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +19,16 @@ using namespace fires::vision;
 using nlohmann::json;
 
 namespace {
+// The sanitizer build renders ≈ 10× slower: it checks the same code paths on 10 views (which meet
+// the same bounds for seed 1); the Release build checks the 25-view calibration.
+#ifdef FIRES_SANITIZE
+constexpr int kViews = 10;
+constexpr double kTimeoutS = 400;
+#else
+constexpr int kViews = 25;
+constexpr double kTimeoutS = 120;
+#endif
+
 json last_json(const std::string& out) {
   std::string last;
   std::istringstream ss(out);
@@ -49,20 +60,20 @@ TEST_CASE("calibrate --synthetic minoru-sim recovers the rig; a pair without the
   const Rig rig = Rig::load(test::source("config/rigs/minoru-sim.yaml"));
   test::TempDir tmp;
   const std::string views = tmp / "views";
-  auto r = run_capture({test::bin("calibrate"), "--synthetic", test::source("config/rigs/minoru-sim.yaml"), "--views", "25", "--seed", "1",
-                        "--save-views", views, "-o", tmp / "cal.yaml", "--json"},
-                       120);
+  auto r = run_capture({test::bin("calibrate"), "--synthetic", test::source("config/rigs/minoru-sim.yaml"), "--views", std::to_string(kViews), "--seed",
+                        "1", "--save-views", views, "-o", tmp / "cal.yaml", "--json"},
+                       kTimeoutS);
   CAPTURE(r.err);
   REQUIRE(r.exit_code() == 0);
   auto j = last_json(r.out);
   CHECK(j["ok"] == true);
-  CHECK(j["views_used"] == 25);
+  CHECK(j["views_used"] == kViews);
   CHECK(j["truth"]["focal_rel_error_max"].get<double>() < 0.005);
   CHECK(j["truth"]["principal_point_error_px_max"].get<double>() < 1.0);
   CHECK(std::abs(j["truth"]["baseline_error_mm"].get<double>()) < 0.5);
   const auto cal = StereoCalibration::load(tmp / "cal.yaml");
   CHECK(cal.rig == "minoru-sim");
-  CHECK(cal.views == 25);
+  CHECK(cal.views == kViews);
   check_against_rig(cal, rig);
   CHECK(test::read_file(tmp / "cal.yaml").rfind("%YAML:1.0", 0) == 0);
 
@@ -73,14 +84,14 @@ TEST_CASE("calibrate --synthetic minoru-sim recovers the rig; a pair without the
   REQUIRE(cv::imwrite(views + "/right_99.png", blank));
   r = run_capture({test::bin("calibrate"), "--left", views + "/left_*.png", "--right", views + "/right_*.png", "-o", tmp / "cal2.yaml",
                    "--rig-name", "minoru-sim", "--json"},
-                  120);
+                  kTimeoutS);
   CAPTURE(r.err);
   REQUIRE(r.exit_code() == 0);
   CHECK(r.err.find("left_99.png + right_99.png") != std::string::npos);
   CHECK(r.err.find("chessboard 9x6 not found in the left image") != std::string::npos);
   CHECK(r.err.find("skipped") != std::string::npos);
   j = last_json(r.out);
-  CHECK(j["views_used"] == 25);
+  CHECK(j["views_used"] == kViews);
   REQUIRE(j["views_rejected"].size() == 1);
   CHECK(j["views_rejected"][0]["name"] == "left_99.png + right_99.png");
   check_against_rig(StereoCalibration::load(tmp / "cal2.yaml"), rig);
@@ -88,13 +99,13 @@ TEST_CASE("calibrate --synthetic minoru-sim recovers the rig; a pair without the
   // The RMS gate: refuses to write unless forced (on the first 10 views, to keep the test short).
   r = run_capture({test::bin("calibrate"), "--left", views + "/left_0*.png", "--right", views + "/right_0*.png", "-o", tmp / "cal3.yaml",
                    "--max-rms", "0.001"},
-                  120);
+                  kTimeoutS);
   CHECK(r.exit_code() == 2);
   CHECK(r.err.find("exceeds --max-rms 0.001 px; not writing") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(tmp / "cal3.yaml"));
   r = run_capture({test::bin("calibrate"), "--left", views + "/left_0*.png", "--right", views + "/right_0*.png", "-o", tmp / "cal3.yaml",
                    "--max-rms", "0.001", "--force"},
-                  120);
+                  kTimeoutS);
   CHECK(r.exit_code() == 0);
   CHECK(std::filesystem::exists(tmp / "cal3.yaml"));
 }
