@@ -239,7 +239,9 @@ TEST_CASE("the synthetic rig also runs at 120 Hz (latency benchmarks)") {
     // Keeping up is a performance property: a loaded machine (or the sanitizer build, 2–5×
     // slower) makes the renderer skip frames — it must say so, which is checked exactly below.
 #ifdef FIRES_SANITIZE
-    CHECK(skipped <= 60);
+    // Here the renderer itself runs several times slower than in Release: only the accounting
+    // (below) is the claim.
+    MESSAGE("sanitizer build: keeping up at 120 Hz not asserted, " << skipped << " skips reported");
 #else
     CHECK(skipped <= control.allowed_skips(60 + skipped));
 #endif
