@@ -1,5 +1,6 @@
 #include "fires/geometry/laplacian.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -33,6 +34,23 @@ double clamped_cotangent(const Vec3& a, const Vec3& b) {
     return d > 0 ? kCotBound : -kCotBound;
   }
   return d / c;
+}
+
+std::array<double, 3> triangle_cotangents(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+  const Vec3 p[3] = {p0, p1, p2};
+  std::array<double, 3> d{};
+  double dmax = 0;
+  for (int c = 0; c < 3; ++c) {
+    d[c] = OpenMesh::dot(p[(c + 1) % 3] - p[c], p[(c + 2) % 3] - p[c]);
+    dmax = std::max(dmax, std::abs(d[c]));
+  }
+  const double twice_area = OpenMesh::cross(p1 - p0, p2 - p0).norm();
+  // cot_c = d_c / (2A). All three share the denominator, so scaling the triple keeps the
+  // element stiffness matrix positive semi-definite (Σ cot_a cot_b = 1 becomes s² ≥ 0).
+  const double denom = std::max(twice_area, dmax / kCotBound);
+  if (!(denom > 0) || !std::isfinite(denom)) return {0.0, 0.0, 0.0};  // all corners coincide
+  for (double& x : d) x /= denom;
+  return d;
 }
 
 LaplacianWeights parse_laplacian_weights(const std::string& name) {
@@ -89,11 +107,11 @@ Laplacian laplacian(const TriMesh& mesh, const LaplacianOptions& options) {
           idx[k] = vh.idx();
           p[k++] = mesh.point(vh);
         }
+        const std::array<double, 3> cot = triangle_cotangents(p[0], p[1], p[2]);
         for (int c = 0; c < 3; ++c) {  // the angle at corner c is opposite edge (c+1, c+2)
           const int a = (c + 1) % 3, b = (c + 2) % 3;
-          const double w = clamped_cotangent(p[a] - p[c], p[b] - p[c]);
-          off.emplace_back(idx[a], idx[b], w);
-          off.emplace_back(idx[b], idx[a], w);
+          off.emplace_back(idx[a], idx[b], cot[c]);
+          off.emplace_back(idx[b], idx[a], cot[c]);
         }
       }
       break;
@@ -150,6 +168,10 @@ Laplacian laplacian(const TriMesh& mesh, const LaplacianOptions& options) {
   }
 
   L.D.resize(n);
+  if (options.normalization == LaplacianNormalization::Identity) {
+    L.D.setOnes();
+    return L;
+  }
   if (options.normalization == LaplacianNormalization::Unit) {
     for (Eigen::Index i = 0; i < n; ++i) {
       const double s = rowsum[i] > 1e-12 * abs_rowsum[i] ? rowsum[i] : abs_rowsum[i];

@@ -13,11 +13,13 @@
 //              umbrella, I for mean value.
 //   Unit:      D_ii = 1/Σ_j w̄_ij, the normalisation condition Σ_j w_ij = 1 of eq. 1.16. L X is
 //              then a length (the δ-coordinates of eq. 1.15/1.16), so τ of eq. 1.45 is
-//              dimensionless and the same τ works at every mesh scale — the smoothing flows
-//              (§2.1) use this one.
+//              dimensionless and the same τ works at every mesh scale.
+//   Identity:  D = I, L = L̄ itself (the "topological Laplacian" of eq. 1.17). Dimensionless
+//              for the cotangent and uniform weights (cotangents carry no unit).
 //
-// Guards (so no NaN ever appears): cotangents are clamped to ±cot(1°) ≈ ±57.3, so slivers and
-// zero-area faces give bounded weights; tan(θ/2) is clamped to the same bound; edge lengths are
+// Guards (so no NaN ever appears): a triangle's three cotangents are scaled down together when
+// one exceeds ±cot(1°) ≈ ±57.3 (triangle_cotangents), so slivers and zero-area faces give
+// bounded weights and L̄ stays negative semi-definite; tan(θ/2) is clamped to the same bound; edge lengths are
 // floored at 1e-12·ē; a unit-normalised row whose weights sum to ≤ 0 (possible with many obtuse
 // angles) uses 1/Σ|w̄_ij| instead.
 //
@@ -28,6 +30,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 
 #include "fires/geometry/coordinates.hpp"
@@ -37,7 +40,7 @@
 namespace fires::geometry {
 
 enum class LaplacianWeights { Cotangent, Uniform, ScaledUmbrella, MeanValue };
-enum class LaplacianNormalization { Geometric, Unit };
+enum class LaplacianNormalization { Geometric, Unit, Identity };
 
 /// "cotan" | "uniform" | "scaled" | "meanvalue"; throws std::invalid_argument otherwise.
 LaplacianWeights parse_laplacian_weights(const std::string& name);
@@ -77,5 +80,12 @@ Eigen::MatrixXd apply_power(const Laplacian& L, const Eigen::MatrixXd& x, int k)
 
 /// Cotangent of the angle between a and b, clamped to ±cot(1°) (0 when a or b is zero).
 double clamped_cotangent(const Vec3& a, const Vec3& b);
+
+/// The cotangents of the angles at p0, p1, p2. When one would exceed cot(1°) in magnitude
+/// (a sliver or a zero-area triangle) the three are scaled down together so the largest is
+/// ±cot(1°): scaling the triple keeps the triangle's stiffness matrix positive semi-definite,
+/// so the cotangent L̄ stays negative semi-definite on any mesh (clamping one angle alone would
+/// not). All zero when the three points coincide.
+std::array<double, 3> triangle_cotangents(const Vec3& p0, const Vec3& p1, const Vec3& p2);
 
 }  // namespace fires::geometry

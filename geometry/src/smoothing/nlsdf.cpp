@@ -1,0 +1,246 @@
+#include "fires/geometry/smoothing/nlsdf.hpp"
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "fires/geometry/curvature.hpp"
+#include "fires/geometry/mesh_measures.hpp"
+#include "flow_system.hpp"
+
+namespace fires::geometry {
+namespace {
+
+// ∂V/∂x_i = 1/6 Σ_{faces (i,j,k)} x_j × x_k (eq. 1.30 differentiated).
+Eigen::MatrixXd volume_gradient(const TriMesh& mesh, const Eigen::MatrixXd& x) {
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(x.rows(), 3);
+  for (const auto fh : mesh.faces()) {
+    int idx[3], k = 0;
+    for (const auto vh : mesh.fv_range(fh)) idx[k++] = vh.idx();
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector3d a = x.row(idx[(c + 1) % 3]).transpose(), b = x.row(idx[(c + 2) % 3]).transpose();
+      g.row(idx[c]) += a.cross(b).transpose() / 6.0;
+    }
+  }
+  return g;
+}
+
+double volume_of(const TriMesh& mesh, const Eigen::MatrixXd& x) {
+  double v = 0;
+  for (const auto fh : mesh.faces()) {
+    int idx[3], k = 0;
+    for (const auto vh : mesh.fv_range(fh)) idx[k++] = vh.idx();
+    const Eigen::Vector3d a = x.row(idx[0]).transpose(), b = x.row(idx[1]).transpose(), c = x.row(idx[2]).transpose();
+    v += a.dot(b.cross(c));
+  }
+  return v / 6.0;
+}
+
+// K∘L̄ with K_ij = exp(−‖Ĥ_i − Ĥ_j‖²/σ) (eq. 2.30) on the off-diagonal, rows summing to zero;
+// also returns the row scale s_i = d_i / Σ_j K_ij (mean weight 1 over the ring).
+SparseMatrix weighted_lbar(const SparseMatrix& Lbar, const Eigen::MatrixXd& hat, double sigma, bool nonlocal,
+                           Eigen::VectorXd& row_scale) {
+  const Eigen::Index n = Lbar.rows();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(Lbar.nonZeros());
+  Eigen::VectorXd ksum = Eigen::VectorXd::Zero(n), count = Eigen::VectorXd::Zero(n), diag = Eigen::VectorXd::Zero(n);
+  for (int k = 0; k < Lbar.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(Lbar, k); it; ++it) {
+      const auto i = it.row(), j = it.col();
+      if (i == j) continue;
+      const double K = nonlocal ? std::exp(-(hat.row(i) - hat.row(j)).squaredNorm() / sigma) : 1.0;
+      // Eq. 1.16 asks for positive weights; a negative cotangent weight (two obtuse opposite
+      // angles) times a non-uniform K can make K∘L̄ indefinite, so it is dropped in L_w.
+      const double w = nonlocal ? std::max(it.value(), 0.0) : it.value();
+      t.emplace_back(static_cast<int>(i), static_cast<int>(j), K * w);
+      diag[i] -= K * w;
+      ksum[i] += K;
+      count[i] += 1;
+    }
+  for (Eigen::Index i = 0; i < n; ++i) t.emplace_back(static_cast<int>(i), static_cast<int>(i), diag[i]);
+  SparseMatrix w(n, n);
+  w.setFromTriplets(t.begin(), t.end());
+  row_scale.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) row_scale[i] = ksum[i] > 0 ? count[i] / ksum[i] : 1.0;
+  return w;
+}
+
+}  // namespace
+
+SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOptions& o) {
+  const char* who = o.nonlocal ? "NL-SDF" : "SDF";
+  if (o.iterations < 1) throw std::invalid_argument(std::string(who) + ": iterations must be at least 1");
+  if (!(o.tau >= 0) || !std::isfinite(o.tau)) throw std::invalid_argument(std::string(who) + ": tau must be a non-negative number");
+  if (!(o.sigma > 0) || !std::isfinite(o.sigma)) throw std::invalid_argument(std::string(who) + ": sigma must be positive");
+  if (!(o.lambda >= 0) || !std::isfinite(o.lambda)) throw std::invalid_argument(std::string(who) + ": lambda must be non-negative");
+  require_compact(mesh, who);
+  detail::Stopwatch clock;
+  SmoothingReport rep;
+  rep.method = o.nonlocal ? "nlsdf" : "sdf";
+  const std::size_t n = mesh.n_vertices();
+  std::vector<int> fixed = detail::fixed_vertices(mesh, o.fix_boundary);
+  const Eigen::MatrixXd x0 = vertex_positions(mesh);
+  const Laplacian L = laplacian(mesh, {o.weights, o.normalization});
+  double tau = o.tau;
+  if (tau == 0) {
+    tau = geometric_time_step(mesh, L, fixed);
+    rep.tau_auto = true;
+  }
+
+  // STEP 1: diffuse the curvature normals (or their normal components).
+  const Coordinates normals = vertex_normals(mesh);
+  Eigen::MatrixXd h = L.apply(x0);  // H⃗⁰ (δ-coordinates of eq. 1.16)
+  if (o.scalar) h = h.cwiseProduct(normals).rowwise().sum().eval();
+  // Similarity field of eq. 2.30: the scalar mean curvature H_i = H⃗_i·N_i (2.30 writes the
+  // scalar H(X_i)), "normalised to one" by its largest magnitude.
+  auto normalised = [&](const Eigen::MatrixXd& field) {
+    Eigen::VectorXd hs = field.cols() == 3 ? Eigen::VectorXd(field.cwiseProduct(normals).rowwise().sum()) : Eigen::VectorXd(field.col(0));
+    const double m = hs.cwiseAbs().maxCoeff();
+    if (m > 0) hs /= m;
+    return Eigen::MatrixXd(hs);
+  };
+  Eigen::VectorXd scale;
+  SparseMatrix lw = weighted_lbar(L.symmetric ? L.Lbar : L.symmetric_part(), normalised(h), o.sigma, o.nonlocal, scale);
+  if (!L.symmetric) rep.notes.push_back("mean-value weights are not symmetric: step 1 uses the symmetric part of L-bar");
+  auto make_step1 = [&](const SparseMatrix& lwbar, const Eigen::VectorXd& s) {
+    const Eigen::VectorXd dw = L.D.cwiseProduct(s);
+    SparseMatrix A = -tau * lwbar;
+    A += SparseMatrix(dw.cwiseInverse().asDiagonal());
+    return std::make_pair(std::make_unique<detail::ConstrainedSystem>(A, fixed, true, o.step1_solver), Eigen::VectorXd(dw.cwiseInverse()));
+  };
+  try {
+    auto [system, dinv] = make_step1(lw, scale);
+    for (int it = 0; it < o.iterations; ++it) {
+      if (o.update_weights && it > 0 && o.nonlocal) {
+        lw = weighted_lbar(L.symmetric ? L.Lbar : L.symmetric_part(), normalised(h), o.sigma, true, scale);
+        std::tie(system, dinv) = make_step1(lw, scale);
+      }
+      h = system->solve(dinv.asDiagonal() * h, h);  // eq. 2.29
+      rep.max_solver_iterations = std::max(rep.max_solver_iterations, system->solver().last_iterations());
+      rep.solver = system->solver().kind();
+      if (o.progress) o.progress(it + 1, o.iterations + 1);
+    }
+  } catch (const SolverError& e) {
+    throw SolverError(std::string(who) + " step 1: " + e.what());
+  }
+  const double step1_seconds = clock.seconds();
+  Eigen::MatrixXd target = h;
+  if (o.scalar) {
+    target.resize(n, 3);
+    for (std::size_t i = 0; i < n; ++i) target.row(i) = h(i, 0) * normals.row(i);
+  }
+
+  // STEP 2: min ‖L_r X − H⃗_r‖² + λ‖X − X₀‖², rows r = the free vertices.
+  if (o.lambda == 0 && fixed.empty()) {
+    fixed.push_back(0);  // λ = 0: LᵀL is singular (constants); fix one vertex (§2.1.5)
+    rep.notes.push_back("lambda = 0: vertex 0 fixed to make step 2 uniquely solvable");
+  }
+  std::vector<char> is_fixed(n, 0);
+  for (int i : fixed) is_fixed[i] = 1;
+  std::vector<int> free_idx, row_of(n, -1);
+  for (std::size_t i = 0; i < n; ++i)
+    if (!is_fixed[i]) {
+      row_of[i] = static_cast<int>(free_idx.size());
+      free_idx.push_back(static_cast<int>(i));
+    }
+  const Eigen::Index nf = static_cast<Eigen::Index>(free_idx.size());
+  // With D = I and symmetric weights the rows of the free vertices restricted to them form a
+  // symmetric negative definite L̄_ff, and the normal matrix is L̄_ff² + λI: solved without
+  // forming it (SquaredLaplacianSolver). Otherwise the normal equations are assembled and
+  // factorised.
+  const bool squared_path = L.symmetric && L.D.isOnes() && o.step2_solver.kind == SolverKind::Auto;
+  std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)> solve_homogeneous;                     // A⁻¹ g, fixed rows 0
+  std::unique_ptr<SquaredLaplacianSolver> squared;
+  std::unique_ptr<detail::ConstrainedSystem> general;
+  auto gather = [&](const Eigen::MatrixXd& full) {
+    Eigen::MatrixXd out(nf, full.cols());
+    for (Eigen::Index k = 0; k < nf; ++k) out.row(k) = full.row(free_idx[k]);
+    return out;
+  };
+  auto scatter = [&](const Eigen::MatrixXd& part, const Eigen::MatrixXd& base) {
+    Eigen::MatrixXd out = base;
+    for (Eigen::Index k = 0; k < nf; ++k) out.row(free_idx[k]) = part.row(k);
+    return out;
+  };
+  Eigen::MatrixXd x;
+  try {
+    if (squared_path) {
+      std::vector<Eigen::Triplet<double>> tff, tfc;
+      for (int k = 0; k < L.Lbar.outerSize(); ++k)
+        for (SparseMatrix::InnerIterator it(L.Lbar, k); it; ++it) {
+          const int r = row_of[it.row()];
+          if (r < 0) continue;
+          const int c = row_of[it.col()];
+          if (c >= 0) tff.emplace_back(r, c, it.value());
+          else tfc.emplace_back(r, static_cast<int>(it.col()), it.value());
+        }
+      SparseMatrix Lff(nf, nf), Lfc(nf, static_cast<Eigen::Index>(n));
+      Lff.setFromTriplets(tff.begin(), tff.end());
+      Lfc.setFromTriplets(tfc.begin(), tfc.end());  // columns: full indices of the fixed vertices
+      squared = std::make_unique<SquaredLaplacianSolver>(Lff, o.lambda, o.step2_solver);
+      const Eigen::MatrixXd c = gather(target) - Lfc * x0;
+      const Eigen::MatrixXd rhs = Lff * c + o.lambda * gather(x0);
+      const Eigen::MatrixXd guess = gather(x0);
+      x = scatter(squared->solve(rhs, &guess), x0);
+      rep.max_solver_iterations = std::max(rep.max_solver_iterations, squared->last_iterations());
+      solve_homogeneous = [&](const Eigen::MatrixXd& g) {
+        return scatter(squared->solve(gather(g)), Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), g.cols()));
+      };
+    } else {
+      std::vector<Eigen::Triplet<double>> t;
+      const SparseMatrix Lm = L.matrix();
+      for (int k = 0; k < Lm.outerSize(); ++k)
+        for (SparseMatrix::InnerIterator it(Lm, k); it; ++it)
+          if (row_of[it.row()] >= 0) t.emplace_back(row_of[it.row()], static_cast<int>(it.col()), it.value());
+      SparseMatrix Lr(nf, static_cast<Eigen::Index>(n));
+      Lr.setFromTriplets(t.begin(), t.end());
+      SparseMatrix A2 = SparseMatrix(Lr.transpose() * Lr);
+      if (o.lambda > 0) {
+        SparseMatrix I(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+        I.setIdentity();
+        A2 += o.lambda * I;
+      }
+      const Eigen::MatrixXd b2 = Lr.transpose() * gather(target) + o.lambda * x0;
+      general = std::make_unique<detail::ConstrainedSystem>(A2, fixed, true, o.step2_solver);
+      x = general->solve(b2, x0);
+      rep.max_solver_iterations = std::max(rep.max_solver_iterations, general->solver().last_iterations());
+      solve_homogeneous = [&](const Eigen::MatrixXd& g) { return general->solve_homogeneous(g); };
+    }
+    const bool closed = boundary_vertices(mesh).empty();
+    if (o.preserve_volume && closed) {
+      // Lagrange multiplier on V(X) = V(X₀), Newton on the linearised constraint.
+      const double v0 = volume_of(mesh, x0);
+      const Eigen::MatrixXd x_free = x;
+      for (int newton = 0; newton < 5; ++newton) {
+        const double v = volume_of(mesh, x);
+        if (std::abs(v - v0) <= 1e-13 * std::abs(v0)) break;
+        const Eigen::MatrixXd g = volume_gradient(mesh, x);
+        const Eigen::MatrixXd y = solve_homogeneous(g);  // A⁻¹ ∇V (fixed rows stay 0)
+        const double gy = (g.array() * y.array()).sum();
+        if (!(std::abs(gy) > 0)) break;
+        const double mu = (v + (g.array() * (x_free - x).array()).sum() - v0) / gy;
+        x = x_free - mu * y;
+      }
+      std::ostringstream s;
+      s << "volume kept by a Lagrange multiplier: relative change " << (volume_of(mesh, x) - v0) / std::abs(v0);
+      rep.notes.push_back(s.str());
+    }
+  } catch (const SolverError& e) {
+    throw SolverError(std::string(who) + " step 2: " + e.what());
+  }
+  if (o.progress) o.progress(o.iterations + 1, o.iterations + 1);
+  {
+    std::ostringstream s;
+    s << "step 1 " << step1_seconds << " s, step 2 " << clock.seconds() - step1_seconds << " s";
+    rep.notes.push_back(s.str());
+  }
+  set_vertex_positions(mesh, x);
+  rep.tau = tau;
+  rep.iterations = o.iterations;
+  rep.seconds = clock.seconds();
+  return rep;
+}
+
+}  // namespace fires::geometry
