@@ -7,11 +7,12 @@
 // f vanish on flat parts, against the text's own classification (smooth parts F = diag[1,1],
 // corners diag[0,0]) and Clarenz et al. [25]; we use the Perona–Malik form that matches it.
 // Discretisation: FEM stiffness S_ij = 2 Σ_T A_T ∇φ_iᵀ F_T ∇φ_j (equal to −L̄ of the cotangent
-// weights when F = I), semi-implicit step (D⁻¹ + τS) X̃ = D⁻¹ X^n with the unit D of the
-// cotangent Laplacian (so AMCF with f ≡ 1 is exactly implicit MCF with the same τ), then the
-// displacement is projected on the vertex normal ("we projected the velocity in normal
-// direction"). F is re-estimated from the current mesh every iteration (the flow is nonlinear).
-// Isotropic variant (eq. 2.11): F = f(|H|/2·…) I with the per-face mean curvature.
+// weights when F is the tangent-plane identity), semi-implicit step (I + τS) X̃ = X^n with D = I
+// like the other flows (common.hpp), so AMCF with f ≡ 1 is exactly implicit MCF with the same
+// τ; then the displacement is projected on the vertex normal ("we projected the velocity in
+// normal direction"). F is re-estimated from the current mesh every iteration (the flow is
+// nonlinear), so each step assembles a new matrix, solved by Jacobi CG by default.
+// Isotropic variant (eq. 2.11): F = f(s)·(I − N Nᵀ) with s the RMS principal curvature.
 #pragma once
 
 #include "fires/geometry/smoothing/common.hpp"
