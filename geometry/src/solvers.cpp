@@ -156,6 +156,13 @@ Eigen::MatrixXd LinearSolver::solve(const Eigen::MatrixXd& B, const Eigen::Matri
     worst = std::max(worst, bn > 0 ? R.col(c).norm() / bn : R.col(c).norm());
   }
   last_residual_ = worst;
+  // A factorisation of a (numerically) singular matrix returns numbers that do not solve the
+  // system; every kind is held to the tolerance (with slack for the Krylov solvers' own
+  // residual estimates).
+  if (!(worst <= 10.0 * options_.tolerance)) {
+    throw SolverError(std::string(to_string(resolved_)) + " returned a solution with relative residual " + std::to_string(worst) +
+                      ": the matrix is singular or too badly conditioned");
+  }
   return X;
 }
 

@@ -130,7 +130,8 @@ TEST_CASE("rank of L̄ is N_v − k and its kernel is the constants per componen
   const int sizes[3] = {42, 54, 20};
   REQUIRE(n == sizes[0] + sizes[1] + sizes[2]);
   for (auto w : kAllWeights) {
-    CAPTURE(to_string(w));
+    const std::string weight_name = to_string(w);
+    CAPTURE(weight_name);
     const Laplacian L = laplacian(m, {w});
     const Eigen::MatrixXd dense = Eigen::MatrixXd(L.Lbar);
     Eigen::FullPivLU<Eigen::MatrixXd> lu(dense);
@@ -155,7 +156,8 @@ TEST_CASE("rank of L̄ is N_v − k and its kernel is the constants per componen
 TEST_CASE("normalisations: unit rows sum to one, geometric D as in eqs. 1.18–1.22") {
   const TriMesh s = make_icosphere(2);
   for (auto w : kAllWeights) {
-    CAPTURE(to_string(w));
+    const std::string weight_name = to_string(w);
+    CAPTURE(weight_name);
     const Laplacian L = laplacian(s, {w, LaplacianNormalization::Unit});
     const SparseMatrix M = L.matrix();
     Eigen::VectorXd offsum = Eigen::VectorXd::Zero(M.rows());
@@ -255,7 +257,8 @@ TEST_CASE("no NaN on slivers, zero-area faces and zero-length edges") {
   const Coordinates x = vertex_positions(m);
   for (auto w : kAllWeights)
     for (auto norm : {LaplacianNormalization::Geometric, LaplacianNormalization::Unit}) {
-      CAPTURE(to_string(w));
+      const std::string weight_name = to_string(w);
+    CAPTURE(weight_name);
       const Laplacian L = laplacian(m, {w, norm});
       CHECK(Eigen::MatrixXd(L.Lbar).allFinite());
       CHECK(L.D.allFinite());

@@ -22,7 +22,15 @@ double geometric_time_step(const TriMesh& mesh, const Laplacian& L, const std::v
   double m = 0;
   for (Eigen::Index i = 0; i < delta.rows(); ++i)
     if (!skip[i]) m = std::max(m, delta.row(i).norm());
-  if (!(m > 0)) throw std::invalid_argument("geometric_time_step: the Laplacian vanishes everywhere (a flat mesh has no time scale); give tau explicitly");
+  // The scale of ‖δ‖ for a mesh bent at the scale of its edges: below 1e-9 of it, the mesh is
+  // flat to rounding error (e.g. a planar patch, where the cotangent L X vanishes exactly).
+  const double e_mean = edge_lengths(mesh).mean;
+  Eigen::VectorXd absrow = Eigen::VectorXd::Zero(L.Lbar.rows());
+  for (int k = 0; k < L.Lbar.outerSize(); ++k)
+    for (SparseMatrix::InnerIterator it(L.Lbar, k); it; ++it)
+      if (it.row() != it.col()) absrow[it.row()] += std::abs(it.value());
+  const double scale = (L.D.cwiseAbs().cwiseProduct(absrow)).maxCoeff() * e_mean;
+  if (!(m > 1e-9 * scale)) throw std::invalid_argument("geometric_time_step: the Laplacian vanishes everywhere (a flat mesh has no time scale); give tau explicitly");
   return edge_lengths(mesh).mean / m;  // eq. 1.45
 }
 

@@ -27,7 +27,16 @@ SmoothingReport mean_curvature_flow(TriMesh& mesh, const McfOptions& o) {
     const double rho = spectral_radius_estimate(L.matrix());
     const double stable = rho > 0 ? 2.0 / rho : std::numeric_limits<double>::infinity();
     double tau = o.tau;
-    if (tau == 0) {
+    // Eq. 1.44 bounds τ for a Laplacian in 1/length² (cotangent or scaled umbrella with their
+    // geometric D); the uniform (dimensionless) and mean-value (1/length) operators have no
+    // such bound, so they use half the stability limit, 1/ρ(L).
+    const bool inverse_area_units = o.weights == LaplacianWeights::Cotangent || o.weights == LaplacianWeights::ScaledUmbrella;
+    if (tau == 0 && !inverse_area_units) {
+      tau = 0.5 * stable;
+      rep.tau_auto = true;
+      rep.notes.push_back(std::string("eq. 1.44 does not apply to the ") + to_string(o.weights) +
+                          " Laplacian (not in 1/length^2): tau = 1/rho(L), half the stability limit");
+    } else if (tau == 0) {
       tau = std::min(explicit_time_step_bound(mesh), 0.9 * stable);
       rep.tau_auto = true;
       if (explicit_time_step_bound(mesh) > 0.9 * stable) {

@@ -14,7 +14,8 @@ namespace fires::geometry {
 struct McfOptions {
   int iterations = 10;
   /// 0: automatic — implicit: eq. 1.45; explicit: min(eq. 1.44, 1.8/ρ(L)) because 1.44 can
-  /// exceed the true stability limit 2/ρ(L) (h²/3 on an equilateral mesh).
+  /// exceed the true stability limit 2/ρ(L) (h²/3 on an equilateral mesh); for the uniform and
+  /// mean-value weights, whose geometric L is not in 1/length², 1/ρ(L).
   double tau = 0;
   bool explicit_scheme = false;
   LaplacianWeights weights = LaplacianWeights::Cotangent;
