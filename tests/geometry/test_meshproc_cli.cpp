@@ -1,0 +1,199 @@
+// meshproc as a real process: bad inputs give one clear sentence, exit 2 and no output file;
+// --repair reports what it changed; the noise → smooth → compare pipeline and --json.
+#include <doctest/doctest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+#include "fires/geometry/mesh_io.hpp"
+#include "fires/geometry/mesh_validation.hpp"
+#include "fires/geometry/primitives.hpp"
+#include "test_support.hpp"
+
+namespace fs = std::filesystem;
+using fires::test::Running;
+using fires::test::TempDir;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr, merged
+};
+
+Result meshproc(std::vector<std::string> args) {
+  args.insert(args.begin(), fires::test::bin("meshproc"));
+  Running r(args);
+  const int code = r.wait_exit(120);
+  return {code, r.output()};
+}
+
+nlohmann::json last_json_line(const std::string& out) {
+  std::string s = out;
+  while (!s.empty() && s.back() == '\n') s.pop_back();
+  const auto nl = s.rfind('\n');
+  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
+}
+
+std::size_t entries(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) (void)e, ++n;
+  return n;
+}
+
+// The bad-input files of the issue that need no shared data.
+void make_bad_inputs(const TempDir& dir) {
+  fires::test::write_file(dir / "empty.obj", "");
+  // A closed pyramid plus one face on a NaN vertex.
+  fires::test::write_file(dir / "nan.obj",
+                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\nv 0.5 NaN 0.5\n"
+                          "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 3 2\nf 1 4 3\nf 2 6 3\n");
+  fires::geometry::write_mesh(fires::geometry::make_icosphere(3), dir / "full.ply", {.binary = true});
+  const std::string bytes = fires::test::read_file(dir / "full.ply");
+  fires::test::write_file(dir / "truncated.ply", bytes.substr(0, bytes.size() * 2 / 3));
+}
+
+}  // namespace
+
+TEST_CASE("bad inputs: one sentence, exit 2, no output file") {
+  TempDir in_dir, out_dir;
+  make_bad_inputs(in_dir);
+  std::vector<std::pair<std::string, std::string>> cases = {
+      {in_dir / "empty.obj", "empty"}, {in_dir / "nan.obj", "NaN"}, {in_dir / "truncated.ply", "truncated"},
+      {in_dir / "missing.off", "no such file"}};
+  const std::string shared = fires::test::shared_dir();
+  if (!shared.empty()) {
+    cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
+    cases.push_back({shared + "/meshes/bunny.obj", "unused vertices"});
+  } else {
+    MESSAGE("cube_40k-nonmanifold.obj and bunny.obj skipped: ../shared/meshes not found");
+  }
+  for (const auto& [input, why] : cases) {
+    CAPTURE(input);
+    for (const std::vector<std::string>& cmd :
+         {std::vector<std::string>{"smooth", input, out_dir / "out.ply", "--method", "nlsdf"},
+          std::vector<std::string>{"noise", input, out_dir / "out.off", "--c1", "0.5", "--c2", "0.5"},
+          std::vector<std::string>{"curvature", input, out_dir / "out.ply", "--kind", "mean"},
+          std::vector<std::string>{"compare", input, in_dir / "full.ply"}}) {
+      CAPTURE(cmd[0]);
+      const Result r = meshproc(cmd);
+      CHECK(r.code == 2);
+      CHECK(r.output.find(input) != std::string::npos);  // names the input
+      CHECK(r.output.find(why) != std::string::npos);    // and the problem
+      CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);  // one line
+      CHECK(entries(out_dir.path()) == 0);  // no output, no temp file
+    }
+  }
+}
+
+TEST_CASE("--repair reports what it changed and writes the result") {
+  TempDir in_dir, out_dir;
+  make_bad_inputs(in_dir);
+  {
+    const Result r = meshproc({"smooth", in_dir / "nan.obj", out_dir / "nan-fixed.off", "--method", "mcf", "--repair"});
+    CHECK(r.code == 0);
+    CHECK(r.output.find("repaired: removed 1 vertex with NaN") != std::string::npos);
+    CHECK(fs::exists(out_dir / "nan-fixed.off"));
+  }
+  const std::string shared = fires::test::shared_dir();
+  if (shared.empty()) {
+    MESSAGE("bunny/cube_40k repair skipped: ../shared/meshes not found");
+    return;
+  }
+  {
+    const Result r = meshproc({"repair", shared + "/meshes/bunny.obj", out_dir / "bunny.ply", "--binary", "--json"});
+    CHECK(r.code == 0);
+    CHECK(r.output.find("removed 1113 unused vertices") != std::string::npos);
+    const auto j = last_json_line(r.output);
+    CHECK(j["validation_after"]["unused_vertices"] == 0);
+    CHECK(j["validation_after"]["boundary_edges"] == 223);
+    const auto back = fires::geometry::load_trimesh(out_dir / "bunny.ply");
+    CHECK(back.mesh.n_vertices() == 35947 - 1113);
+  }
+  {
+    const Result r = meshproc({"info", shared + "/meshes/cube_40k-nonmanifold.obj", "--repair", "--json"});
+    CHECK(r.code == 0);
+    const auto j = last_json_line(r.output);
+    CHECK(j["validation"]["non_manifold_edges"] == 38400);
+    CHECK(j["repair"].size() >= 1);
+  }
+}
+
+TEST_CASE("bad usage: exit 2 with a sentence; --help exits 0") {
+  TempDir dir;
+  fires::geometry::write_mesh(fires::geometry::make_icosphere(2), dir / "s.off");
+  const std::string in = dir / "s.off", out = dir / "o.off";
+  for (const std::vector<std::string>& cmd :
+       {std::vector<std::string>{"smooth", in, out}, std::vector<std::string>{"smooth", in, out, "--method", "magic"},
+        std::vector<std::string>{"smooth", in, out, "--method", "mcf", "--tau", "-3"},
+        std::vector<std::string>{"smooth", in, out, "--method", "mcf", "--laplacian", "hexagonal"},
+        std::vector<std::string>{"smooth", in, dir / "o.xyz", "--method", "mcf"},
+        std::vector<std::string>{"smooth", in, dir / "nofolder/o.off", "--method", "mcf"},
+        std::vector<std::string>{"noise", in, out, "--c1", "2", "--c2", "0"},
+        std::vector<std::string>{"curvature", in, dir / "c.off", "--kind", "mean"},
+        std::vector<std::string>{"curvature", in, dir / "c.ply", "--kind", "wiggly"}, std::vector<std::string>{"frobnicate"},
+        std::vector<std::string>{}}) {
+    CAPTURE(cmd.size() ? cmd[0] : std::string("(none)"));
+    const Result r = meshproc(cmd);
+    CHECK(r.code == 2);
+    CHECK_FALSE(r.output.empty());
+  }
+  CHECK(entries(dir.path()) == 1);
+  for (const char* sub : {"smooth", "noise", "compare", "curvature", "info", "repair"}) {
+    const Result r = meshproc({sub, "--help"});
+    CHECK(r.code == 0);
+    CHECK(r.output.find("Usage") != std::string::npos);
+  }
+  CHECK(meshproc({"--help"}).code == 0);
+}
+
+TEST_CASE("noise → smooth → compare, with the JSON fields scripts rely on") {
+  TempDir dir;
+  fires::geometry::write_mesh(fires::geometry::make_icosphere(4), dir / "clean.ply", {.binary = true});
+  Result r = meshproc({"noise", dir / "clean.ply", dir / "noisy.ply", "--c1", "0.4", "--c2", "0.4", "--seed", "3", "--binary", "--json"});
+  REQUIRE(r.code == 0);
+  CHECK(last_json_line(r.output)["seed"] == 3);
+  r = meshproc({"compare", dir / "clean.ply", dir / "noisy.ply", "--json"});
+  REQUIRE(r.code == 0);
+  const auto before = last_json_line(r.output);
+  for (const char* key : {"volume_change_pct", "normal_error_deg_mean", "distance_mean", "distance_max"}) CHECK(before.contains(key));
+  for (const char* method : {"mcf", "mcf-explicit", "blf", "amcf", "tvf", "sdf", "nlsdf"}) {
+    CAPTURE(method);
+    const std::string out = dir / (std::string(method) + ".off");
+    r = meshproc({"smooth", dir / "noisy.ply", out, "--method", method, "--json"});
+    REQUIRE(r.code == 0);
+    const auto s = last_json_line(r.output);
+    CHECK(s["method"] == method);
+    CHECK(s["tau"].get<double>() > 0);
+    r = meshproc({"compare", dir / "clean.ply", out, "--json"});
+    REQUIRE(r.code == 0);
+    const auto after = last_json_line(r.output);
+    CHECK(after["normal_error_deg_mean"].get<double>() < before["normal_error_deg_mean"].get<double>());
+    if (std::string(method) == "sdf" || std::string(method) == "nlsdf") CHECK(std::abs(s["volume_change_pct"].get<double>()) <= 1e-3);
+  }
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "u.off", "--method", "nlsdf", "--laplacian", "uniform", "--iterations", "5",
+                "--tau", "0.1", "--sigma", "0.5", "--lambda", "1", "--solver", "ldlt"});
+  CHECK(r.code == 0);
+  CHECK(r.output.find("nlsdf: 5 iterations, tau 0.1") != std::string::npos);
+}
+
+TEST_CASE("curvature maps are PLY files with vertex quality and colour") {
+  TempDir dir;
+  fires::geometry::write_mesh(fires::geometry::make_icosphere(3, 2.0), dir / "s.off");
+  for (const char* kind : {"mean", "gauss", "area"}) {
+    CAPTURE(kind);
+    const std::string out = dir / (std::string(kind) + ".ply");
+    const Result r = meshproc({"curvature", dir / "s.off", out, "--kind", kind, "--json"});
+    REQUIRE(r.code == 0);
+    const auto j = last_json_line(r.output);
+    if (std::string(kind) == "mean") {
+      CHECK(j["min"].get<double>() == doctest::Approx(1.0).epsilon(0.01));  // H = 2/R
+      CHECK(j["max"].get<double>() == doctest::Approx(1.0).epsilon(0.01));
+    }
+    const std::string bytes = fires::test::read_file(out);
+    CHECK(bytes.find("property float quality") != std::string::npos);
+    CHECK(bytes.find("property uchar red") != std::string::npos);
+    CHECK(fires::geometry::load_trimesh(out).mesh.n_vertices() == 642);
+  }
+}
