@@ -1,6 +1,7 @@
 #include "fires/geometry/mesh_validation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -150,18 +151,30 @@ double mean_edge_length(const PolygonSoup& s, const std::vector<char>& usable) {
 
 // Faces whose vertex set equals that of an earlier face (the later ones are flagged).
 std::vector<char> duplicate_flags(const PolygonSoup& s, const std::vector<char>& usable) {
-  std::vector<std::vector<int>> sorted(s.faces.size());
-  std::vector<int> order;
+  std::vector<char> dup(s.faces.size(), 0);
+  // Triangles (the common case) as sorted fixed-size keys; longer faces separately.
+  std::vector<std::pair<std::array<int, 3>, int>> tri;
+  std::vector<std::pair<std::vector<int>, int>> poly;
+  tri.reserve(s.faces.size());
   for (std::size_t f = 0; f < s.faces.size(); ++f) {
     if (!usable[f]) continue;
-    sorted[f] = s.faces[f];
-    std::sort(sorted[f].begin(), sorted[f].end());
-    order.push_back(static_cast<int>(f));
+    const auto& face = s.faces[f];
+    if (face.size() == 3) {
+      std::array<int, 3> k{face[0], face[1], face[2]};
+      std::sort(k.begin(), k.end());
+      tri.emplace_back(k, static_cast<int>(f));
+    } else {
+      std::vector<int> k = face;
+      std::sort(k.begin(), k.end());
+      poly.emplace_back(std::move(k), static_cast<int>(f));
+    }
   }
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return sorted[a] != sorted[b] ? sorted[a] < sorted[b] : a < b; });
-  std::vector<char> dup(s.faces.size(), 0);
-  for (std::size_t i = 1; i < order.size(); ++i)
-    if (sorted[order[i]] == sorted[order[i - 1]]) dup[order[i]] = 1;
+  std::sort(tri.begin(), tri.end());
+  for (std::size_t i = 1; i < tri.size(); ++i)
+    if (tri[i].first == tri[i - 1].first) dup[tri[i].second] = 1;
+  std::sort(poly.begin(), poly.end());
+  for (std::size_t i = 1; i < poly.size(); ++i)
+    if (poly[i].first == poly[i - 1].first) dup[poly[i].second] = 1;
   return dup;
 }
 
@@ -502,13 +515,7 @@ RepairReport repair(PolygonSoup& s) {
 namespace {
 
 template <class Mesh>
-Mesh build_mesh(const PolygonSoup& s, const std::string& what) {
-  const ValidationReport r = validate(s);
-  if (!r.ok()) {
-    std::string list;
-    for (const auto& p : r.problems()) list += (list.empty() ? "" : ", ") + p;
-    throw MeshInputError(what + ": cannot build a manifold mesh: " + list + ".");
-  }
+Mesh build_validated(const PolygonSoup& s, const ValidationReport& r, const std::string& what) {
   Mesh mesh;
   mesh.reserve(s.points.size(), r.edges, s.faces.size());
   for (const auto& p : s.points) mesh.add_vertex(p);
@@ -528,6 +535,17 @@ Mesh build_mesh(const PolygonSoup& s, const std::string& what) {
   }
   mesh.update_normals();
   return mesh;
+}
+
+template <class Mesh>
+Mesh build_mesh(const PolygonSoup& s, const std::string& what) {
+  const ValidationReport r = validate(s);
+  if (!r.ok()) {
+    std::string list;
+    for (const auto& p : r.problems()) list += (list.empty() ? "" : ", ") + p;
+    throw MeshInputError(what + ": cannot build a manifold mesh: " + list + ".");
+  }
+  return build_validated<Mesh>(s, r, what);
 }
 
 }  // namespace
@@ -582,7 +600,7 @@ LoadedTriMesh load_trimesh(const std::string& path, const LoadOptions& options) 
   } else {
     out.result = triangulated;
   }
-  out.mesh = build_trimesh(soup, path);
+  out.mesh = build_validated<TriMesh>(soup, out.result, path);  // already triangulated and validated
   return out;
 }
 

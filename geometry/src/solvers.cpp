@@ -185,6 +185,11 @@ SquaredLaplacianSolver::SquaredLaplacianSolver(const SparseMatrix& A, double lam
 SquaredLaplacianSolver::~SquaredLaplacianSolver() = default;
 SquaredLaplacianSolver::SquaredLaplacianSolver(SquaredLaplacianSolver&&) noexcept = default;
 
+Eigen::MatrixXd SquaredLaplacianSolver::approximate_solve(const Eigen::MatrixXd& B) {
+  if (B.rows() != a_.rows()) throw std::invalid_argument("SquaredLaplacianSolver::approximate_solve: wrong number of rows");
+  return shifted_.solve(shifted_.solve(B));
+}
+
 Eigen::MatrixXd SquaredLaplacianSolver::solve(const Eigen::MatrixXd& B, const Eigen::MatrixXd* guess) {
   if (B.rows() != a_.rows()) throw std::invalid_argument("SquaredLaplacianSolver::solve: right-hand side has the wrong number of rows");
   const int max_it = options_.max_iterations > 0 ? options_.max_iterations : 200;

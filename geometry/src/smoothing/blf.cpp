@@ -31,7 +31,10 @@ SmoothingReport bilaplacian_flow(TriMesh& mesh, const BlfOptions& o) {
     return detail::ConstrainedSystem(A, fixed, true, o.solver);
   };
   // D = I, symmetric weights, nothing fixed: (I + τ L̄²) X = X^n is τ(L̄² + I/τ) X = X^n.
-  const bool squared_path = fixed.empty() && L.symmetric && L.D.isOnes() && !o.update_laplacian && o.solver.kind == SolverKind::Auto;
+  // With CHOLMOD, factorising the 2-ring matrix once beats the preconditioned CG over many
+  // steps (tools/bench/solver_bench.sh); without it, Eigen's LDLT of L̄² is slower than CG.
+  const bool squared_path = fixed.empty() && L.symmetric && L.D.isOnes() && !o.update_laplacian &&
+                            o.solver.kind == SolverKind::Auto && !cholmod_available();
   if (squared_path) {
     try {
       SquaredLaplacianSolver sq(L.Lbar, 1.0 / tau, o.solver);

@@ -77,10 +77,13 @@ SmoothingReport mean_curvature_flow(TriMesh& mesh, const McfOptions& o) {
   }
   auto make_system = [&](const Laplacian& lap) {
     if (lap.symmetric) {
-      // (D⁻¹ − τ L̄) X = D⁻¹ X^n
+      // (D⁻¹ − τ L̄) X = D⁻¹ X^n. Auto: Jacobi CG, warm-started from X^n — measured faster than
+      // a CHOLMOD factorisation on igea (tools/bench/solver_bench.sh).
       SparseMatrix A = -tau * lap.Lbar;
       A += SparseMatrix(lap.D.cwiseInverse().asDiagonal());
-      return detail::ConstrainedSystem(A, fixed, true, o.solver);
+      SolverOptions so = o.solver;
+      if (so.kind == SolverKind::Auto) so.kind = SolverKind::JacobiCG;
+      return detail::ConstrainedSystem(A, fixed, true, so);
     }
     SparseMatrix A = -tau * lap.matrix();
     SparseMatrix I(A.rows(), A.cols());

@@ -185,8 +185,10 @@ SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOption
       const Eigen::MatrixXd guess = gather(x0);
       x = scatter(squared->solve(rhs, &guess), x0);
       rep.max_solver_iterations = std::max(rep.max_solver_iterations, squared->last_iterations());
+      // The volume correction only needs a good direction (the constraint itself is then met
+      // exactly along it): the preconditioner, within a factor 2 of A⁻¹, saves a full solve.
       solve_homogeneous = [&](const Eigen::MatrixXd& g) {
-        return scatter(squared->solve(gather(g)), Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), g.cols()));
+        return scatter(squared->approximate_solve(gather(g)), Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), g.cols()));
       };
     } else {
       std::vector<Eigen::Triplet<double>> t;
@@ -212,17 +214,20 @@ SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOption
     if (o.preserve_volume && closed) {
       // Lagrange multiplier on V(X) = V(X₀), Newton on the linearised constraint.
       const double v0 = volume_of(mesh, x0);
+      // The multiplier moves the unconstrained optimum x* along y = A⁻¹∇V(x*) (one solve with
+      // the same solver); V(x* − μy) is a cubic in μ, solved by scalar Newton steps.
       const Eigen::MatrixXd x_free = x;
-      for (int newton = 0; newton < 5; ++newton) {
-        const double v = volume_of(mesh, x);
-        if (std::abs(v - v0) <= 1e-13 * std::abs(v0)) break;
-        const Eigen::MatrixXd g = volume_gradient(mesh, x);
-        const Eigen::MatrixXd y = solve_homogeneous(g);  // A⁻¹ ∇V (fixed rows stay 0)
-        const double gy = (g.array() * y.array()).sum();
-        if (!(std::abs(gy) > 0)) break;
-        const double mu = (v + (g.array() * (x_free - x).array()).sum() - v0) / gy;
-        x = x_free - mu * y;
+      const Eigen::MatrixXd y = solve_homogeneous(volume_gradient(mesh, x_free));  // fixed rows stay 0
+      double mu = 0;
+      for (int newton = 0; newton < 20; ++newton) {
+        const Eigen::MatrixXd xm = x_free - mu * y;
+        const double phi = volume_of(mesh, xm) - v0;
+        if (std::abs(phi) <= 1e-14 * std::abs(v0)) break;
+        const double dphi = -(volume_gradient(mesh, xm).array() * y.array()).sum();
+        if (!(std::abs(dphi) > 0)) break;
+        mu -= phi / dphi;
       }
+      x = x_free - mu * y;
       std::ostringstream s;
       s << "volume kept by a Lagrange multiplier: relative change " << (volume_of(mesh, x) - v0) / std::abs(v0);
       rep.notes.push_back(s.str());

@@ -97,6 +97,9 @@ class SquaredLaplacianSolver {
   /// Column by column to relative residual options.tolerance; throws SolverError on
   /// non-convergence (max_iterations, 0: 200) or non-finite results.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B, const Eigen::MatrixXd* guess = nullptr);
+  /// The preconditioner alone, (μI − A)⁻² B: within a factor 2 of the exact inverse in every
+  /// eigendirection, at the cost of two triangular solves.
+  Eigen::MatrixXd approximate_solve(const Eigen::MatrixXd& B);
   int last_iterations() const { return last_iterations_; }
 
  private:

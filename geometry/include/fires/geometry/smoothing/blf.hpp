@@ -1,8 +1,9 @@
 // fires/geometry/smoothing/blf.hpp — bi-Laplacian flow in the symmetric form (§2.1.2).
 //
 // Eq. 2.8: (D⁻¹ + τ L̄ D L̄) X^{n+1} = D⁻¹ X^n, SPD for every τ > 0 (L̄ D L̄ is positive
-// semi-definite); D = I by default (common.hpp), where the system is τ(L̄² + I/τ) and a closed
-// mesh is solved by SquaredLaplacianSolver (solvers.hpp) without forming L̄². Mean-value
+// semi-definite); D = I by default (common.hpp), where the system is τ(L̄² + I/τ). Auto solver:
+// one CHOLMOD factorisation of it when CHOLMOD is built in, otherwise (closed meshes)
+// SquaredLaplacianSolver (solvers.hpp) without forming L̄² — whichever measured faster. Mean-value
 // weights are not symmetric; their symmetric part ½(L̄ + L̄ᵀ) is used (noted in the report).
 #pragma once
 

@@ -3,8 +3,9 @@
 // Explicit (eq. 2.3): X^{n+1} = X^n + τ L X^n with the geometric Laplacian (cotangent: D =
 // 1/(2A_i)), the scaling for which eq. 1.44's bound has its units. Implicit (eq. 2.4):
 // (I − τL) X^{n+1} = X^n with L = D·L̄ (D = I by default, common.hpp), solved in the symmetric
-// form (D⁻¹ − τ L̄) X^{n+1} = D⁻¹ X^n (SPD) for the symmetric weights, as the nonsymmetric
-// system (LU) for mean-value weights. MCF shrinks volume; that is its known drift.
+// form (D⁻¹ − τ L̄) X^{n+1} = D⁻¹ X^n (SPD; Auto solver: Jacobi CG warm-started from X^n, faster
+// than a factorisation here) for the symmetric weights, as the nonsymmetric system (LU) for
+// mean-value weights. MCF shrinks volume; that is its known drift.
 #pragma once
 
 #include "fires/geometry/smoothing/common.hpp"

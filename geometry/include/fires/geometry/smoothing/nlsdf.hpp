@@ -20,10 +20,12 @@
 // SDF is this algorithm with W ≡ 1 (`nonlocal = false`). The scalar variant (normal-only
 // noise) diffuses H_i = H⃗_i·N_i and refits to H_i N_i.
 // Volume: the thesis states the flow preserves the enclosed volume; the discrete two-step
-// scheme drifts slightly, so by default the refit also enforces V(X) = V(X₀) exactly with a
-// Lagrange multiplier (the linearised constraint ∇V·ΔX = −ΔV costs one extra solve with the
-// same factorisation per Newton step; 2–3 steps reach 1e-12 relative). Off with
-// `preserve_volume = false`; ignored for open meshes (no enclosed volume).
+// scheme drifts (≈ 0.03–0.7 % here), so by default the refit also enforces V(X) = V(X₀) with a
+// Lagrange multiplier: the unconstrained optimum X* moves along A⁻¹∇V(X*) (A the step-2
+// normal matrix; one extra solve, or on the squared-Laplacian path its preconditioner, within a
+// factor 2 of A⁻¹) by the μ that makes V(X* − μA⁻¹∇V) = V(X₀) — a cubic in μ
+// solved to 1e-14 relative. Off with `preserve_volume = false`; ignored for open meshes (no
+// enclosed volume).
 #pragma once
 
 #include "fires/geometry/smoothing/common.hpp"
