@@ -5,10 +5,10 @@
 # factorised systems and, for BLF/NL-SDF step 2, CG preconditioned by one Cholesky of
 # sqrt(lambda)·I − L (SquaredLaplacianSolver); an explicit --solver assembles the normal
 # matrix L² + λI (2-ring fill) and factorises or iterates on it.
-#   tools/bench/solver_bench.sh [--meshes DIR] [--out DIR] [--mesh fandisk|igea|both]
+#   tools/bench/smoothing/solver_bench.sh [--meshes DIR] [--out DIR] [--mesh fandisk|igea|both]
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
+root=$(cd "$here/../../.." && pwd)
 meshproc=$root/build/bin/meshproc
 meshes=""
 out=/tmp/fires-solver-bench
