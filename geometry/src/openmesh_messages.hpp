@@ -17,25 +17,20 @@ inline std::mutex openmesh_stream_mutex;
 
 class CaptureOpenMeshMessages {
  public:
+  // The stream buffers are swapped (std::ostream::rdbuf) rather than the multiplexer targets
+  // reconnected: OpenMesh's mostream::disconnect erases a target without deleting it, so
+  // connect/disconnect per call leaked (found by LeakSanitizer).
   CaptureOpenMeshMessages() : lock_(openmesh_stream_mutex) {
-    // omlog/omout default to std::clog/std::cout, omerr to std::cerr; detach whichever is
-    // connected and remember it so the destructor restores exactly that.
-    err_cerr_ = omerr().disconnect(std::cerr);
-    log_clog_ = omlog().disconnect(std::clog);
-    log_cerr_ = omlog().disconnect(std::cerr);
-    log_cout_ = omlog().disconnect(std::cout);
-    omerr().connect(text_);
-    omlog().connect(text_);
+    omerr().flush();
+    omlog().flush();
+    old_err_ = omerr().rdbuf(text_.rdbuf());
+    old_log_ = omlog().rdbuf(text_.rdbuf());
   }
   ~CaptureOpenMeshMessages() {
     omerr().flush();
     omlog().flush();
-    omerr().disconnect(text_);
-    omlog().disconnect(text_);
-    if (err_cerr_) omerr().connect(std::cerr);
-    if (log_clog_) omlog().connect(std::clog);
-    if (log_cerr_) omlog().connect(std::cerr);
-    if (log_cout_) omlog().connect(std::cout);
+    omerr().rdbuf(old_err_);
+    omlog().rdbuf(old_log_);
   }
   CaptureOpenMeshMessages(const CaptureOpenMeshMessages&) = delete;
   CaptureOpenMeshMessages& operator=(const CaptureOpenMeshMessages&) = delete;
@@ -59,7 +54,8 @@ class CaptureOpenMeshMessages {
  private:
   std::lock_guard<std::mutex> lock_;
   std::ostringstream text_;
-  bool err_cerr_ = false, log_clog_ = false, log_cerr_ = false, log_cout_ = false;
+  std::streambuf* old_err_ = nullptr;
+  std::streambuf* old_log_ = nullptr;
 };
 
 }  // namespace fires::geometry::detail
