@@ -1,0 +1,386 @@
+// simplify — the command-line front end of the multilevel mesh simplification (thesis §2.4,
+// Appendix A "Simplification in Meshviz"). See tools/simplify/README.md.
+#include <unistd.h>
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fires/geometry/simplify/hausdorff.hpp"
+#include "fires/geometry/simplify/multilevel_simplification.hpp"
+#include "interim_curvature.hpp"
+
+namespace fs = std::filesystem;
+using namespace fires::geometry;
+
+namespace {
+
+const char* kUsage =
+    "usage: simplify --in FILE --percentage NUM [--iterations NUM] [--smoothing-iterations NUM]\n"
+    "       [--ple FLOAT] [--lambda FLOAT] [--exp-length FLOAT] [--exp-garland FLOAT]\n"
+    "       [--exp-curvature FLOAT] [--exp-valence FLOAT] [--exp-curvdiff FLOAT]\n"
+    "       [--no-adaptive] [--out FILE] [--no-smoothing] [--no-decimation] [--no-sort]\n"
+    "       [--keep-mc] [--no-optimal] [--dist] [--help]\n"
+    "       [--json] [--levels-out PREFIX] [--clustering guide|move]\n";
+
+const char* kHelp =
+    "parameters:\n"
+    "    --in mesh.obj\n"
+    "        Specify the input mesh (OBJ, OFF or PLY; polygons are triangulated with a notice).\n"
+    "    --percentage N\n"
+    "        The percentage of edges to remove (of the input's edges; 0 < N < 100).\n"
+    "    --iterations N\n"
+    "        The number of \"outer\" iterations (levels) of the simplification algorithm; level k\n"
+    "        removes the share of eq. 2.99 of the edges. (Default: 2)\n"
+    "    --smoothing-iterations N\n"
+    "        The number of \"inner\" p-laplacian smoothing iterations. (Default: 3)\n"
+    "    --ple FLOAT\n"
+    "        The value of the p-laplacian exponent. (Default: 0.100)\n"
+    "    --lambda FLOAT\n"
+    "        Defines the fidelity parameter lambda in the solution of the smoothing model.\n"
+    "        (Default: 1.000)\n"
+    "    --exp-length FLOAT\n"
+    "        Defines how much the edge length influences the edge shape factor. (Default: 0.000)\n"
+    "    --exp-garland FLOAT\n"
+    "        Defines how much the garland quadric error influences the edge shape factor.\n"
+    "        (Default: 1.000; with every exponent 0 all edges would tie)\n"
+    "    --exp-curvature FLOAT\n"
+    "        Defines how much the edge curvature influences the edge shape factor. (Default: 0.000)\n"
+    "    --exp-valence FLOAT\n"
+    "        Defines how much the edge valence influences the edge shape factor. (Default: 0.000)\n"
+    "    --exp-curvdiff FLOAT\n"
+    "        Defines how much the edge local curvature difference influences the edge shape\n"
+    "        factor. (Default: 0.000)\n"
+    "    --no-adaptive\n"
+    "        Disable the curvature adaptivity of the fidelity parameter lambda in the solution of\n"
+    "        the smoothing model.\n"
+    "    --no-sort\n"
+    "        Disable sorting of edges in decimation. Enable threshold-based decimation.\n"
+    "    --no-smoothing\n"
+    "        Do not perform the smoothing step in each simplification iteration.\n"
+    "    --no-decimation\n"
+    "        Do not perform the decimation step in each simplification iteration (the output is\n"
+    "        then the smoothed mesh).\n"
+    "    --keep-mc\n"
+    "        Keep original curvatures after collapse without recomputing them after each outer\n"
+    "        iteration. (Default: disabled)\n"
+    "    --no-optimal\n"
+    "        Place a collapsed vertex at the better of the edge's end points and midpoint instead\n"
+    "        of the optimal (quadric-minimising) position. (Default: optimal)\n"
+    "    --dist\n"
+    "        Compute and print the hausdorff distance (original vertices to simplified surface,\n"
+    "        max/mean/rms in the mesh's units) at the end of the simplification.\n"
+    "    --out FILE\n"
+    "        Specify the output mesh file (.obj, .off or .ply).\n"
+    "    --json\n"
+    "        Print a one-line JSON summary as the last line of standard output.\n"
+    "    --levels-out PREFIX\n"
+    "        Also write every intermediate mesh X^(k) as PREFIX<k>.<ext of --out, or off>.\n"
+    "    --clustering guide|move\n"
+    "        How the smoothed (clustered) positions enter the decimation: 'guide' measures the\n"
+    "        edge-length shape factor on them while vertices stay on the surface; 'move'\n"
+    "        decimates the moved mesh itself. (Default: guide)\n"
+    "    --help\n"
+    "        Print this help.\n"
+    "example: simplify --in dinosaur.obj --percentage 80 --iterations 2 --out simplified.obj\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Options {
+  std::string in, out, levels_out, clustering = "guide";
+  std::optional<double> percentage;
+  int iterations = 2;
+  int smoothing_iterations = 3;
+  double ple = 0.1, lambda = 1.0;
+  ShapeExponents exps;
+  bool no_adaptive = false, no_smoothing = false, no_decimation = false, no_sort = false;
+  bool keep_mc = false, no_optimal = false, dist = false, json = false, help = false;
+};
+
+double parse_double(const std::string& opt, const std::string& s) {
+  double v = 0;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end || !std::isfinite(v))
+    throw UsageError(opt + " needs a number, got '" + s + "'");
+  return v;
+}
+
+int parse_int(const std::string& opt, const std::string& s) {
+  int v = 0;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end) throw UsageError(opt + " needs an integer, got '" + s + "'");
+  return v;
+}
+
+Options parse(int argc, char** argv) {
+  Options o;
+  const std::map<std::string, bool*> flags = {
+      {"--no-adaptive", &o.no_adaptive}, {"--no-smoothing", &o.no_smoothing}, {"--no-decimation", &o.no_decimation},
+      {"--no-sort", &o.no_sort},         {"--keep-mc", &o.keep_mc},           {"--no-optimal", &o.no_optimal},
+      {"--dist", &o.dist},               {"--json", &o.json},                 {"--help", &o.help},
+      {"-h", &o.help}};
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i], value;
+    bool has_value = false;
+    if (auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_value = true;
+    }
+    if (auto f = flags.find(arg); f != flags.end()) {
+      if (has_value) throw UsageError(arg + " takes no value");
+      *f->second = true;
+      continue;
+    }
+    auto next = [&]() -> std::string {
+      if (has_value) return value;
+      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--in") o.in = next();
+    else if (arg == "--out") o.out = next();
+    else if (arg == "--levels-out") o.levels_out = next();
+    else if (arg == "--clustering") o.clustering = next();
+    else if (arg == "--percentage") o.percentage = parse_double(arg, next());
+    else if (arg == "--iterations") o.iterations = parse_int(arg, next());
+    else if (arg == "--smoothing-iterations") o.smoothing_iterations = parse_int(arg, next());
+    else if (arg == "--ple") o.ple = parse_double(arg, next());
+    else if (arg == "--lambda") o.lambda = parse_double(arg, next());
+    else if (arg == "--exp-length") o.exps.length = parse_double(arg, next());
+    else if (arg == "--exp-garland") o.exps.garland = parse_double(arg, next());
+    else if (arg == "--exp-curvature") o.exps.curvature = parse_double(arg, next());
+    else if (arg == "--exp-valence") o.exps.valence = parse_double(arg, next());
+    else if (arg == "--exp-curvdiff") o.exps.curvdiff = parse_double(arg, next());
+    else throw UsageError("unknown option '" + arg + "' (try --help)");
+  }
+  if (o.help) return o;
+  if (o.in.empty()) throw UsageError("--in FILE is required (try --help)");
+  if (!o.percentage) throw UsageError("--percentage NUM is required (try --help)");
+  if (!(*o.percentage > 0 && *o.percentage < 100))
+    throw UsageError("--percentage must be greater than 0 and less than 100, got " + std::to_string(*o.percentage));
+  if (o.iterations < 1) throw UsageError("--iterations must be at least 1");
+  if (o.smoothing_iterations < 0) throw UsageError("--smoothing-iterations must not be negative");
+  if (!(o.ple > 0)) throw UsageError("--ple must be greater than 0");
+  if (o.lambda < 0) throw UsageError("--lambda must not be negative");
+  if (o.clustering != "guide" && o.clustering != "move")
+    throw UsageError("--clustering must be 'guide' or 'move', got '" + o.clustering + "'");
+  auto ext_ok = [](const std::string& f) {
+    std::string e = fs::path(f).extension().string();
+    for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e == ".obj" || e == ".off" || e == ".ply";
+  };
+  if (!o.out.empty() && !ext_ok(o.out)) throw UsageError("--out '" + o.out + "' must end in .obj, .off or .ply");
+  return o;
+}
+
+std::vector<std::string> g_notices;
+void notice(const std::string& s) {
+  std::cerr << "simplify: " << s << "\n";
+  g_notices.push_back(s);
+}
+
+/// Reads the input as a triangle mesh. INTERIM: OpenMesh's reader with its non-manifold marks;
+/// to be replaced with the geometry core's validating reader (issue 6).
+TriMesh load_input(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError("input '" + path + "' does not exist");
+  if (fs::is_directory(path, ec)) throw InputError("input '" + path + "' is a directory, not a mesh file");
+  if (fs::file_size(path, ec) == 0) throw InputError("input '" + path + "' is empty");
+  PolyMesh poly;
+  poly.request_face_status();
+  OpenMesh::IO::Options opt;
+  if (!OpenMesh::IO::read_mesh(poly, path, opt))
+    throw InputError("input '" + path + "' could not be read as an OBJ, OFF or PLY mesh");
+  std::size_t nonmanifold = 0, polygons = 0;
+  for (auto f : poly.faces()) {
+    if (poly.status(f).fixed_nonmanifold()) ++nonmanifold;
+    if (poly.valence(f) != 3) ++polygons;
+  }
+  if (nonmanifold > 0)
+    throw InputError("input '" + path + "' is not a manifold (" + std::to_string(nonmanifold) +
+                     " faces on non-manifold edges or vertices); repair it first");
+  if (poly.n_faces() == 0) throw InputError("input '" + path + "' has no faces");
+  TriMesh mesh;
+  std::vector<TriMesh::VertexHandle> map(poly.n_vertices());
+  std::size_t unused = 0;
+  for (auto v : poly.vertices()) {
+    if (poly.is_isolated(v)) {
+      ++unused;
+      continue;
+    }
+    map[v.idx()] = mesh.add_vertex(poly.point(v));
+  }
+  for (auto f : poly.faces()) {
+    std::vector<TriMesh::VertexHandle> vs;
+    for (auto v : poly.fv_range(f)) vs.push_back(map[v.idx()]);
+    for (std::size_t k = 1; k + 1 < vs.size(); ++k)
+      if (!mesh.add_face(vs[0], vs[k], vs[k + 1]).is_valid())
+        throw InputError("input '" + path + "' is not a manifold after triangulating its polygons");
+  }
+  if (polygons) notice("triangulated " + std::to_string(polygons) + " polygon faces of '" + path + "'");
+  if (unused) notice("dropped " + std::to_string(unused) + " unreferenced vertices of '" + path + "'");
+  std::size_t boundary = 0;
+  for (auto e : mesh.edges())
+    if (mesh.is_boundary(e)) ++boundary;
+  if (boundary) notice("'" + path + "' has " + std::to_string(boundary) + " boundary edges; boundaries are kept in place");
+  mesh.update_normals();
+  return mesh;
+}
+
+void write_output(const TriMesh& mesh, const std::string& path) {
+  const fs::path target(path);
+  const fs::path tmp = target.parent_path() / (".simplify-" + std::to_string(::getpid()) + "-" +
+                                               target.filename().string());
+  OpenMesh::IO::Options opt;
+  if (!OpenMesh::IO::write_mesh(mesh, tmp.string(), opt, 12)) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw InputError("could not write output '" + path + "'");
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError("could not write output '" + path + "': " + ec.message());
+  }
+}
+
+class ProgressBar {
+ public:
+  ProgressBar() : tty_(::isatty(2) != 0), start_(std::chrono::steady_clock::now()) {}
+  void update(const std::string& stage, int level, int levels, double f) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (t < 1.0 && f < 1.0) return;  // short runs stay quiet
+    if (tty_) {
+      const int width = 30, full = static_cast<int>(f * width + 0.5);
+      std::fprintf(stderr, "\rlevel %d/%d %-10s [%s%s] %3d%%", level + 1, levels, stage.c_str(),
+                   std::string(full, '#').c_str(), std::string(width - full, ' ').c_str(), static_cast<int>(f * 100));
+      dirty_ = true;
+    } else if (stage != last_stage_ || level != last_level_) {
+      std::fprintf(stderr, "simplify: level %d/%d %s (%.1f s)\n", level + 1, levels, stage.c_str(), t);
+    }
+    last_stage_ = stage;
+    last_level_ = level;
+  }
+  void done() {
+    if (dirty_) std::fprintf(stderr, "\n");
+    dirty_ = false;
+  }
+
+ private:
+  bool tty_, dirty_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::string last_stage_;
+  int last_level_ = -1;
+};
+
+int run(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TriMesh mesh = load_input(o.in);
+  const TriMesh original = o.dist ? mesh : TriMesh();
+
+  MultilevelParams p;
+  p.percentage = *o.percentage;
+  p.levels = o.iterations;
+  p.smoothing = !o.no_smoothing && o.smoothing_iterations > 0;
+  p.decimation = !o.no_decimation;
+  p.keep_curvature = o.keep_mc;
+  p.clustering = o.no_decimation || o.clustering == "move" ? ClusteringUse::move : ClusteringUse::guide;
+  p.flow.p = o.ple;
+  p.flow.lambda = o.lambda;
+  p.flow.adaptive = !o.no_adaptive;
+  p.flow.steps = o.smoothing_iterations;
+  p.decimate.exponents = o.exps;
+  p.decimate.sort = !o.no_sort;
+  p.decimate.optimal_placement = !o.no_optimal;
+  if (o.exps.all_zero()) notice("every shape-factor exponent is 0: all edges tie and collapse in index order");
+  ProgressBar bar;
+  p.progress = [&](const std::string& stage, int level, double f) { bar.update(stage, level, o.iterations, f); };
+  std::string ext = o.out.empty() ? ".off" : fs::path(o.out).extension().string();
+  std::vector<std::string> level_files;
+  if (!o.levels_out.empty())
+    p.on_level = [&](int level, const TriMesh& m) {
+      level_files.push_back(o.levels_out + std::to_string(level + 1) + ext);
+      write_output(m, level_files.back());
+    };
+  const MultilevelResult r = simplify_multilevel(mesh, p, fires::simplify_cli::interim_mean_curvature);
+  bar.done();
+  if (!r.reached_target)
+    notice("stopped at " + std::to_string(mesh.n_edges()) + " edges: no legal collapse left before the target of " +
+           std::to_string(r.target_edges));
+  if (!o.out.empty()) write_output(mesh, o.out);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json j;
+  j["in"] = o.in;
+  j["faces_in"] = r.faces_in;
+  j["faces_out"] = mesh.n_faces();
+  j["edges_in"] = r.edges_in;
+  j["edges_out"] = mesh.n_edges();
+  j["vertices_in"] = r.vertices_in;
+  j["vertices_out"] = mesh.n_vertices();
+  j["target_edges"] = r.target_edges;
+  j["seconds"] = seconds;
+  if (!o.out.empty()) j["out"] = o.out;
+  if (!level_files.empty()) j["levels_out"] = level_files;
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto& l : r.levels)
+    levels.push_back({{"level", l.level + 1}, {"percentage", l.percentage}, {"target_edges", l.target_edges},
+                      {"edges", l.edges}, {"faces", l.faces}, {"refused", l.refused}});
+  j["levels"] = levels;
+  j["notices"] = g_notices;
+  std::printf("simplify: %zu -> %zu edges, %zu -> %zu faces in %.3f s\n", r.edges_in, mesh.n_edges(), r.faces_in,
+              mesh.n_faces(), seconds);
+  if (o.dist) {
+    const SymmetricDistance d = hausdorff_symmetric(original, mesh);
+    std::printf("hausdorff max=%.9g mean=%.9g rms=%.9g\n", d.forward.max, d.forward.mean, d.forward.rms);
+    j["hausdorff"] = {{"max", d.forward.max}, {"mean", d.forward.mean}, {"rms", d.forward.rms}};
+    j["hausdorff_symmetric"] = {{"max", d.max}, {"backward_max", d.backward.max}};
+  }
+  if (o.json) std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse(argc, argv);
+    if (o.help) {
+      std::fputs(kUsage, stdout);
+      std::fputs(kHelp, stdout);
+      return 0;
+    }
+    return run(o);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "simplify: %s\n", e.what());
+    return 2;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "simplify: %s\n", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "simplify: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "simplify: internal error: %s\n", e.what());
+    return 1;
+  }
+}
