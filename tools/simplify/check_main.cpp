@@ -1,66 +1,49 @@
 // simplify-check — measures a simplified mesh against its original: the one-sided Hausdorff
-// measures of thesis eqs. 2.101–2.104 (and the reverse direction), manifoldness, faces flipped
-// against the original surface, and the smallest corner angles. Used by the simplify-table
-// experiment and the simplify tests.
+// measures of thesis eqs. 2.101–2.104 (and the reverse direction), manifoldness, orientation
+// against the original surface, fold-overs and the smallest corner angles. Used by the
+// simplify-table experiment and the simplify tests; it reads peers' outputs too, so the
+// simplified mesh may be non-manifold (that is reported, not refused).
 //   simplify-check --original A --simplified B [--json]
-#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "fires/geometry/mesh_io.hpp"
+#include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/simplify/hausdorff.hpp"
 
 using namespace fires::geometry;
 
 namespace {
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+const char* kHelp =
+    "usage: simplify-check --original A --simplified B [--json]\n"
+    "Compares a simplified mesh B with its original A (A is read with repair, e.g. unused\n"
+    "vertices dropped; B may be anything readable, its defects are reported):\n"
+    "  hausdorff            original vertices -> simplified surface, max/mean/rms (eqs. 2.101-2.104)\n"
+    "  hausdorff_backward   simplified vertices -> original surface\n"
+    "  manifold             B has no non-manifold edge or vertex, no inconsistent orientation\n"
+    "  flipped_faces        faces of B whose normal opposes the summed (area-weighted) normals\n"
+    "                       of the original vertices whose closest point lies on that face\n"
+    "  folds                edges of B whose two faces turn by more than 170 degrees\n"
+    "  min_angle            smallest corner angle of B and of A (radians in JSON, degrees in text)\n"
+    "--json prints one JSON object on the last line.\n";
+
+struct Triangle {
+  Vec3 a, b, c;
+  Vec3 normal() const { return (b - a) % (c - a); }
 };
 
-struct Loaded {
-  TriMesh mesh;
-  std::size_t nonmanifold_faces = 0;
-  std::size_t polygons = 0;
-};
-
-Loaded load(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError("'" + path + "' does not exist");
-  Loaded l;
-  PolyMesh poly;
-  poly.request_face_status();
-  if (!OpenMesh::IO::read_mesh(poly, path)) throw InputError("'" + path + "' could not be read as a mesh");
-  std::vector<TriMesh::VertexHandle> map(poly.n_vertices());
-  for (auto v : poly.vertices()) map[v.idx()] = l.mesh.add_vertex(poly.point(v));
-  for (auto f : poly.faces()) {
-    if (poly.status(f).fixed_nonmanifold()) ++l.nonmanifold_faces;
-    std::vector<TriMesh::VertexHandle> vs;
-    for (auto v : poly.fv_range(f)) vs.push_back(map[v.idx()]);
-    if (vs.size() != 3) ++l.polygons;
-    for (std::size_t k = 1; k + 1 < vs.size(); ++k)
-      if (!l.mesh.add_face(vs[0], vs[k], vs[k + 1]).is_valid()) ++l.nonmanifold_faces;
-  }
-  l.mesh.update_normals();
-  return l;
-}
-
-double min_angle(const TriMesh& m, TriMesh::FaceHandle f) {
-  Vec3 p[3];
-  int k = 0;
-  for (auto v : m.fv_range(f)) {
-    p[k] = m.point(v);
-    if (++k == 3) break;
-  }
+double min_angle(const Triangle& t) {
+  const Vec3 p[3] = {t.a, t.b, t.c};
   double best = M_PI;
   for (int i = 0; i < 3; ++i) {
     const Vec3 u = p[(i + 1) % 3] - p[i], w = p[(i + 2) % 3] - p[i];
-    const double a = std::atan2((u % w).norm(), OpenMesh::dot(u, w));
-    best = std::min(best, a);
+    best = std::min(best, std::atan2((u % w).norm(), OpenMesh::dot(u, w)));
   }
   return best;
 }
@@ -75,10 +58,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::puts("usage: simplify-check --original A --simplified B [--json]\n"
-                "Prints the one-sided Hausdorff measures (original vertices -> simplified surface,\n"
-                "eqs. 2.101-2.104, and the reverse), manifoldness, faces whose normal opposes the\n"
-                "original surface at their centroid, and the smallest corner angles (radians).");
+      std::fputs(kHelp, stdout);
       return 0;
     }
     if (a == "--json") json = true;
@@ -94,52 +74,107 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const Loaded a = load(original), b = load(simplified);
-    if (b.mesh.n_faces() == 0) throw InputError("'" + simplified + "' has no faces");
-    const SymmetricDistance d = hausdorff_symmetric(a.mesh, b.mesh);
-    // Orientation against the original: the normal of the original face closest to each
-    // simplified face's centroid.
-    const TriangleTree tree(a.mesh);
-    std::size_t flipped = 0, below_1deg = 0, boundary_edges = 0;
+    LoadOptions repair;
+    repair.repair = true;  // measure against the original's usable surface (unused vertices dropped, ...)
+    const TriMesh a = load_trimesh(original, repair).mesh;
+    PolygonSoup soup = read_polygon_soup(simplified);
+    const ValidationReport report = validate(soup);
+    triangulate(soup);
+    std::vector<std::array<int, 3>> tris;
+    for (const auto& f : soup.faces) {
+      bool ok = f.size() == 3;
+      for (int v : f) ok = ok && v >= 0 && v < static_cast<int>(soup.points.size());
+      if (ok) tris.push_back({f[0], f[1], f[2]});
+    }
+    if (tris.empty()) throw MeshInputError("'" + simplified + "' has no valid triangle");
+    const TriangleTree b_tree(soup.points, tris);
+    const TriangleTree a_tree(a);
+    const DistanceStats forward = distance_to_surface(surface_vertices(a), b_tree);
+    std::vector<Vec3> b_used;
+    {
+      std::vector<char> used(soup.points.size(), 0);
+      for (const auto& t : tris)
+        for (int v : t) used[v] = 1;
+      for (std::size_t i = 0; i < used.size(); ++i)
+        if (used[i]) b_used.push_back(soup.points[i]);
+    }
+    const DistanceStats backward = distance_to_surface(b_used, a_tree);
+
+    std::size_t flipped = 0, below_1deg = 0, folds = 0;
     double min_b = M_PI;
-    for (auto f : b.mesh.faces()) {
-      const Vec3 c = b.mesh.calc_face_centroid(f);
-      const auto hit = tree.closest(c);
-      const Vec3 n_orig = a.mesh.calc_face_normal(tree.face_handle(hit.triangle));
-      if (OpenMesh::dot(n_orig, b.mesh.calc_face_normal(f)) < 0) ++flipped;
-      const double ma = min_angle(b.mesh, f);
+    std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+    for (std::size_t k = 0; k < tris.size(); ++k) {
+      const Triangle t{soup.points[tris[k][0]], soup.points[tris[k][1]], soup.points[tris[k][2]]};
+      const double ma = min_angle(t);
       min_b = std::min(min_b, ma);
       if (ma < M_PI / 180.0) ++below_1deg;
+      for (int i = 0; i < 3; ++i) {
+        const int u = tris[k][i], v = tris[k][(i + 1) % 3];
+        edge_faces[{std::min(u, v), std::max(u, v)}].push_back(static_cast<int>(k));
+      }
+    }
+    const double cos_fold = std::cos(170.0 * M_PI / 180.0);
+    for (const auto& [e, fs] : edge_faces) {
+      if (fs.size() != 2) continue;
+      Vec3 n[2];
+      for (int i = 0; i < 2; ++i) {
+        const auto& t = tris[fs[i]];
+        n[i] = Triangle{soup.points[t[0]], soup.points[t[1]], soup.points[t[2]]}.normal();
+      }
+      const double l = n[0].norm() * n[1].norm();
+      if (l > 0 && OpenMesh::dot(n[0], n[1]) < cos_fold * l) ++folds;
     }
     double min_a = M_PI;
-    for (auto f : a.mesh.faces()) min_a = std::min(min_a, min_angle(a.mesh, f));
-    for (auto e : b.mesh.edges())
-      if (b.mesh.is_boundary(e)) ++boundary_edges;
-    std::size_t complex_vertices = 0;
-    for (auto v : b.mesh.vertices())
-      if (!b.mesh.is_manifold(v)) ++complex_vertices;
-    const bool manifold = b.nonmanifold_faces == 0 && complex_vertices == 0;
+    for (auto f : a.faces()) {
+      Vec3 p[3];
+      int k = 0;
+      for (auto v : a.fv_range(f)) p[k++] = a.point(v);
+      min_a = std::min(min_a, min_angle({p[0], p[1], p[2]}));
+    }
+    {
+      // Orientation against the original: each original vertex votes, with its area-weighted
+      // normal, for the simplified face it projects onto.
+      std::vector<Vec3> footprint(tris.size(), Vec3(0, 0, 0));
+      TriMesh an = a;
+      an.update_normals();
+      int hint = -1;
+      for (auto v : an.vertices()) {
+        if (an.is_isolated(v)) continue;
+        const auto hit = b_tree.closest(an.point(v), hint);
+        hint = hit.triangle;
+        footprint[hit.triangle] += an.normal(v);
+      }
+      for (std::size_t k = 0; k < tris.size(); ++k) {
+        const Triangle t{soup.points[tris[k][0]], soup.points[tris[k][1]], soup.points[tris[k][2]]};
+        if (OpenMesh::dot(footprint[k], t.normal()) < 0) ++flipped;
+      }
+    }
+    const bool manifold = report.non_manifold_edges == 0 && report.non_manifold_vertices == 0 &&
+                          report.inconsistent_edges == 0 && report.invalid_faces == 0 &&
+                          report.degenerate_faces == 0;
     nlohmann::json j = {{"original", original},
                         {"simplified", simplified},
-                        {"faces", b.mesh.n_faces()},
-                        {"edges", b.mesh.n_edges()},
-                        {"vertices", b.mesh.n_vertices()},
-                        {"hausdorff", stats(d.forward)},
-                        {"hausdorff_backward", stats(d.backward)},
-                        {"hausdorff_symmetric_max", d.max},
+                        {"faces", report.faces},
+                        {"edges", report.edges},
+                        {"vertices", report.vertices},
+                        {"hausdorff", stats(forward)},
+                        {"hausdorff_backward", stats(backward)},
+                        {"hausdorff_symmetric_max", std::max(forward.max, backward.max)},
                         {"manifold", manifold},
-                        {"nonmanifold_faces", b.nonmanifold_faces},
-                        {"boundary_edges", boundary_edges},
+                        {"problems", report.problems()},
+                        {"boundary_edges", report.boundary_edges},
+                        {"genus", report.genus},
                         {"flipped_faces", flipped},
+                        {"folds", folds},
                         {"min_angle", min_b},
                         {"min_angle_original", min_a},
                         {"faces_below_1deg", below_1deg}};
-    std::printf("hausdorff max=%.9g mean=%.9g rms=%.9g\n", d.forward.max, d.forward.mean, d.forward.rms);
-    std::printf("manifold=%s flipped=%zu min_angle=%.4f deg (original %.4f deg) below_1deg=%zu\n",
-                manifold ? "yes" : "no", flipped, min_b * 180 / M_PI, min_a * 180 / M_PI, below_1deg);
+    std::printf("hausdorff max=%.9g mean=%.9g rms=%.9g\n", forward.max, forward.mean, forward.rms);
+    std::printf("manifold=%s flipped=%zu folds=%zu min_angle=%.4f deg (original %.4f deg) below_1deg=%zu\n",
+                manifold ? "yes" : "no", flipped, folds, min_b * 180 / M_PI, min_a * 180 / M_PI, below_1deg);
     if (json) std::printf("%s\n", j.dump().c_str());
     return 0;
-  } catch (const InputError& e) {
+  } catch (const MeshInputError& e) {
     std::fprintf(stderr, "simplify-check: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -2,7 +2,6 @@
 // Appendix A "Simplification in Meshviz"). See tools/simplify/README.md.
 #include <unistd.h>
 
-#include <OpenMesh/Core/IO/MeshIO.hh>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -19,7 +18,9 @@
 
 #include "fires/geometry/simplify/hausdorff.hpp"
 #include "fires/geometry/simplify/multilevel_simplification.hpp"
-#include "interim_curvature.hpp"
+#include "fires/geometry/curvature.hpp"
+#include "fires/geometry/mesh_io.hpp"
+#include "fires/geometry/mesh_validation.hpp"
 
 namespace fs = std::filesystem;
 using namespace fires::geometry;
@@ -32,7 +33,7 @@ const char* kUsage =
     "       [--exp-curvature FLOAT] [--exp-valence FLOAT] [--exp-curvdiff FLOAT]\n"
     "       [--no-adaptive] [--out FILE] [--no-smoothing] [--no-decimation] [--no-sort]\n"
     "       [--keep-mc] [--no-optimal] [--dist] [--help]\n"
-    "       [--json] [--levels-out PREFIX] [--clustering guide|move]\n";
+    "       [--json] [--levels-out PREFIX] [--clustering guide|move] [--repair]\n";
 
 const char* kHelp =
     "parameters:\n"
@@ -87,6 +88,10 @@ const char* kHelp =
     "        Print a one-line JSON summary as the last line of standard output.\n"
     "    --levels-out PREFIX\n"
     "        Also write every intermediate mesh X^(k) as PREFIX<k>.<ext of --out, or off>.\n"
+    "    --repair\n"
+    "        Repair a defective input (non-manifold edges or vertices, unused vertices, duplicate\n"
+    "        or degenerate faces, inconsistent orientation) and report each change, instead of\n"
+    "        refusing it.\n"
     "    --clustering guide|move\n"
     "        How the smoothed (clustered) positions enter the decimation: 'guide' measures the\n"
     "        edge-length shape factor on them while vertices stay on the surface; 'move'\n"
@@ -98,9 +103,6 @@ const char* kHelp =
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 struct Options {
   std::string in, out, levels_out, clustering = "guide";
@@ -110,7 +112,7 @@ struct Options {
   double ple = 0.1, lambda = 1.0;
   ShapeExponents exps;
   bool no_adaptive = false, no_smoothing = false, no_decimation = false, no_sort = false;
-  bool keep_mc = false, no_optimal = false, dist = false, json = false, help = false;
+  bool keep_mc = false, no_optimal = false, dist = false, json = false, help = false, repair = false;
 };
 
 double parse_double(const std::string& opt, const std::string& s) {
@@ -136,6 +138,7 @@ Options parse(int argc, char** argv) {
       {"--no-adaptive", &o.no_adaptive}, {"--no-smoothing", &o.no_smoothing}, {"--no-decimation", &o.no_decimation},
       {"--no-sort", &o.no_sort},         {"--keep-mc", &o.keep_mc},           {"--no-optimal", &o.no_optimal},
       {"--dist", &o.dist},               {"--json", &o.json},                 {"--help", &o.help},
+      {"--repair", &o.repair},
       {"-h", &o.help}};
   for (int i = 1; i < argc; ++i) {
     std::string arg = argv[i], value;
@@ -182,12 +185,8 @@ Options parse(int argc, char** argv) {
   if (o.lambda < 0) throw UsageError("--lambda must not be negative");
   if (o.clustering != "guide" && o.clustering != "move")
     throw UsageError("--clustering must be 'guide' or 'move', got '" + o.clustering + "'");
-  auto ext_ok = [](const std::string& f) {
-    std::string e = fs::path(f).extension().string();
-    for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e == ".obj" || e == ".off" || e == ".ply";
-  };
-  if (!o.out.empty() && !ext_ok(o.out)) throw UsageError("--out '" + o.out + "' must end in .obj, .off or .ply");
+  if (!o.out.empty() && !is_supported_mesh_extension(o.out))
+    throw UsageError("--out '" + o.out + "' must end in .obj, .off, .ply or .stl");
   return o;
 }
 
@@ -197,70 +196,32 @@ void notice(const std::string& s) {
   g_notices.push_back(s);
 }
 
-/// Reads the input as a triangle mesh. INTERIM: OpenMesh's reader with its non-manifold marks;
-/// to be replaced with the geometry core's validating reader (issue 6).
-TriMesh load_input(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError("input '" + path + "' does not exist");
-  if (fs::is_directory(path, ec)) throw InputError("input '" + path + "' is a directory, not a mesh file");
-  if (fs::file_size(path, ec) == 0) throw InputError("input '" + path + "' is empty");
-  PolyMesh poly;
-  poly.request_face_status();
-  OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::read_mesh(poly, path, opt))
-    throw InputError("input '" + path + "' could not be read as an OBJ, OFF or PLY mesh");
-  std::size_t nonmanifold = 0, polygons = 0;
-  for (auto f : poly.faces()) {
-    if (poly.status(f).fixed_nonmanifold()) ++nonmanifold;
-    if (poly.valence(f) != 3) ++polygons;
-  }
-  if (nonmanifold > 0)
-    throw InputError("input '" + path + "' is not a manifold (" + std::to_string(nonmanifold) +
-                     " faces on non-manifold edges or vertices); repair it first");
-  if (poly.n_faces() == 0) throw InputError("input '" + path + "' has no faces");
-  TriMesh mesh;
-  std::vector<TriMesh::VertexHandle> map(poly.n_vertices());
-  std::size_t unused = 0;
-  for (auto v : poly.vertices()) {
-    if (poly.is_isolated(v)) {
-      ++unused;
-      continue;
-    }
-    map[v.idx()] = mesh.add_vertex(poly.point(v));
-  }
-  for (auto f : poly.faces()) {
-    std::vector<TriMesh::VertexHandle> vs;
-    for (auto v : poly.fv_range(f)) vs.push_back(map[v.idx()]);
-    for (std::size_t k = 1; k + 1 < vs.size(); ++k)
-      if (!mesh.add_face(vs[0], vs[k], vs[k + 1]).is_valid())
-        throw InputError("input '" + path + "' is not a manifold after triangulating its polygons");
-  }
-  if (polygons) notice("triangulated " + std::to_string(polygons) + " polygon faces of '" + path + "'");
-  if (unused) notice("dropped " + std::to_string(unused) + " unreferenced vertices of '" + path + "'");
-  std::size_t boundary = 0;
-  for (auto e : mesh.edges())
-    if (mesh.is_boundary(e)) ++boundary;
-  if (boundary) notice("'" + path + "' has " + std::to_string(boundary) + " boundary edges; boundaries are kept in place");
-  mesh.update_normals();
-  return mesh;
+/// Reads, validates and (with --repair) repairs the input through the geometry core's reader;
+/// polygons are triangulated. Reports what happened on stderr.
+TriMesh load_input(const std::string& path, bool repair) {
+  LoadOptions lo;
+  lo.repair = repair;
+  LoadedTriMesh l = load_trimesh(path, lo);  // throws MeshInputError with one sentence
+  if (l.triangulated_polygons)
+    notice("triangulated " + std::to_string(l.triangulated_polygons) + " polygon faces of '" + path + "'");
+  for (const auto& c : l.repair.changes) notice("repaired '" + path + "': " + c);
+  if (l.result.boundary_edges)
+    notice("'" + path + "' has " + std::to_string(l.result.boundary_edges) + " boundary edges in " +
+           std::to_string(l.result.boundary_loops) + " loops; boundary vertices stay on the boundary");
+  l.mesh.update_normals();
+  return std::move(l.mesh);
 }
 
 void write_output(const TriMesh& mesh, const std::string& path) {
-  const fs::path target(path);
-  const fs::path tmp = target.parent_path() / (".simplify-" + std::to_string(::getpid()) + "-" +
-                                               target.filename().string());
-  OpenMesh::IO::Options opt;
-  if (!OpenMesh::IO::write_mesh(mesh, tmp.string(), opt, 12)) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw InputError("could not write output '" + path + "'");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw InputError("could not write output '" + path + "': " + ec.message());
-  }
+  WriteOptions wo;
+  wo.binary = false;
+  wo.precision = 17;
+  write_mesh(mesh, path, wo);  // temp file + rename; throws MeshInputError or runtime_error
+}
+
+std::vector<double> curvature_of(const TriMesh& mesh) {
+  const Eigen::VectorXd h = mean_curvature(mesh);  // H = κ1 + κ2 (eq. 1.28)
+  return std::vector<double>(h.data(), h.data() + h.size());
 }
 
 class ProgressBar {
@@ -294,7 +255,7 @@ class ProgressBar {
 
 int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  TriMesh mesh = load_input(o.in);
+  TriMesh mesh = load_input(o.in, o.repair);
   const TriMesh original = o.dist ? mesh : TriMesh();
 
   MultilevelParams p;
@@ -321,7 +282,7 @@ int run(const Options& o) {
       level_files.push_back(o.levels_out + std::to_string(level + 1) + ext);
       write_output(m, level_files.back());
     };
-  const MultilevelResult r = simplify_multilevel(mesh, p, fires::simplify_cli::interim_mean_curvature);
+  const MultilevelResult r = simplify_multilevel(mesh, p, curvature_of);
   bar.done();
   if (!r.reached_target)
     notice("stopped at " + std::to_string(mesh.n_edges()) + " edges: no legal collapse left before the target of " +
@@ -373,7 +334,7 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "simplify: %s\n", e.what());
     return 2;
-  } catch (const InputError& e) {
+  } catch (const MeshInputError& e) {
     std::fprintf(stderr, "simplify: %s\n", e.what());
     return 2;
   } catch (const std::invalid_argument& e) {

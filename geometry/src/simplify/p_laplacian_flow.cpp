@@ -38,8 +38,8 @@ std::vector<Vec3> p_laplacian_flow(const TriMesh& mesh, const std::vector<double
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) data(i, c) = out[i][c] * inv;
   f = data;
-  std::vector<double> h(n);
-  for (int i = 0; i < n; ++i) h[i] = std::abs(mean_curvature[i]) * ebar;
+  std::vector<double> h(n);  // signed H in units of 1/ē (w3); its magnitude sets Λ
+  for (int i = 0; i < n; ++i) h[i] = mean_curvature[i] * ebar;
 
   // Edge list (i < j) with the weights w of the chosen family.
   struct Edge {
@@ -79,7 +79,7 @@ std::vector<Vec3> p_laplacian_flow(const TriMesh& mesh, const std::vector<double
     if (mesh.is_boundary(v) || mesh.is_isolated(v)) fixed[v.idx()] = 1;
   Eigen::VectorXd fidelity(n);
   for (int i = 0; i < n; ++i)
-    fidelity[i] = prm.adaptive ? prm.lambda * std::sqrt(h[i] + prm.epsilon) : prm.lambda;  // eq. 2.98 / 2.97
+    fidelity[i] = prm.adaptive ? prm.lambda * std::sqrt(std::abs(h[i]) + prm.epsilon) : prm.lambda;  // eq. 2.98 / 2.97
 
   const double dt = prm.time_step;
   std::vector<double> grad_sq(n), b(n), degree(n, 0.0);
@@ -134,7 +134,8 @@ std::vector<Vec3> p_laplacian_flow(const TriMesh& mesh, const std::vector<double
     if (!next.allFinite()) throw std::runtime_error("p_laplacian_flow: the linear solve diverged");
     f = next;
   }
-  for (int i = 0; i < n; ++i) out[i] = Vec3(f(i, 0), f(i, 1), f(i, 2)) * ebar;
+  for (int i = 0; i < n; ++i)
+    if (!fixed[i]) out[i] = Vec3(f(i, 0), f(i, 1), f(i, 2)) * ebar;
   return out;
 }
 

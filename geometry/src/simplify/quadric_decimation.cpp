@@ -29,11 +29,26 @@ double max_corner_cos(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::max({ca_, cb_, cc_});
 }
 
+struct Limits;
+Limits limits(const DecimationParams& p);
+
+struct Limits {
+  double cos_normal;     // cos(max_normal_change)
+  double cos_min_angle;  // cos(min_angle)
+  double cos_fold;       // cos(max_fold_angle)
+};
+
 /// Geometric checks of moving the survivor of collapse h to x (faces other than the two that
 /// vanish). Shared by the decimation and collapse_is_legal.
-bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, double cos_normal, double cos_min_angle) {
+bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, const Limits& lim) {
   const VH v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   const FH fl = m.face_handle(h), fr = m.face_handle(m.opposite_halfedge_handle(h));
+  struct Ring {
+    FH f;
+    Vec3 n_old, n_new;
+  };
+  Ring ring[64];
+  int nring = 0;
   for (VH v : {v0, v1}) {
     for (auto f : m.vf_range(v)) {
       if (f == fl || f == fr) continue;
@@ -48,13 +63,60 @@ bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, double cos_normal, doubl
       const Vec3 n_new = (q[1] - q[0]) % (q[2] - q[0]);
       const double l_old = n_old.norm(), l_new = n_new.norm();
       if (!(l_new > 0)) return false;
-      if (l_old > 0 && OpenMesh::dot(n_old, n_new) < cos_normal * l_old * l_new) return false;
+      if (l_old > 0 && OpenMesh::dot(n_old, n_new) < lim.cos_normal * l_old * l_new) return false;
       const double c_new = max_corner_cos(q[0], q[1], q[2]);
-      if (c_new > cos_min_angle && c_new > max_corner_cos(p[0], p[1], p[2])) return false;
       if (c_new >= 1.0) return false;
+      if (c_new > lim.cos_min_angle && c_new > max_corner_cos(p[0], p[1], p[2])) return false;
+      if (nring == 64) return false;  // a vertex of valence > 60: leave it alone
+      ring[nring++] = {f, n_old, n_new};
     }
   }
+  if (lim.cos_fold <= -1.0) return true;
+  // Fold-overs: adjacent faces may not turn by more than the fold angle unless they already did
+  // (and then not further).
+  auto lookup = [&](FH g, Vec3& n_old, Vec3& n_new) {
+    for (int i = 0; i < nring; ++i)
+      if (ring[i].f == g) {
+        n_old = ring[i].n_old;
+        n_new = ring[i].n_new;
+        return;
+      }
+    n_old = n_new = m.calc_face_normal(g);
+  };
+  auto folds = [&](const Vec3& a_old, const Vec3& a_new, const Vec3& b_old, const Vec3& b_new) {
+    const double ln = a_new.norm() * b_new.norm(), lo = a_old.norm() * b_old.norm();
+    if (!(ln > 0)) return true;
+    const double c_new = OpenMesh::dot(a_new, b_new) / ln;
+    if (c_new >= lim.cos_fold) return false;
+    const double c_old = lo > 0 ? OpenMesh::dot(a_old, b_old) / lo : 1.0;
+    return c_new < c_old;  // already folded: may not get worse
+  };
+  for (int i = 0; i < nring; ++i) {
+    for (auto hf : m.fh_range(ring[i].f)) {
+      const FH g = m.face_handle(m.opposite_halfedge_handle(hf));
+      if (!g.is_valid() || g == fl || g == fr) continue;
+      Vec3 g_old, g_new;
+      lookup(g, g_old, g_new);
+      if (folds(ring[i].n_old, ring[i].n_new, g_old, g_new)) return false;
+    }
+  }
+  // Faces that become neighbours when a vanishing face's two other edges merge.
+  for (HH side : {h, m.opposite_halfedge_handle(h)}) {
+    if (!m.face_handle(side).is_valid()) continue;
+    const FH g1 = m.face_handle(m.opposite_halfedge_handle(m.next_halfedge_handle(side)));
+    const FH g2 = m.face_handle(m.opposite_halfedge_handle(m.prev_halfedge_handle(side)));
+    if (!g1.is_valid() || !g2.is_valid()) continue;
+    Vec3 a_old, a_new, b_old, b_new;
+    lookup(g1, a_old, a_new);
+    lookup(g2, b_old, b_new);
+    if (folds(a_old, a_new, b_old, b_new)) return false;
+  }
   return true;
+}
+
+Limits limits(const DecimationParams& p) {
+  return {std::cos(p.max_normal_change), std::cos(p.min_angle),
+          p.max_fold_angle >= M_PI ? -1.0 : std::cos(p.max_fold_angle)};
 }
 
 /// Binary min-heap of edge indices keyed by penalty, with each edge's slot recorded so a
@@ -143,8 +205,7 @@ class Decimator {
     check(f_.curvature.size(), "the curvature field");
     check(f_.guide.size(), "the guide-position field");
     if (f_.quadrics.empty()) f_.quadrics = vertex_quadrics(m_, p_);
-    cos_normal_ = std::cos(p_.max_normal_change);
-    cos_min_angle_ = std::cos(p_.min_angle);
+    limits_ = limits(p_);
     const std::size_t ne = m_.n_edges();
     blocked_.assign(ne, 0);
     penalty_.assign(ne, kInf);
@@ -182,7 +243,7 @@ class Decimator {
     r.edges_after = live_edges_;
     r.collapses = collapses_;
     r.refused = refused_;
-    r.reached_target = live_edges_ <= target_;
+    r.reached_target = !above_target();
     finish();
     return r;
   }
@@ -252,6 +313,10 @@ class Decimator {
     return w;
   }
 
+  /// One more collapse (three edges on a closed mesh) would still bring the count closer to
+  /// the target: stop at the count nearest to it, never more than one edge above.
+  bool above_target() const { return live_edges_ > target_ + 1; }
+
   void refresh(EH e) {
     const int ei = e.idx();
     raw_[ei] = measure(e);
@@ -270,7 +335,7 @@ class Decimator {
     const VH a = m_.from_vertex_handle(pref), b = m_.to_vertex_handle(pref);
     const bool forced = m_.is_boundary(a) != m_.is_boundary(b);
     for (HH h : {pref, m_.opposite_halfedge_handle(pref)}) {
-      if (m_.is_collapse_ok(h) && geometry_ok(m_, h, x, cos_normal_, cos_min_angle_)) {
+      if (m_.is_collapse_ok(h) && geometry_ok(m_, h, x, limits_)) {
         collapse(h, x);
         return true;
       }
@@ -326,7 +391,7 @@ class Decimator {
     heap_.reserve(live_edges_);
     for (auto e : m_.edges())
       if (penalty_[e.idx()] < kInf) heap_.set(e.idx(), penalty_[e.idx()]);
-    while (live_edges_ > target_ && !heap_.empty()) {
+    while (above_target() && !heap_.empty()) {
       const int e = heap_.top();
       heap_.remove(e);
       if (!try_collapse(e)) {
@@ -341,7 +406,7 @@ class Decimator {
   /// at or below it (penalties are kept current as the neighbourhoods change).
   void run_threshold() {
     std::vector<double> values;
-    while (live_edges_ > target_) {
+    while (above_target()) {
       values.clear();
       for (auto e : m_.edges())
         if (penalty_[e.idx()] < kInf && !blocked_[e.idx()]) values.push_back(penalty_[e.idx()]);
@@ -352,7 +417,7 @@ class Decimator {
       const double threshold = values[k];
       const std::size_t before = collapses_;
       const auto ne = static_cast<int>(m_.n_edges());
-      for (int ei = 0; ei < ne && live_edges_ > target_; ++ei) {
+      for (int ei = 0; ei < ne && above_target(); ++ei) {
         if (m_.status(EH(ei)).deleted() || blocked_[ei] || !(penalty_[ei] <= threshold)) continue;
         if (!try_collapse(ei)) {
           blocked_[ei] = 1;
@@ -384,7 +449,7 @@ class Decimator {
   TriMesh& m_;
   const DecimationParams& p_;
   VertexFields& f_;
-  double cos_normal_ = 0, cos_min_angle_ = 1;
+  Limits limits_{};
   std::vector<char> blocked_;
   std::vector<double> penalty_;
   std::vector<Vec3> position_;
@@ -453,7 +518,7 @@ bool collapse_is_legal(TriMesh& mesh, TriMesh::HalfedgeHandle h, const Vec3& pos
   if (mesh.is_boundary(a) && !mesh.is_boundary(b)) return false;  // boundary vertex must survive
   if (mesh.is_boundary(a) && mesh.is_boundary(b) && !mesh.is_boundary(mesh.edge_handle(h))) return false;
   if (!mesh.is_collapse_ok(h)) return false;
-  return geometry_ok(mesh, h, position, std::cos(params.max_normal_change), std::cos(params.min_angle));
+  return geometry_ok(mesh, h, position, limits(params));
 }
 
 }  // namespace fires::geometry

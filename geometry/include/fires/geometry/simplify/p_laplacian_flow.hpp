@@ -47,8 +47,8 @@ struct PLaplacianParams {
 };
 
 /// New positions (indexed by vertex index) after `params.steps` time steps of the flow
-/// starting from the mesh's positions (f^δ). `mean_curvature` holds H per vertex (signed or
-/// not; its magnitude is used). Throws std::invalid_argument when its size is not the vertex
+/// starting from the mesh's positions (f^δ). `mean_curvature` holds the signed H per vertex
+/// (w3 compares signed values; Λ uses |H|). Throws std::invalid_argument when its size is not the vertex
 /// count or a parameter is out of range (p ≤ 0, steps < 0, dt ≤ 0, ε ≤ 0, σ ≤ 0, λ < 0).
 std::vector<Vec3> p_laplacian_flow(const TriMesh& mesh, const std::vector<double>& mean_curvature,
                                    const PLaplacianParams& params = {});

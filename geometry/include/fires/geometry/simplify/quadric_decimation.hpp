@@ -15,7 +15,8 @@
 // Legality (a refused collapse is skipped and re-examined when its neighbourhood changes):
 // the link condition and OpenMesh's boundary rules (the output stays an oriented 2-manifold);
 // no surviving face may turn by more than `max_normal_change`, become degenerate, or get a
-// corner angle below `min_angle` unless it already had one that small; an interior vertex
+// corner angle below `min_angle` unless it already had one that small; no two adjacent faces
+// may fold onto each other (turn by more than `max_fold_angle`) unless they already did; an interior vertex
 // collapses into a boundary vertex (and stays there), and two boundary vertices only along a
 // boundary edge.
 #pragma once
@@ -55,6 +56,9 @@ struct DecimationParams {
   double boundary_weight = 1.0;
   /// Largest allowed change of a face normal in one collapse (radians).
   double max_normal_change = 1.0471975511965976;  // 60°
+  /// Largest allowed turn between the normals of two adjacent faces after a collapse
+  /// (radians; π disables the test); pairs already beyond it may not turn further.
+  double max_fold_angle = 2.792526803190927;  // 160°
   /// Smallest allowed corner angle of a face created by a collapse (radians); a face that
   /// already had a smaller one may keep it but not get worse.
   double min_angle = 0.017453292519943295;  // 1°
@@ -85,8 +89,9 @@ struct DecimationResult {
 /// Builds the quadric of every vertex of `mesh` from its incident faces and boundary edges.
 std::vector<Quadric> vertex_quadrics(const TriMesh& mesh, const DecimationParams& params);
 
-/// Collapses edges of `mesh` until it has at most `target_edges` edges or no legal collapse
-/// is left (then reached_target is false). The mesh must be a triangle mesh with status
+/// Collapses edges of `mesh` until its edge count is the one nearest `target_edges` that the
+/// collapses can reach (at most one edge above it; a collapse removes three edges of a closed
+/// mesh, two on a boundary) or no legal collapse is left (then reached_target is false). The mesh must be a triangle mesh with status
 /// attributes; it is garbage-collected on return and `fields` follow the new indices.
 /// Throws std::invalid_argument when a non-empty field has the wrong size.
 DecimationResult decimate(TriMesh& mesh, std::size_t target_edges, const DecimationParams& params,
