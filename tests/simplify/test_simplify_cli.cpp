@@ -298,7 +298,8 @@ TEST_CASE("every App. A switch runs; --levels-out writes each level") {
                                              {"--no-smoothing"},
                                              {"--smoothing-iterations", "1", "--exp-length", "1", "--exp-garland", "1"},
                                              {"--exp-curvature", "0.5", "--exp-valence", "0.5", "--exp-curvdiff", "0.5"},
-                                             {"--clustering", "move", "--exp-length", "1"}}) {
+                                             {"--clustering", "move", "--exp-length", "1"},
+                                             {"--clustering", "surface"}}) {
     std::vector<std::string> args = {"--in", in, "--percentage", "90", "--out", dir / "o.off", "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     const Run r = run(args);

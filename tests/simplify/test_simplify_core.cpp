@@ -178,7 +178,7 @@ TEST_CASE("decimation reaches its edge target and leaves a closed manifold witho
 }
 
 TEST_CASE("a cube simplified keeps its 8 corners and its flat sides") {
-  for (const char* mode : {"default", "no-optimal", "no-sort", "thesis"}) {
+  for (const char* mode : {"default", "no-optimal", "no-sort", "thesis", "surface"}) {
     CAPTURE(mode);
     TriMesh cube = fires::test::make_cube_grid(8);  // 768 faces
     const TriMesh original = cube;
@@ -190,6 +190,7 @@ TEST_CASE("a cube simplified keeps its 8 corners and its flat sides") {
       p.levels = 3;
       p.decimate.exponents.length = 1;
     }
+    if (std::string(mode) == "surface") p.clustering = ClusteringUse::surface;  // corners cannot move
     const MultilevelResult r = simplify_multilevel(cube, p, curvature);
     CHECK(r.reached_target);
     CHECK(cube.n_edges() <= r.target_edges + 1);

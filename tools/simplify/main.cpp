@@ -33,7 +33,7 @@ const char* kUsage =
     "       [--exp-curvature FLOAT] [--exp-valence FLOAT] [--exp-curvdiff FLOAT]\n"
     "       [--no-adaptive] [--out FILE] [--no-smoothing] [--no-decimation] [--no-sort]\n"
     "       [--keep-mc] [--no-optimal] [--dist] [--help]\n"
-    "       [--json] [--levels-out PREFIX] [--clustering guide|move] [--repair]\n";
+    "       [--json] [--levels-out PREFIX] [--clustering guide|surface|move] [--repair]\n";
 
 const char* kHelp =
     "parameters:\n"
@@ -70,6 +70,7 @@ const char* kHelp =
     "        Disable sorting of edges in decimation. Enable threshold-based decimation.\n"
     "    --no-smoothing\n"
     "        Do not perform the smoothing step in each simplification iteration.\n"
+    "        (With the default --clustering guide and --exp-length 0 it is skipped anyway.)\n"
     "    --no-decimation\n"
     "        Do not perform the decimation step in each simplification iteration (the output is\n"
     "        then the smoothed mesh).\n"
@@ -92,10 +93,13 @@ const char* kHelp =
     "        Repair a defective input (non-manifold edges or vertices, unused vertices, duplicate\n"
     "        or degenerate faces, inconsistent orientation) and report each change, instead of\n"
     "        refusing it.\n"
-    "    --clustering guide|move\n"
+    "    --clustering guide|surface|move\n"
     "        How the smoothed (clustered) positions enter the decimation: 'guide' measures the\n"
-    "        edge-length shape factor on them while vertices stay on the surface; 'move'\n"
-    "        decimates the moved mesh itself. (Default: guide)\n"
+    "        edge-length shape factor on them while the vertices stay where they are (so with\n"
+    "        --exp-length 0 the smoothing step is skipped: nothing would read it); 'surface'\n"
+    "        moves the vertices only along the directions in which their quadric is flat;\n"
+    "        'move' decimates the moved mesh itself (the thesis's literal reading).\n"
+    "        (Default: guide)\n"
     "    --help\n"
     "        Print this help.\n"
     "example: simplify --in dinosaur.obj --percentage 80 --iterations 2 --out simplified.obj\n";
@@ -183,8 +187,8 @@ Options parse(int argc, char** argv) {
   if (o.smoothing_iterations < 0) throw UsageError("--smoothing-iterations must not be negative");
   if (!(o.ple > 0)) throw UsageError("--ple must be greater than 0");
   if (o.lambda < 0) throw UsageError("--lambda must not be negative");
-  if (o.clustering != "guide" && o.clustering != "move")
-    throw UsageError("--clustering must be 'guide' or 'move', got '" + o.clustering + "'");
+  if (o.clustering != "guide" && o.clustering != "move" && o.clustering != "surface")
+    throw UsageError("--clustering must be 'guide', 'surface' or 'move', got '" + o.clustering + "'");
   if (!o.out.empty() && !is_supported_mesh_extension(o.out))
     throw UsageError("--out '" + o.out + "' must end in .obj, .off, .ply or .stl");
   return o;
@@ -264,7 +268,9 @@ int run(const Options& o) {
   p.smoothing = !o.no_smoothing && o.smoothing_iterations > 0;
   p.decimation = !o.no_decimation;
   p.keep_curvature = o.keep_mc;
-  p.clustering = o.no_decimation || o.clustering == "move" ? ClusteringUse::move : ClusteringUse::guide;
+  p.clustering = o.no_decimation || o.clustering == "move" ? ClusteringUse::move
+                 : o.clustering == "surface"                ? ClusteringUse::surface
+                                                            : ClusteringUse::guide;
   p.flow.p = o.ple;
   p.flow.lambda = o.lambda;
   p.flow.adaptive = !o.no_adaptive;

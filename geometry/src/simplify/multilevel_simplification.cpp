@@ -3,7 +3,31 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Dense>
+
 namespace fires::geometry {
+
+namespace {
+
+/// The part of displacement d along the directions in which quadric q is flat (eigenvalues of
+/// its 3×3 part at most `flatness` times the largest): the tangent plane of a smooth or flat
+/// region, the line of a crease, nothing at a corner.
+Vec3 flat_part(const Quadric& q, const Vec3& d, double flatness) {
+  Eigen::Matrix3d a;
+  a << q.a00(), q.a01(), q.a02(), q.a01(), q.a11(), q.a12(), q.a02(), q.a12(), q.a22();
+  const double scale = a.cwiseAbs().maxCoeff();
+  if (!(scale > 0)) return d;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(a / scale);
+  const double lmax = es.eigenvalues().cwiseAbs().maxCoeff();
+  const Eigen::Vector3d dv(d[0], d[1], d[2]);
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    if (es.eigenvalues()[i] <= flatness * lmax) out += es.eigenvectors().col(i) * es.eigenvectors().col(i).dot(dv);
+  return Vec3(out[0], out[1], out[2]);
+}
+
+}  // namespace
 
 std::vector<double> level_percentages(int levels, double percentage) {
   if (levels < 1) throw std::invalid_argument("the number of levels must be at least 1");
@@ -32,7 +56,11 @@ MultilevelResult simplify_multilevel(TriMesh& mesh, const MultilevelParams& para
 
   VertexFields fields;
   fields.quadrics = vertex_quadrics(mesh, params.decimate);
-  const bool need_curvature = params.smoothing || params.decimate.exponents.curvature != 0 ||
+  // In guide mode the clustered positions feed only the length factor: with its exponent 0
+  // nothing reads them, so the flow is skipped (it could not change the result).
+  const bool run_flow = params.smoothing && (params.clustering != ClusteringUse::guide ||
+                                             (params.decimation && params.decimate.exponents.length != 0));
+  const bool need_curvature = run_flow || params.decimate.exponents.curvature != 0 ||
                               params.decimate.exponents.curvdiff != 0;
   double removed = 0;
   for (int k = 0; k < params.levels; ++k) {
@@ -48,11 +76,16 @@ MultilevelResult simplify_multilevel(TriMesh& mesh, const MultilevelParams& para
     }
     // X̃^(k) = Clusterize(X^(k), H_k).
     fields.guide.clear();
-    if (params.smoothing) {
+    if (run_flow) {
       if (params.progress) params.progress("clustering", k, 0.0);
       std::vector<Vec3> moved = p_laplacian_flow(mesh, fields.curvature, params.flow);
       if (params.clustering == ClusteringUse::move) {
         for (auto v : mesh.vertices()) mesh.set_point(v, moved[v.idx()]);
+        mesh.update_normals();
+      } else if (params.clustering == ClusteringUse::surface) {
+        for (auto v : mesh.vertices())
+          mesh.set_point(v, mesh.point(v) + flat_part(fields.quadrics[v.idx()], moved[v.idx()] - mesh.point(v),
+                                                      params.surface_flatness));
         mesh.update_normals();
       } else {
         fields.guide = std::move(moved);

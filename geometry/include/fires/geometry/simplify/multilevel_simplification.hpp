@@ -12,6 +12,9 @@
 //
 // How the clustered positions X̃ enter Decimate is a choice the thesis leaves open:
 //  - ClusteringUse::move: the decimation runs on the moved mesh X̃ (the literal reading);
+//  - ClusteringUse::surface: the vertices move as the flow says, but only along the directions
+//    in which their quadric is flat (tangent plane, crease line; corners stay), so the
+//    clustering redistributes vertices over the surface without leaving it;
 //  - ClusteringUse::guide: X̃ only drives the edge-length shape factor of eq. 2.100 ("the edge
 //    length penalty carried out by the spatial clusterization flow") while the vertices stay
 //    on the surface; the quadric sets the positions of the collapsed vertices.
@@ -30,15 +33,19 @@
 
 namespace fires::geometry {
 
-enum class ClusteringUse { move, guide };
+enum class ClusteringUse { move, surface, guide };
 
 struct MultilevelParams {
   double percentage = 0;        ///< PER: percent of the original edges to remove, in (0, 100)
   int levels = 2;               ///< nlev (--iterations)
-  bool smoothing = true;        ///< run the clustering flow (--no-smoothing turns it off)
+  /// Run the clustering flow (--no-smoothing turns it off). In guide mode it runs only when the
+  /// length exponent is non-zero: otherwise nothing reads the clustered positions.
+  bool smoothing = true;
   bool decimation = true;       ///< run the decimation (--no-decimation turns it off)
   bool keep_curvature = false;  ///< --keep-mc: H from X_0, carried through the collapses
   ClusteringUse clustering = ClusteringUse::guide;
+  /// ClusteringUse::surface: eigenvalue ratio below which a quadric direction counts as flat.
+  double surface_flatness = 0.05;
   PLaplacianParams flow;
   DecimationParams decimate;
   /// Progress: stage name ("curvature", "clustering", "decimation") with level and fraction.
