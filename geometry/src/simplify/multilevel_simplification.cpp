@@ -56,6 +56,7 @@ MultilevelResult simplify_multilevel(TriMesh& mesh, const MultilevelParams& para
 
   VertexFields fields;
   fields.quadrics = vertex_quadrics(mesh, params.decimate);
+  fields.normals = vertex_normal_sums(mesh);
   // In guide mode the clustered positions feed only the length factor: with its exponent 0
   // nothing reads them, so the flow is skipped (it could not change the result).
   const bool run_flow = params.smoothing && (params.clustering != ClusteringUse::guide ||

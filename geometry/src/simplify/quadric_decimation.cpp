@@ -40,7 +40,8 @@ struct Limits {
 
 /// Geometric checks of moving the survivor of collapse h to x (faces other than the two that
 /// vanish). Shared by the decimation and collapse_is_legal.
-bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, const Limits& lim) {
+bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, const Limits& lim,
+                 const std::vector<Vec3>* original_normals = nullptr) {
   const VH v0 = m.from_vertex_handle(h), v1 = m.to_vertex_handle(h);
   const FH fl = m.face_handle(h), fr = m.face_handle(m.opposite_halfedge_handle(h));
   struct Ring {
@@ -67,6 +68,15 @@ bool geometry_ok(const TriMesh& m, HH h, const Vec3& x, const Limits& lim) {
       const double c_new = max_corner_cos(q[0], q[1], q[2]);
       if (c_new >= 1.0) return false;
       if (c_new > lim.cos_min_angle && c_new > max_corner_cos(p[0], p[1], p[2])) return false;
+      if (original_normals) {
+        // Orientation against the original surface the corners stand for: each vertex carries
+        // the area-weighted normals of the original faces merged into it.
+        const std::vector<Vec3>& on = *original_normals;
+        Vec3 sum = on[v0.idx()] + on[v1.idx()];
+        for (auto fv : m.fv_range(f))
+          if (fv != v0 && fv != v1) sum += on[fv.idx()];
+        if (OpenMesh::dot(sum, n_new) <= 0) return false;
+      }
       if (nring == 64) return false;  // a vertex of valence > 60: leave it alone
       ring[nring++] = {f, n_old, n_new};
     }
@@ -204,7 +214,9 @@ class Decimator {
     check(f_.quadrics.size(), "the quadric field");
     check(f_.curvature.size(), "the curvature field");
     check(f_.guide.size(), "the guide-position field");
+    check(f_.normals.size(), "the normal field");
     if (f_.quadrics.empty()) f_.quadrics = vertex_quadrics(m_, p_);
+    if (f_.normals.empty()) f_.normals = vertex_normal_sums(m_);
     limits_ = limits(p_);
     const std::size_t ne = m_.n_edges();
     blocked_.assign(ne, 0);
@@ -335,7 +347,7 @@ class Decimator {
     const VH a = m_.from_vertex_handle(pref), b = m_.to_vertex_handle(pref);
     const bool forced = m_.is_boundary(a) != m_.is_boundary(b);
     for (HH h : {pref, m_.opposite_halfedge_handle(pref)}) {
-      if (m_.is_collapse_ok(h) && geometry_ok(m_, h, x, limits_)) {
+      if (m_.is_collapse_ok(h) && geometry_ok(m_, h, x, limits_, &f_.normals)) {
         collapse(h, x);
         return true;
       }
@@ -350,6 +362,7 @@ class Decimator {
     if (m_.face_handle(h).is_valid()) ++removed;
     if (m_.face_handle(m_.opposite_halfedge_handle(h)).is_valid()) ++removed;
     f_.quadrics[v1.idx()] += f_.quadrics[v0.idx()];
+    f_.normals[v1.idx()] += f_.normals[v0.idx()];
     if (!f_.curvature.empty())
       f_.curvature[v1.idx()] = 0.5 * (f_.curvature[v0.idx()] + f_.curvature[v1.idx()]);
     if (!f_.guide.empty())
@@ -442,6 +455,7 @@ class Decimator {
     remap(f_.quadrics);
     remap(f_.curvature);
     remap(f_.guide);
+    remap(f_.normals);
     m_.remove_property(old);
     m_.update_normals();
   }
@@ -462,10 +476,27 @@ class Decimator {
 
 }  // namespace
 
+std::vector<Vec3> vertex_normal_sums(const TriMesh& mesh) {
+  std::vector<Vec3> n(mesh.n_vertices(), Vec3(0, 0, 0));
+  for (auto f : mesh.faces()) {
+    Vec3 p[3] = {Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0)};
+    VH v[3];
+    int k = 0;
+    for (auto fv : mesh.fv_range(f)) {
+      v[k] = fv;
+      p[k] = mesh.point(fv);
+      if (++k == 3) break;
+    }
+    const Vec3 twice_area_normal = (p[1] - p[0]) % (p[2] - p[0]);
+    for (int i = 0; i < 3; ++i) n[v[i].idx()] += twice_area_normal;
+  }
+  return n;
+}
+
 std::vector<Quadric> vertex_quadrics(const TriMesh& mesh, const DecimationParams& params) {
   std::vector<Quadric> q(mesh.n_vertices());
   for (auto f : mesh.faces()) {
-    Vec3 p[3];
+    Vec3 p[3] = {Vec3(0, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 0)};
     VH v[3];
     int k = 0;
     for (auto fv : mesh.fv_range(f)) {

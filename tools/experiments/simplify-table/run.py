@@ -6,7 +6,7 @@ For every row (mesh, % of edges removed) it runs, each as its own process:
   thesis    the same with the thesis's experimental setting (§2.4.3: nlev = 3, alpha = beta = 1,
             p-Laplacian clustering on, decimating the moved mesh)
   meshlab   MeshLab 2020.09 "Quadric Edge Collapse Decimation" to ours' face count (DESIGN §8)
-  openmesh  OpenMesh 9 DecimaterT + ModQuadricT (Release build of openmesh_decimater.cpp) to
+  openmesh  OpenMesh 9 DecimaterT + ModQuadricT (build/bin/simplify-peer-openmesh, Release) to
             ours' face count
 and measures every output twice: MeshLab's "Hausdorff Distance" filter (SampledMesh = original,
 TargetMesh = simplified, vertices only: the thesis's one-sided measure) and build/bin/simplify-check
@@ -73,13 +73,12 @@ def ensure_peers(build):
         sudo = [] if os.geteuid() == 0 else ['sudo']
         subprocess.run(sudo + ['apt-get', 'install', '-y', '-qq', 'meshlab', 'xvfb'], check=True,
                        env=dict(os.environ, DEBIAN_FRONTEND='noninteractive'), stdout=subprocess.DEVNULL)
-    exe = os.path.join(build, 'experiments', 'openmesh_decimater')
-    src = os.path.join(HERE, 'openmesh_decimater.cpp')
-    if not os.path.exists(exe) or os.path.getmtime(exe) < os.path.getmtime(src):
-        log('run.py: building the OpenMesh peer (Release: -O2 -DNDEBUG)')
-        os.makedirs(os.path.dirname(exe), exist_ok=True)
-        subprocess.run(['c++', '-std=c++17', '-O2', '-DNDEBUG', '-Wall', '-Wno-maybe-uninitialized', src, '-o', exe,
-                        '-lOpenMeshTools', '-lOpenMeshCore'], check=True)
+    exe = os.path.join(build, 'bin', 'simplify-peer-openmesh')
+    if not os.path.exists(exe):
+        sys.exit('run.py: %s not built (run tools/setup.sh; Release build)' % exe)
+    cache = os.path.join(build, 'CMakeCache.txt')
+    if os.path.exists(cache) and 'CMAKE_BUILD_TYPE:STRING=Release' not in open(cache).read():
+        log('run.py: warning: %s is not a Release build; the peers and timings are not comparable' % build)
     return exe
 
 
@@ -217,8 +216,8 @@ def main():
 
 def render(results, algos):
     lines = ['| mesh | % edges | algo | faces | MeshLab Hausdorff max / mean / RMS | our --dist max / mean / RMS | '
-             'wall s (cpu s) | MB | manifold | flipped | min angle ° | ≤ better peer |',
-             '|---|---|---|---|---|---|---|---|---|---|---|---|']
+             'wall s (cpu s) | time / faster peer | MB | manifold | flipped | min angle ° | ≤ better peer |',
+             '|---|---|---|---|---|---|---|---|---|---|---|---|---|']
     for r in results:
         peers = [r['algos'][a]['meshlab_hausdorff'] for a in ('meshlab', 'openmesh') if a in r['algos']]
         ptimes = [r['algos'][a]['time']['wall_s'] for a in ('meshlab', 'openmesh') if a in r['algos']]
@@ -227,15 +226,17 @@ def render(results, algos):
                 continue
             x = r['algos'][a]
             h, d = x['meshlab_hausdorff'], x['dist']
-            verdict = ''
+            verdict, ratio = '', ''
+            if a in ('ours', 'thesis') and ptimes:
+                ratio = '%.2f' % (x['time']['wall_s'] / min(ptimes))
             if a in ('ours', 'thesis') and peers:
                 # MeshLab prints six decimals: compare ours rounded the same way.
                 ok = all(round(h[k], 6) <= min(p[k] for p in peers) for k in ('max', 'mean', 'rms'))
                 ok_t = x['time']['wall_s'] <= min(ptimes)
                 verdict = ('metrics yes' if ok else 'metrics NO') + (', time yes' if ok_t else ', time NO')
-            lines.append('| %s | %g | %s | %d | %.6f / %.6f / %.6f | %.6f / %.6f / %.6f | %.2f (%.2f) | %.0f | %s | %d | %.2f | %s |' % (
+            lines.append('| %s | %g | %s | %d | %.6f / %.6f / %.6f | %.6f / %.6f / %.6f | %.2f (%.2f) | %s | %.0f | %s | %d | %.2f | %s |' % (
                 r['mesh'], r['percentage'], a, x['faces'], h['max'], h['mean'], h['rms'], d['max'], d['mean'], d['rms'],
-                x['time']['wall_s'], x['time']['cpu_s'], x['time']['maxrss_mb'], 'yes' if x['manifold'] else 'NO',
+                x['time']['wall_s'], x['time']['cpu_s'], ratio, x['time']['maxrss_mb'], 'yes' if x['manifold'] else 'NO',
                 x['flipped_faces'], x['min_angle_deg'], verdict))
     return '\n'.join(lines) + '\n'
 

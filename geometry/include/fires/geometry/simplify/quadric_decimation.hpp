@@ -16,7 +16,8 @@
 // the link condition and OpenMesh's boundary rules (the output stays an oriented 2-manifold);
 // no surviving face may turn by more than `max_normal_change`, become degenerate, or get a
 // corner angle below `min_angle` unless it already had one that small; no two adjacent faces
-// may fold onto each other (turn by more than `max_fold_angle`) unless they already did; an interior vertex
+// may fold onto each other (turn by more than `max_fold_angle`) unless they already did; no
+// face may point against the original surface its corners stand for (VertexFields::normals); an interior vertex
 // collapses into a boundary vertex (and stays there), and two boundary vertices only along a
 // boundary edge.
 #pragma once
@@ -77,6 +78,10 @@ struct VertexFields {
   /// Clustered positions X̃ (the length shape factor); a collapsed vertex keeps the mean
   /// offset of its two parents from their real positions.
   std::vector<Vec3> guide;
+  /// Sum of the area-weighted normals of the original faces each vertex stands for. Empty →
+  /// built from the faces. A collapse may not create a face pointing against the sum over its
+  /// corners (an orientation flip relative to the original surface).
+  std::vector<Vec3> normals;
 };
 
 struct DecimationResult {
@@ -85,6 +90,9 @@ struct DecimationResult {
   std::size_t refused = 0;  ///< collapse attempts refused by the legality checks
   bool reached_target = false;
 };
+
+/// Σ over the incident faces of (twice) their area times unit normal, per vertex.
+std::vector<Vec3> vertex_normal_sums(const TriMesh& mesh);
 
 /// Builds the quadric of every vertex of `mesh` from its incident faces and boundary edges.
 std::vector<Quadric> vertex_quadrics(const TriMesh& mesh, const DecimationParams& params);
