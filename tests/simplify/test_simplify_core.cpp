@@ -14,7 +14,7 @@
 #include "fires/geometry/simplify/p_laplacian_flow.hpp"
 #include "fires/geometry/simplify/quadric.hpp"
 #include "fires/geometry/simplify/quadric_decimation.hpp"
-#include "fires/geometry/simplify/triangle_tree.hpp"
+#include "fires/geometry/simplify/triangle_bvh.hpp"
 #include "simplify_fixtures.hpp"
 
 using namespace fires::geometry;
@@ -357,7 +357,7 @@ TEST_CASE("the triangle tree finds the exact closest point (brute force agrees)"
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (auto v : s.vertices()) s.set_point(v, s.point(v) * (1.0 + 0.1 * u(rng)));
-  const TriangleTree tree(s);
+  const TriangleBVH tree(s);
   for (int k = 0; k < 300; ++k) {
     const Vec3 p(u(rng), u(rng), u(rng));
     double best = 1e300;
@@ -365,7 +365,7 @@ TEST_CASE("the triangle tree finds the exact closest point (brute force agrees)"
       Vec3 q[3];
       int i = 0;
       for (auto fv : s.fv_range(f)) q[i++] = s.point(fv);
-      best = std::min(best, (closest_point_on_triangle(p, q[0], q[1], q[2]).point - p).sqrnorm());
+      best = std::min(best, (closest_point_barycentric(p, q[0], q[1], q[2]).point - p).sqrnorm());
     }
     const auto hit = tree.closest(p, k % 7 == 0 ? 5 : -1);
     CHECK(hit.distance_sq == doctest::Approx(best).epsilon(1e-12));
@@ -378,10 +378,10 @@ TEST_CASE("the triangle tree finds the exact closest point (brute force agrees)"
   }
   // Regions of the triangle: vertex, edge, interior.
   const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-  CHECK((closest_point_on_triangle(Vec3(-1, -1, 0), a, b, c).point - a).norm() < 1e-15);
-  CHECK((closest_point_on_triangle(Vec3(0.5, -2, 1), a, b, c).point - Vec3(0.5, 0, 0)).norm() < 1e-15);
-  CHECK((closest_point_on_triangle(Vec3(0.2, 0.2, 3), a, b, c).point - Vec3(0.2, 0.2, 0)).norm() < 1e-15);
-  CHECK((closest_point_on_triangle(Vec3(1, 1, 0), a, b, c).point - Vec3(0.5, 0.5, 0)).norm() < 1e-15);
+  CHECK((closest_point_barycentric(Vec3(-1, -1, 0), a, b, c).point - a).norm() < 1e-15);
+  CHECK((closest_point_barycentric(Vec3(0.5, -2, 1), a, b, c).point - Vec3(0.5, 0, 0)).norm() < 1e-15);
+  CHECK((closest_point_barycentric(Vec3(0.2, 0.2, 3), a, b, c).point - Vec3(0.2, 0.2, 0)).norm() < 1e-15);
+  CHECK((closest_point_barycentric(Vec3(1, 1, 0), a, b, c).point - Vec3(0.5, 0.5, 0)).norm() < 1e-15);
 }
 
 TEST_CASE("Hausdorff measures (eqs. 2.101-2.104): zero to itself, exact offsets, both directions") {
@@ -389,7 +389,7 @@ TEST_CASE("Hausdorff measures (eqs. 2.101-2.104): zero to itself, exact offsets,
   CHECK(hausdorff_one_sided(g, g).max == 0);
   TriMesh lifted = g;
   for (auto v : lifted.vertices()) lifted.set_point(v, lifted.point(v) + Vec3(0, 0, 0.25));
-  const DistanceStats d = hausdorff_one_sided(g, lifted);
+  const HausdorffStats d = hausdorff_one_sided(g, lifted);
   CHECK(d.max == doctest::Approx(0.25));
   CHECK(d.mean == doctest::Approx(0.25));
   CHECK(d.rms == doctest::Approx(0.25));
@@ -398,7 +398,7 @@ TEST_CASE("Hausdorff measures (eqs. 2.101-2.104): zero to itself, exact offsets,
   TriMesh bump = g;
   const auto centre = TriMesh::VertexHandle(3 * 6 + 3);
   bump.set_point(centre, bump.point(centre) + Vec3(0, 0, 0.6));
-  const DistanceStats up = hausdorff_one_sided(bump, g);
+  const HausdorffStats up = hausdorff_one_sided(bump, g);
   CHECK(up.max == doctest::Approx(0.6));
   CHECK(up.mean == doctest::Approx(0.6 / 36));
   CHECK(up.rms == doctest::Approx(std::sqrt(0.36 / 36)));
@@ -407,5 +407,5 @@ TEST_CASE("Hausdorff measures (eqs. 2.101-2.104): zero to itself, exact offsets,
   CHECK(sym.forward.max == doctest::Approx(0.6));
   CHECK(sym.backward.max < 0.6);
   CHECK(sym.max == doctest::Approx(0.6));
-  CHECK_THROWS_AS(distance_to_surface({Vec3(0, 0, 0)}, TriangleTree({}, {})), std::invalid_argument);
+  CHECK_THROWS_AS(distance_to_surface({Vec3(0, 0, 0)}, TriangleBVH({}, {})), std::invalid_argument);
 }

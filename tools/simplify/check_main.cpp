@@ -48,7 +48,7 @@ double min_angle(const Triangle& t) {
   return best;
 }
 
-nlohmann::json stats(const DistanceStats& d) { return {{"max", d.max}, {"mean", d.mean}, {"rms", d.rms}}; }
+nlohmann::json stats(const HausdorffStats& d) { return {{"max", d.max}, {"mean", d.mean}, {"rms", d.rms}}; }
 
 }  // namespace
 
@@ -87,9 +87,9 @@ int main(int argc, char** argv) {
       if (ok) tris.push_back({f[0], f[1], f[2]});
     }
     if (tris.empty()) throw MeshInputError("'" + simplified + "' has no valid triangle");
-    const TriangleTree b_tree(soup.points, tris);
-    const TriangleTree a_tree(a);
-    const DistanceStats forward = distance_to_surface(surface_vertices(a), b_tree);
+    const TriangleBVH b_tree(soup.points, tris);
+    const TriangleBVH a_tree(a);
+    const HausdorffStats forward = distance_to_surface(surface_vertices(a), b_tree);
     std::vector<Vec3> b_used;
     {
       std::vector<char> used(soup.points.size(), 0);
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < used.size(); ++i)
         if (used[i]) b_used.push_back(soup.points[i]);
     }
-    const DistanceStats backward = distance_to_surface(b_used, a_tree);
+    const HausdorffStats backward = distance_to_surface(b_used, a_tree);
 
     std::size_t flipped = 0, below_1deg = 0, folds = 0;
     double min_b = M_PI;

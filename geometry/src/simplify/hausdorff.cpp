@@ -14,8 +14,8 @@ std::vector<Vec3> surface_vertices(const TriMesh& mesh) {
   return out;
 }
 
-DistanceStats distance_to_surface(const std::vector<Vec3>& samples, const TriangleTree& target) {
-  DistanceStats s;
+HausdorffStats distance_to_surface(const std::vector<Vec3>& samples, const TriangleBVH& target) {
+  HausdorffStats s;
   s.samples = samples.size();
   if (samples.empty()) return s;
   if (target.empty()) throw std::invalid_argument("distance to an empty surface is undefined");
@@ -35,8 +35,8 @@ DistanceStats distance_to_surface(const std::vector<Vec3>& samples, const Triang
   return s;
 }
 
-DistanceStats hausdorff_one_sided(const TriMesh& original, const TriMesh& simplified) {
-  const TriangleTree tree(simplified);
+HausdorffStats hausdorff_one_sided(const TriMesh& original, const TriMesh& simplified) {
+  const TriangleBVH tree(simplified);
   return distance_to_surface(surface_vertices(original), tree);
 }
 

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "fires/geometry/mesh.hpp"
-#include "fires/geometry/simplify/triangle_tree.hpp"
+#include "fires/geometry/simplify/triangle_bvh.hpp"
 
 namespace fires::geometry {
 
-struct DistanceStats {
+struct HausdorffStats {
   double max = 0;           ///< eq. 2.102
   double mean = 0;          ///< eq. 2.103
   double rms = 0;           ///< eq. 2.104
@@ -23,18 +23,18 @@ struct DistanceStats {
 
 /// Distance statistics of `samples` to the surface of `target` (must be non-empty when
 /// `samples` is non-empty; throws std::invalid_argument otherwise).
-DistanceStats distance_to_surface(const std::vector<Vec3>& samples, const TriangleTree& target);
+HausdorffStats distance_to_surface(const std::vector<Vec3>& samples, const TriangleBVH& target);
 
 /// One-sided Hausdorff measures (eqs. 2.101–2.104) from the vertices of `original` that belong
 /// to at least one face to the surface of `simplified`. Throws std::invalid_argument when
 /// `simplified` has no face but `original` has vertices.
-DistanceStats hausdorff_one_sided(const TriMesh& original, const TriMesh& simplified);
+HausdorffStats hausdorff_one_sided(const TriMesh& original, const TriMesh& simplified);
 
 /// Both directions (vertices of each mesh to the other's surface) and their maximum, the
 /// classical symmetric Hausdorff distance sampled at vertices.
 struct SymmetricDistance {
-  DistanceStats forward;   ///< original vertices → simplified surface
-  DistanceStats backward;  ///< simplified vertices → original surface
+  HausdorffStats forward;   ///< original vertices → simplified surface
+  HausdorffStats backward;  ///< simplified vertices → original surface
   double max = 0;          ///< max(forward.max, backward.max)
 };
 SymmetricDistance hausdorff_symmetric(const TriMesh& original, const TriMesh& simplified);

@@ -1,4 +1,4 @@
-#include "fires/geometry/simplify/triangle_tree.hpp"
+#include "fires/geometry/simplify/triangle_bvh.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 namespace fires::geometry {
 
-TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+TrianglePoint closest_point_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   // Region tests of Ericson, "Real-Time Collision Detection" §5.1.5.
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = OpenMesh::dot(ab, ap), d2 = OpenMesh::dot(ac, ap);
@@ -64,7 +64,7 @@ TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3
   return {a + v * ab + w * ac, Vec3(1 - v - w, v, w)};
 }
 
-TriangleTree::TriangleTree(const TriMesh& mesh) {
+TriangleBVH::TriangleBVH(const TriMesh& mesh) {
   points_.reserve(mesh.n_vertices());
   for (auto v : mesh.all_vertices()) points_.push_back(mesh.point(v));
   triangles_.reserve(mesh.n_faces());
@@ -83,12 +83,12 @@ TriangleTree::TriangleTree(const TriMesh& mesh) {
   build();
 }
 
-TriangleTree::TriangleTree(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles)
+TriangleBVH::TriangleBVH(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles)
     : points_(std::move(points)), triangles_(std::move(triangles)) {
   build();
 }
 
-void TriangleTree::build() {
+void TriangleBVH::build() {
   const auto n = static_cast<std::int32_t>(triangles_.size());
   order_.resize(n);
   std::vector<Vec3> centroids(n);
@@ -102,7 +102,7 @@ void TriangleTree::build() {
   if (n > 0) build_node(0, n, centroids);
 }
 
-std::int32_t TriangleTree::build_node(std::int32_t begin, std::int32_t end, std::vector<Vec3>& centroids) {
+std::int32_t TriangleBVH::build_node(std::int32_t begin, std::int32_t end, std::vector<Vec3>& centroids) {
   const auto index = static_cast<std::int32_t>(nodes_.size());
   nodes_.emplace_back();
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
@@ -149,9 +149,9 @@ std::int32_t TriangleTree::build_node(std::int32_t begin, std::int32_t end, std:
   return index;
 }
 
-void TriangleTree::test_triangle(const Vec3& p, int t, Hit& best) const {
+void TriangleBVH::test_triangle(const Vec3& p, int t, Hit& best) const {
   const auto& tri = triangles_[t];
-  const TrianglePoint cp = closest_point_on_triangle(p, points_[tri[0]], points_[tri[1]], points_[tri[2]]);
+  const TrianglePoint cp = closest_point_barycentric(p, points_[tri[0]], points_[tri[1]], points_[tri[2]]);
   const double d = (cp.point - p).sqrnorm();
   if (d < best.distance_sq) {
     best.distance_sq = d;
@@ -172,7 +172,7 @@ inline double box_distance_sq(const float* lo, const float* hi, const Vec3& p) {
 }
 }  // namespace
 
-TriangleTree::Hit TriangleTree::closest(const Vec3& p, int hint) const {
+TriangleBVH::Hit TriangleBVH::closest(const Vec3& p, int hint) const {
   Hit best;
   best.distance_sq = std::numeric_limits<double>::infinity();
   if (triangles_.empty()) return best;

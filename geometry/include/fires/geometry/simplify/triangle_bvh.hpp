@@ -1,5 +1,7 @@
-// fires/geometry/simplify/triangle_tree.hpp — AABB tree over triangles for exact closest-point
-// queries (the Hausdorff metrics of eqs. 2.101–2.104 and the vertex refit of the decimation).
+// fires/geometry/simplify/triangle_bvh.hpp — AABB tree over triangles for exact closest-point
+// queries (the Hausdorff metrics of eqs. 2.101–2.104, simplify-check). Named apart from the
+// geometry core's TriangleTree (closest_point.hpp), which needs a TriMesh: this one also takes
+// a raw, possibly non-manifold triangle soup and returns barycentric coordinates.
 #pragma once
 
 #include <array>
@@ -17,11 +19,11 @@ struct TrianglePoint {
   Vec3 point;
   Vec3 barycentric;
 };
-TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+TrianglePoint closest_point_barycentric(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// A bounding-volume hierarchy (axis-aligned boxes, median split on the longest axis, up to
 /// four triangles per leaf) over a triangle soup. Queries are exact; the tree is immutable.
-class TriangleTree {
+class TriangleBVH {
  public:
   struct Hit {
     double distance_sq = 0;  ///< squared distance to the closest point
@@ -32,9 +34,9 @@ class TriangleTree {
 
   /// Builds over the non-deleted faces of a triangle mesh; triangle i of the tree is the i-th
   /// non-deleted face (face_handle(i) returns it).
-  explicit TriangleTree(const TriMesh& mesh);
+  explicit TriangleBVH(const TriMesh& mesh);
   /// Builds over explicit triangles (vertex indices into `points`).
-  TriangleTree(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles);
+  TriangleBVH(std::vector<Vec3> points, std::vector<std::array<int, 3>> triangles);
 
   bool empty() const { return triangles_.empty(); }
   std::size_t size() const { return triangles_.size(); }
