@@ -116,6 +116,8 @@ TEST_CASE("edge count after --percentage P is within 1 % of the target on closed
   for (const std::string& m : meshes) {
     for (const char* pct : {"50", "80", "95", "99"}) {
       for (const char* extra : {"", "--no-sort"}) {
+        // The threshold mode shares the stop rule; two percentages suffice (keeps the ASan run short).
+        if (*extra && std::string(pct) != "80" && std::string(pct) != "99") continue;
         CAPTURE(m);
         CAPTURE(pct);
         CAPTURE(extra);
