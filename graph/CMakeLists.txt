@@ -8,10 +8,11 @@ add_library(fires_graph
   src/wire.cpp
   src/node.cpp
   src/launcher.cpp
-  src/discovery.cpp)
+  src/discovery.cpp
+  src/recording.cpp)
 target_include_directories(fires_graph PUBLIC include)
 target_link_libraries(fires_graph PUBLIC fires_msgs cppzmq yaml-cpp spdlog::spdlog fmt::fmt
-                                  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+                                  PRIVATE nlohmann_json::nlohmann_json Threads::Threads SQLite::SQLite3)
 
 add_executable(fires cli/fires.cpp cli/cmd_launch.cpp cli/cmd_validate.cpp cli/cmd_tap.cpp)
 target_link_libraries(fires PRIVATE fires_graph CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,257 @@
+// The recording storage on its own (no ZeroMQ): round trip, accounting, merged read order,
+// a writer killed with SIGKILL, and clear errors for files that are not recordings.
+#include <doctest/doctest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "fires/graph/clock.hpp"
+#include "fires/graph/recording.hpp"
+#include "fires/msgs/schema.hpp"
+#include "test_support.hpp"
+
+using namespace fires;
+namespace fs = std::filesystem;
+
+namespace {
+
+rec::TopicDecl decl(const std::string& name) {
+  rec::TopicDecl t;
+  t.name = name;
+  t.type = "fires.msgs.Counter";
+  t.schema_hash = msgs::schema_hash(t.type);
+  t.schema = msgs::schema_text(t.type);
+  t.publisher = name.substr(0, name.find('/'));
+  return t;
+}
+
+/// A message whose bytes live in a shared vector (the owner).
+rec::PendingMessage message(int topic, std::uint64_t seq, std::int64_t t, std::size_t size) {
+  auto bytes = std::make_shared<std::vector<std::uint8_t>>(size + 16);
+  for (std::size_t i = 0; i < bytes->size(); ++i) (*bytes)[i] = static_cast<std::uint8_t>(seq * 31 + i);
+  rec::PendingMessage m;
+  m.topic = topic;
+  m.seq = seq;
+  m.source_ns = t - 1000;
+  m.publish_ns = t;
+  m.receive_ns = t + 500;
+  m.envelope = {bytes->data(), 16};
+  m.payload = {bytes->data() + 16, size};
+  m.owner = bytes;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("a recording round-trips messages, topics, meta and the recorder's accounting") {
+  test::TempDir dir;
+  const std::string path = dir / "r.db";
+  {
+    rec::AsyncRecordingWriter w(path);
+    w.set_meta("graph", "demo");
+    const int a = w.add_topic(decl("counter/out"));
+    const int b = w.add_topic(decl("cam/frame"));
+    for (std::uint64_t i = 0; i < 300; ++i) {
+      REQUIRE(w.push(message(a, i, 1'000'000 + static_cast<std::int64_t>(i) * 2000, 40)));
+      if (i % 3 == 0) REQUIRE(w.push(message(b, i / 3, 1'000'000 + static_cast<std::int64_t>(i) * 2000 + 1000, 300'000)));
+    }
+    w.note_lost(a, 2);
+    w.note_rejected(b, 3);
+    w.note_published(a, 302);
+    w.finish();
+  }
+  CHECK_FALSE(fs::exists(path + "-wal"));  // folded into the database at finish
+  rec::RecordingReader r(path);
+  REQUIRE(r.topics().size() == 2);
+  CHECK(r.find_topic("cam/frame")->decl.schema.find("table Counter") != std::string::npos);
+  CHECK(r.find_topic("counter/out")->decl.publisher == "counter");
+  const auto s = r.summarize();
+  CHECK(s.closed_cleanly);
+  CHECK(s.meta.at("graph") == "demo");
+  CHECK(s.messages == 400);
+  REQUIRE(s.topics.size() == 2);
+  const auto& ta = s.topics[0];
+  CHECK(ta.topic.decl.name == "counter/out");
+  CHECK(ta.messages == 300);
+  CHECK(ta.bytes == 300 * 40);
+  CHECK(ta.first_seq == 0);
+  CHECK(ta.last_seq == 299);
+  CHECK(ta.gaps == 0);
+  REQUIRE(ta.recorder);
+  CHECK(ta.recorder->stored == 300);
+  CHECK(ta.recorder->lost == 2);
+  CHECK(ta.recorder->published == 302u);
+  CHECK_FALSE(s.topics[1].recorder->published);
+  CHECK(s.topics[1].recorder->rejected == 3);
+  CHECK(s.topics[1].bytes == 100u * 300'000u);
+  CHECK(ta.rate_hz() == doctest::Approx(500e3).epsilon(0.01));  // 2 µs apart
+
+  // Merged read: publish order across topics, bytes intact.
+  auto cur = r.read({1, 2}, 0, INT64_MAX);
+  rec::MessageView v;
+  std::int64_t last = 0;
+  std::size_t n = 0, big = 0;
+  while (cur.next(v)) {
+    CHECK(v.publish_ns >= last);
+    last = v.publish_ns;
+    const auto expect = message(v.topic, v.seq, v.publish_ns, v.payload.size());
+    CHECK(std::equal(v.payload.begin(), v.payload.end(), expect.payload.begin()));
+    CHECK(v.receive_ns == v.publish_ns + 500);
+    big += v.topic == 2;
+    ++n;
+  }
+  CHECK(n == 400);
+  CHECK(big == 100);
+  // A time window.
+  auto win = r.read({1}, 1'000'000 + 100 * 2000, 1'000'000 + 199 * 2000);
+  n = 0;
+  while (win.next(v)) ++n;
+  CHECK(n == 100);
+}
+
+TEST_CASE("sequence gaps and restarts in the stored messages are found") {
+  test::TempDir dir;
+  const std::string path = dir / "gaps.db";
+  {
+    rec::AsyncRecordingWriter w(path);
+    const int a = w.add_topic(decl("src/out"));
+    std::int64_t t = 1000;
+    for (std::uint64_t s : {0, 1, 2, 5, 6, 10, 0, 1}) REQUIRE(w.push(message(a, s, t += 1000, 8)));
+    w.finish();
+  }
+  const auto s = rec::RecordingReader(path).summarize();
+  REQUIRE(s.topics.size() == 1);
+  CHECK(s.topics[0].gaps == 2);     // 2→5, 6→10
+  CHECK(s.topics[0].missing == 5);  // 3,4 and 7,8,9
+  CHECK(s.topics[0].restarts == 1);
+  CHECK(s.topics[0].first_seq == 0);
+  CHECK(s.topics[0].last_seq == 1);
+}
+
+TEST_CASE("a full queue drops and counts instead of blocking") {
+  test::TempDir dir;
+  rec::WriterOptions o;
+  o.max_queue_bytes = 1 << 20;  // 1 MiB: three 400 KB messages do not fit at once
+  rec::AsyncRecordingWriter w(dir / "q.db", o);
+  const int a = w.add_topic(decl("cam/frame"));
+  int accepted = 0, refused = 0;
+  for (int i = 0; i < 200; ++i) (w.push(message(a, static_cast<std::uint64_t>(i), 1000 + i, 400'000)) ? accepted : refused)++;
+  w.finish();
+  const auto c = w.counters().at("cam/frame");
+  CHECK(c.stored == static_cast<std::uint64_t>(accepted));
+  CHECK(c.overflow == static_cast<std::uint64_t>(refused));
+  CHECK(c.stored + c.overflow == 200);
+  const auto s = rec::RecordingReader(dir / "q.db").summarize();
+  CHECK(s.topics[0].messages == static_cast<std::uint64_t>(accepted));
+  CHECK(s.topics[0].recorder->overflow == static_cast<std::uint64_t>(refused));
+}
+
+TEST_CASE("a writer killed with SIGKILL leaves a readable file missing at most ~100 ms") {
+  test::TempDir dir;
+  const std::string path = dir / "killed.db";
+  int pipefd[2];
+  REQUIRE(::pipe(pipefd) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    // Child: write 1 kHz small messages plus 100 Hz 300 KB ones until killed.
+    ::close(pipefd[0]);
+    rec::AsyncRecordingWriter w(path);
+    const int a = w.add_topic(decl("src/out"));
+    const int b = w.add_topic(decl("cam/frame"));
+    const char ready = 1;
+    (void)!::write(pipefd[1], &ready, 1);
+    for (std::uint64_t i = 0;; ++i) {
+      const auto t = now_ns();
+      w.push(message(a, i, t, 64));
+      if (i % 10 == 0) w.push(message(b, i / 10, t, 300'000));
+      ::usleep(1000);
+    }
+  }
+  ::close(pipefd[1]);
+  char c = 0;
+  REQUIRE(::read(pipefd[0], &c, 1) == 1);
+  ::close(pipefd[0]);
+  ::usleep(1'500'000);
+  const auto killed_at = now_ns();
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+
+  rec::RecordingReader r(path);
+  const auto s = r.summarize();
+  CHECK_FALSE(s.closed_cleanly);
+  REQUIRE(s.topics.size() == 2);
+  CHECK(s.topics[0].messages > 500);
+  CHECK(s.topics[0].gaps == 0);
+  const double missing_s = ns_to_s(killed_at - s.topics[0].last_publish_ns);
+  MESSAGE("data missing after SIGKILL: " << missing_s * 1e3 << " ms");
+  CHECK(missing_s <= 0.1);
+  // The stats rows were committed with the messages they count.
+  CHECK(s.topics[0].recorder->stored == s.topics[0].messages);
+  CHECK(s.topics[1].recorder->stored == s.topics[1].messages);
+}
+
+TEST_CASE("files that are not recordings are refused with one clear sentence") {
+  test::TempDir dir;
+  auto error_of = [](const std::string& p) -> std::pair<rec::RecordingError::Kind, std::string> {
+    try {
+      rec::RecordingReader r(p);
+      r.summarize();
+    } catch (const rec::RecordingError& e) {
+      return {e.kind, e.what()};
+    }
+    return {rec::RecordingError::Kind::Io, "no error"};
+  };
+  using K = rec::RecordingError::Kind;
+  auto [k1, m1] = error_of(dir / "missing.db");
+  CHECK(k1 == K::NotFound);
+  CHECK(m1.find("no such file") != std::string::npos);
+
+  test::write_file(dir / "text.db", "hello, this is not a database\n");
+  auto [k2, m2] = error_of(dir / "text.db");
+  CHECK(k2 == K::NotSqlite);
+  CHECK(m2.find("not an SQLite database") != std::string::npos);
+
+  {
+    rec::AsyncRecordingWriter w(dir / "full.db");
+    const int a = w.add_topic(decl("cam/frame"));
+    for (int i = 0; i < 50; ++i) w.push(message(a, static_cast<std::uint64_t>(i), 1000 + i, 300'000));
+    w.finish();
+  }
+  const auto size = fs::file_size(dir / "full.db");
+  fs::copy_file(dir / "full.db", dir / "cut.db");
+  fs::resize_file(dir / "cut.db", size / 2);
+  auto [k3, m3] = error_of(dir / "cut.db");
+  CHECK(k3 == K::Truncated);
+  CHECK(m3.find("truncated") != std::string::npos);
+
+  fs::copy_file(dir / "full.db", dir / "head.db");
+  fs::resize_file(dir / "head.db", 60);
+  CHECK(error_of(dir / "head.db").first == K::Truncated);
+
+  // An SQLite database of something else.
+  {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open((dir / "other.db").c_str(), &db) == SQLITE_OK);
+    REQUIRE(sqlite3_exec(db, "CREATE TABLE photos(id INTEGER PRIMARY KEY, data BLOB)", nullptr, nullptr, nullptr) == SQLITE_OK);
+    sqlite3_close(db);
+  }
+  auto [k4, m4] = error_of(dir / "other.db");
+  CHECK(k4 == K::NotRecording);
+  CHECK(m4.find("not a FIRES recording") != std::string::npos);
+
+  // Refusing to overwrite, then overwriting on request.
+  CHECK_THROWS_AS(rec::AsyncRecordingWriter(dir / "full.db"), rec::RecordingError);
+  rec::WriterOptions o;
+  o.overwrite = true;
+  rec::AsyncRecordingWriter again(dir / "full.db", o);
+  again.finish();
+  CHECK(rec::RecordingReader(dir / "full.db").summarize().messages == 0);
+}
