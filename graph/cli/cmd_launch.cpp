@@ -16,6 +16,9 @@ int cmd_launch(int argc, char** argv) {
   app.add_option("--duration", o.duration_s, "stop after this many seconds once the graph is ready")->check(CLI::NonNegativeNumber);
   app.add_option("--log-dir", o.log_dir, "also write each node's output to DIR/NODE.log");
   app.add_flag("--json", o.json, "print a JSON summary as the last stdout line");
+  app.add_option("--record", o.record, "record the graph's topics into this SQLite file from the first message (see fires record)");
+  app.add_option("--record-topic", o.record_topics, "record only this topic NODE/OUTPUT (repeatable; default: all, _stats/_diag too)");
+  app.add_flag("--record-overwrite", o.record_overwrite, "replace an existing recording");
   if (int r = parse(app, argc, argv); r >= 0) return r;
   return launch(o);
 }

@@ -20,6 +20,11 @@ const std::vector<Command>& commands();
 int cmd_launch(int argc, char** argv);
 int cmd_validate(int argc, char** argv);
 int cmd_tap(int argc, char** argv);
+int cmd_topics(int argc, char** argv);
+int cmd_latency(int argc, char** argv);
+int cmd_record(int argc, char** argv);
+int cmd_info(int argc, char** argv);
+int cmd_replay(int argc, char** argv);
 
 /// Parses with CLI11 and maps its outcomes onto the CLI contract: --help prints and returns 0,
 /// a usage error prints one sentence and returns 2. Returns -1 when parsing succeeded.

@@ -11,7 +11,12 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"launch", "run a graph: one process per node, supervised", cmd_launch},
       {"validate", "check a graph file and report every problem with file:line", cmd_validate},
-      {"tap", "print the messages of a topic as JSON lines", cmd_tap},
+      {"tap", "print the messages of a topic as JSON lines, or its rate, bandwidth, latency", cmd_tap},
+      {"topics", "list the topics of a running graph: type, publisher, subscribers, rate, drops", cmd_topics},
+      {"latency", "where the milliseconds go: per-stage latency along a running pipeline", cmd_latency},
+      {"record", "record topics into an SQLite file", cmd_record},
+      {"info", "describe a recording: duration, topics, counts, rates, sizes, gaps", cmd_info},
+      {"replay", "publish a recording again, with its timing, in place of its nodes", cmd_replay},
   };
   return list;
 }

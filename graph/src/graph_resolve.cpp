@@ -233,6 +233,18 @@ std::string apply_replace(GraphSpec& g, const std::string& a) {
   std::vector<std::string> parts;
   for (std::string w; words >> w;) parts.push_back(w);
   if (parts.empty()) return "--replace '" + a + "': expected NODE=EXECUTABLE";
+  if (parts[0].starts_with("replay:")) {
+    // A recording stands in for the node: `fires replay FILE --node ID` publishes what the node
+    // published, under its id. The recording is found relative to the working directory.
+    const std::string file = parts[0].substr(7);
+    if (file.empty()) return "--replace '" + a + "': expected NODE=replay:FILE.db";
+    n->executable = "fires";
+    n->args = {"replay", fs::absolute(file).lexically_normal().string(), "--node", id};
+    n->args.insert(n->args.end(), parts.begin() + 1, parts.end());
+    n->params = YAML::Node();
+    n->inputs.clear();
+    return {};
+  }
   n->executable = parts[0];
   n->args.assign(parts.begin() + 1, parts.end());
   return {};
@@ -267,15 +279,20 @@ std::string resolve_executable(const std::string& exe, const std::string& graph_
   return {};
 }
 
-std::optional<NodeInterface> describe_executable(const std::string& exe, std::string& error) {
-  const auto r = run_capture({exe, "--describe"}, 5.0);
+std::optional<NodeInterface> describe_executable(const std::string& exe, std::string& error,
+                                                 const std::vector<std::string>& args) {
+  std::vector<std::string> argv{exe};
+  argv.insert(argv.end(), args.begin(), args.end());
+  argv.push_back("--describe");
+  const std::string shown = "'" + join(argv, " ") + "'";
+  const auto r = run_capture(argv, 5.0);
   if (r.timed_out) {
-    error = "'" + exe + " --describe' did not answer within 5 s";
+    error = shown + " did not answer within 5 s";
     return std::nullopt;
   }
   if (r.exit_code() != 0) {
     std::string first = r.err.substr(0, r.err.find('\n'));
-    error = "'" + exe + " --describe' " + describe_status(r.status) + (first.empty() ? "" : ": " + first);
+    error = shown + " " + describe_status(r.status) + (first.empty() ? "" : ": " + first);
     return std::nullopt;
   }
   // The description is the last non-empty stdout line.
@@ -342,15 +359,17 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
     }
     n.executable = path;
     if (!opts.describe) continue;
-    if (!by_exe.count(path)) {
+    // The interface may depend on the node's args (fires replay FILE), so describe per both.
+    const std::string key = path + '\0' + join(n.args, "\x1f");
+    if (!by_exe.count(key)) {
       std::string err;
-      by_exe[path] = describe_executable(path, err);
-      exe_error[path] = err;
+      by_exe[key] = describe_executable(path, err, n.args);
+      exe_error[key] = err;
     }
-    if (by_exe[path])
-      ifaces[n.id] = *by_exe[path];
+    if (by_exe[key])
+      ifaces[n.id] = *by_exe[key];
     else
-      d.error(n.mark_of("executable"), "node '" + n.id + "': " + exe_error[path]);
+      d.error(n.mark_of("executable"), "node '" + n.id + "': " + exe_error[key]);
   }
 
   // 2. outputs: types, agreement with the executable; add outputs only the executable declares

@@ -23,6 +23,7 @@
 #include "fires/graph/clock.hpp"
 #include "fires/graph/graph_file.hpp"
 #include "fires/graph/process.hpp"
+#include "fires/graph/recorder_node.hpp"
 #include "fires/graph/wire.hpp"
 #include "fires/msgs/messages.hpp"
 
@@ -491,6 +492,20 @@ int launch(const LaunchOptions& opts) {
     return 2;
   }
   g.ns = opts.ns.empty() ? g.name : opts.ns;
+  if (!opts.record.empty()) {
+    graph::RecorderNodeOptions ro;
+    ro.output = opts.record;
+    ro.topics = opts.record_topics;
+    ro.host = opts.host;
+    ro.overwrite = opts.record_overwrite;
+    if (auto err = graph::add_recorder_node(g, ro); !err.empty()) {
+      std::cerr << "fires launch: " << err << "\n";
+      return 2;
+    }
+  } else if (!opts.record_topics.empty()) {
+    std::cerr << "fires launch: --record-topic needs --record FILE.db\n";
+    return 2;
+  }
   int result = 0;
   {
     Launcher l(opts, std::move(g));

@@ -75,6 +75,15 @@ void publish_builder(OutputPort& port, flatbuffers::FlatBufferBuilder& fbb, std:
   port.traffic.drops = port.pub->drops;
 }
 
+void publish_bytes(OutputPort& port, const std::uint8_t* data, std::size_t size, std::int64_t source_ns) {
+  port.pub->send_copy(data, size, source_ns);
+  port.traffic.messages = port.pub->messages;
+  port.traffic.bytes = port.pub->bytes;
+  port.traffic.drops = port.pub->drops;
+}
+
+std::size_t port_subscribers(const OutputPort& port) { return port.pub->attached_count(); }
+
 flatbuffers::FlatBufferBuilder& port_builder(OutputPort& port) { return port.fbb; }
 std::uint64_t port_next_seq(const OutputPort& port) { return port.pub->next_seq(); }
 }  // namespace detail
@@ -88,6 +97,7 @@ struct InputPort {
   TrafficCounter traffic;
   RollingSamples latency{2048};
   RollingSamples processing{2048};
+  RollingSamples transport{2048};
   std::int64_t last_rx_ns = 0;
   bool timeout_reported = false;
   std::uint64_t replaced = 0;  // keep_last drops
@@ -262,6 +272,12 @@ detail::OutputPort* Node::find_output(const std::string& name, std::string_view 
   throw std::logic_error("node '" + id() + "' has no output '" + name + "'");
 }
 
+RawOutput Node::raw_output(const std::string& name) {
+  for (auto& o : impl_->outputs)
+    if (o->name == name && !o->internal) return RawOutput(o.get(), o->type);
+  throw std::logic_error("node '" + id() + "' has no output '" + name + "'");
+}
+
 void Node::set_input_handler(const std::string& input, std::string_view type,
                              bool (*verify)(const std::uint8_t*, std::size_t),
                              std::function<void(const MessageInfo&)> handler) {
@@ -394,7 +410,8 @@ void build_stats(Node::Impl& s, flatbuffers::FlatBufferBuilder& b) {
         b, b.CreateString(in->name), b.CreateString(in->spec.from), msgs::TopicDirection::Input, b.CreateString(in->type),
         sub.messages, sub.bytes, sub.drops + in->replaced, sub.rejected, in->traffic.rate_hz, in->traffic.bandwidth_bps,
         in->latency.percentile(0.5), in->latency.percentile(0.99), in->latency.max(), in->processing.percentile(0.5),
-        in->processing.percentile(0.99), sub.welcomed() ? 1u : 0u, 1u, sub.restarts));
+        in->processing.percentile(0.99), sub.welcomed() ? 1u : 0u, 1u, sub.restarts, in->transport.percentile(0.5),
+        in->transport.percentile(0.99)));
   }
   bool ready = false;
   std::string state = s.stopping ? "stopping" : s.started ? "running" : readiness(s, &ready);
@@ -461,6 +478,7 @@ int Node::run() {
     info.payload = rx.payload;
     info.payload_size = rx.payload_size;
     if (info.source_ns > 0) in.latency.add(ns_to_s(rx.receive_ns - info.source_ns));
+    if (info.publish_ns > 0) in.transport.add(ns_to_s(rx.receive_ns - info.publish_ns));
     in.last_rx_ns = rx.receive_ns;
     in.timeout_reported = false;
     if (!in.handler) return;

@@ -119,6 +119,7 @@ std::optional<Event> TopicSubscriber::receive() {
       e.kind = EventKind::Welcome;
       e.publisher = w->publisher()->str();
       e.type_name = w->type_name()->str();
+      e.publisher_seq = w->next_seq();
       e.upstream_restarted = note_instance(w->instance());
       if (!expected_type_.empty() && (e.type_name != expected_type_ || w->schema_hash() != expected_hash_)) {
         return reject(e.type_name != expected_type_
@@ -137,6 +138,7 @@ std::optional<Event> TopicSubscriber::receive() {
     if (!eos) return reject("corrupt end-of-stream on '" + topic_ + "'");
     Event e;
     e.kind = EventKind::EndOfStream;
+    e.publisher_seq = eos->messages();
     e.upstream_restarted = note_instance(eos->instance());
     if (have_seq_ && eos->messages() > next_seq_) {
       e.gap = eos->messages() - next_seq_;

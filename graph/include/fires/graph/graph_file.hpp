@@ -147,7 +147,10 @@ std::string to_yaml(const GraphSpec& g);
 
 /// Applies `--set node.param=value` (value parsed as YAML). Returns an error sentence or "".
 std::string apply_set(GraphSpec& g, const std::string& assignment);
-/// Applies `--replace node=EXECUTABLE [ARGS...]`. Returns an error sentence or "".
+/// Applies `--replace node=EXECUTABLE [ARGS...]`, or `--replace node=replay:FILE.db [ARGS...]`,
+/// which runs `fires replay FILE.db --node NODE ARGS...` in the node's place (it publishes the
+/// node's recorded outputs under the node's id; the node's params and inputs are dropped).
+/// Returns an error sentence or "".
 std::string apply_replace(GraphSpec& g, const std::string& assignment);
 
 /// Where executables are looked up: the directory of the running binary, then PATH.
@@ -155,9 +158,12 @@ std::string apply_replace(GraphSpec& g, const std::string& assignment);
 /// the graph file's directory first, then the working directory.
 std::string resolve_executable(const std::string& exe, const std::string& graph_dir);
 
-/// Runs `EXE --describe` (2 s timeout) and parses it. Returns nullopt with `error` set when the
-/// executable fails or is not a FIRES node.
-std::optional<NodeInterface> describe_executable(const std::string& exe_path, std::string& error);
+/// Runs `EXE ARGS --describe` (5 s timeout) and parses it; `args` are the node's `args:`, which
+/// come before the runtime's own options when it runs too (a node whose interface depends on
+/// them, such as `fires replay FILE`, describes itself as it will run). Returns nullopt with
+/// `error` set when the executable fails or is not a FIRES node.
+std::optional<NodeInterface> describe_executable(const std::string& exe_path, std::string& error,
+                                                 const std::vector<std::string>& args = {});
 
 struct ValidateOptions {
   /// Run executables with --describe to type-check ports and params.

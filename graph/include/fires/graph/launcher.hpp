@@ -23,6 +23,13 @@ struct LaunchOptions {
   std::string log_dir;
   /// Print a JSON summary as the last stdout line.
   bool json = false;
+  /// `--record FILE.db`: record the graph's topics from its first message (fires record joins
+  /// the graph as a node, so the sources wait for it too).
+  std::string record;
+  /// `--record-topic NODE/OUTPUT`: only these (default: every topic of this host's nodes).
+  std::vector<std::string> record_topics;
+  /// Replace an existing recording.
+  bool record_overwrite = false;
 };
 
 /// Runs the graph. Returns 0 when every node finished or the launch was stopped by a signal or

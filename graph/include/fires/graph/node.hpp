@@ -64,6 +64,8 @@ struct OutputPort;
 void publish_builder(OutputPort& port, flatbuffers::FlatBufferBuilder& fbb, std::int64_t source_ns);
 flatbuffers::FlatBufferBuilder& port_builder(OutputPort& port);
 std::uint64_t port_next_seq(const OutputPort& port);
+void publish_bytes(OutputPort& port, const std::uint8_t* data, std::size_t size, std::int64_t source_ns);
+std::size_t port_subscribers(const OutputPort& port);
 }  // namespace detail
 
 /// Typed handle of an output; cheap to copy, valid while the Node lives.
@@ -98,6 +100,30 @@ class Output {
   detail::OutputPort* port_ = nullptr;
 };
 
+/// Untyped handle of an output, for nodes that forward payloads they did not build (`fires
+/// replay`). Cheap to copy, valid while the Node lives.
+class RawOutput {
+ public:
+  RawOutput() = default;
+  /// Publishes a finished FlatBuffer of type(). Precondition: the caller verified the bytes
+  /// as that type (receivers verify again and drop what fails).
+  void publish(const std::uint8_t* data, std::size_t size, std::int64_t source_ns) {
+    detail::publish_bytes(*port_, data, size, source_ns);
+  }
+  /// Fully qualified message type of the output.
+  const std::string& type() const { return type_; }
+  std::uint64_t next_seq() const { return detail::port_next_seq(*port_); }
+  /// Subscribers attached now (expected by the graph or not, e.g. taps and recorders).
+  std::size_t subscribers() const { return detail::port_subscribers(*port_); }
+  explicit operator bool() const { return port_ != nullptr; }
+
+ private:
+  friend class Node;
+  RawOutput(detail::OutputPort* p, std::string type) : port_(p), type_(std::move(type)) {}
+  detail::OutputPort* port_ = nullptr;
+  std::string type_;
+};
+
 /// Runtime options not in the graph file (from the command line).
 struct NodeOptions {
   /// Launcher control endpoint; empty = standalone (the node starts itself once ready).
@@ -129,6 +155,9 @@ class Node {
   Output<T> output(const std::string& name) {
     return Output<T>(find_output(name, msgs::type_name<T>()));
   }
+  /// Untyped handle of a declared output (its type is the declared one). Throws
+  /// std::logic_error for an undeclared name.
+  RawOutput raw_output(const std::string& name);
 
   /// Registers the callback of a declared input. Messages are verified as T before the call.
   /// Throws std::logic_error for an undeclared input or wrong T.

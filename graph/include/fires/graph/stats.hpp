@@ -56,8 +56,11 @@ struct TrafficCounter {
   double rate_hz = 0;
   double bandwidth_bps = 0;
 
-  /// Updates rate_hz/bandwidth_bps from the counts since the previous call.
+  /// Updates rate_hz/bandwidth_bps from the counts since the previous call. Calls closer than
+  /// 100 ms to the previous one keep the current rate (the heartbeat and the _stats timer fire
+  /// together; a microsecond interval would read as a rate of 0).
   void snapshot(std::int64_t now) {
+    if (last_ns_ != 0 && now - last_ns_ < 100'000'000) return;
     if (last_ns_ != 0 && now > last_ns_) {
       const double dt = static_cast<double>(now - last_ns_) * 1e-9;
       rate_hz = static_cast<double>(messages - last_messages_) / dt;

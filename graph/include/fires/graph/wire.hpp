@@ -59,6 +59,8 @@ struct Event {
   std::string type_name;
   /// Rejected: why, in one sentence.
   std::string reason;
+  /// Welcome: the publisher's next sequence number; EndOfStream: the messages it sent in total.
+  std::uint64_t publisher_seq = 0;
 };
 
 /// Subscriber side of one topic.

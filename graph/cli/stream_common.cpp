@@ -1,0 +1,137 @@
+#include "stream_common.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+
+#include "fires/graph/discovery.hpp"
+#include "fires/graph/wire.hpp"
+
+namespace fires::cli {
+
+std::optional<GraphTarget> find_graph(const std::string& graph_path, const std::string& ns, std::string& error) {
+  if (!graph_path.empty()) {
+    graph::Diagnostics d;
+    GraphTarget t;
+    t.graph = graph::load_graph(graph_path, d);
+    if (!d.ok()) {
+      error = d.format();
+      while (!error.empty() && error.back() == '\n') error.pop_back();
+      return std::nullopt;
+    }
+    t.graph.ns = ns.empty() ? t.graph.name : ns;
+    for (auto& lg : graph::live_graphs())
+      if (lg.ns == t.graph.ns) {
+        t.graph = std::move(lg.graph);
+        t.live = true;
+        break;
+      }
+    return t;
+  }
+  auto live = graph::live_graphs();
+  if (!ns.empty())
+    live.erase(std::remove_if(live.begin(), live.end(), [&](const graph::LiveGraph& l) { return l.ns != ns; }), live.end());
+  if (live.empty()) {
+    error = ns.empty() ? "no graph is running here (start one with 'fires launch', or pass --graph FILE)"
+                       : "no graph is running in namespace '" + ns + "'";
+    return std::nullopt;
+  }
+  if (live.size() > 1) {
+    error = "several graphs are running (";
+    for (std::size_t i = 0; i < live.size(); ++i) error += (i ? ", " : "") + live[i].ns;
+    error += "); pass --namespace NAME";
+    return std::nullopt;
+  }
+  GraphTarget t;
+  t.graph = std::move(live[0].graph);
+  t.live = true;
+  return t;
+}
+
+LauncherLink::LauncherLink(const std::string& endpoint, const std::string& node_id)
+    : socket_(wire::context(), zmq::socket_type::dealer) {
+  socket_.set(zmq::sockopt::routing_id, node_id);
+  socket_.set(zmq::sockopt::linger, 200);
+  socket_.set(zmq::sockopt::sndhwm, 100);
+  socket_.connect(endpoint);
+}
+
+void LauncherLink::send(const char* kind, const std::uint8_t* data, std::size_t size) {
+  try {
+    if (data) {
+      socket_.send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
+      socket_.send(zmq::buffer(data, size), zmq::send_flags::dontwait);
+    } else {
+      socket_.send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::dontwait);
+    }
+  } catch (const zmq::error_t&) {
+    // The launcher is gone or slow; heartbeats are best effort (as in the node runtime).
+  }
+}
+
+std::vector<std::string> LauncherLink::receive() {
+  std::vector<std::string> out;
+  for (;;) {
+    zmq::message_t m;
+    if (!socket_.recv(m, zmq::recv_flags::dontwait)) break;
+    out.push_back(m.to_string());
+    while (m.more()) (void)socket_.recv(m, zmq::recv_flags::dontwait);
+  }
+  return out;
+}
+
+namespace {
+int g_pipe[2] = {-1, -1};
+void on_signal(int) {
+  const char b = 1;
+  if (g_pipe[1] >= 0) (void)!::write(g_pipe[1], &b, 1);
+}
+}  // namespace
+
+StopSignals::StopSignals() {
+  if (g_pipe[0] < 0 && ::pipe2(g_pipe, O_NONBLOCK | O_CLOEXEC) != 0) g_pipe[0] = g_pipe[1] = -1;
+  struct sigaction sa{};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+}
+
+int StopSignals::fd() const { return g_pipe[0]; }
+
+bool StopSignals::raised() {
+  char buf[16];
+  bool any = false;
+  while (g_pipe[0] >= 0 && ::read(g_pipe[0], buf, sizeof buf) > 0) any = true;
+  static bool seen = false;
+  seen |= any;
+  return seen;
+}
+
+std::string human_bytes(double b) {
+  char buf[32];
+  if (b < 1e3)
+    std::snprintf(buf, sizeof buf, "%.0f B", b);
+  else if (b < 1e6)
+    std::snprintf(buf, sizeof buf, "%.1f kB", b / 1e3);
+  else if (b < 1e9)
+    std::snprintf(buf, sizeof buf, "%.1f MB", b / 1e6);
+  else
+    std::snprintf(buf, sizeof buf, "%.2f GB", b / 1e9);
+  return buf;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+
+}  // namespace fires::cli

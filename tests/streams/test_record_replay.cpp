@@ -1,0 +1,162 @@
+// fires launch --record / fires info / fires replay with real processes:
+//  - 10 s of the demo chain at 500 Hz plus a 300 KB/message stream at 100 Hz are recorded with
+//    nothing lost (stored == what the publishers say they published); a replay standing in for
+//    both sources feeds fresh sinks the same payloads in the same order, with the same timing;
+//  - a replay in place of a source makes the downstream node's outputs byte-identical to the
+//    live run's; standalone `fires replay` publishes under the recorded node ids.
+#include <doctest/doctest.h>
+
+#include <signal.h>
+
+#include <cstring>
+
+#include "fires/graph/clock.hpp"
+#include "stream_test_util.hpp"
+#include "test_support.hpp"
+
+using namespace fires;
+using nlohmann::json;
+
+TEST_CASE("record 10 s at 500 Hz + 300 KB at 100 Hz with zero drops; replay feeds fresh sinks identical payloads and timing") {
+  test::TempDir tmp;
+  const std::string graph = test::source("tests/streams/graphs/record-demo.yaml");
+  const std::string live = tmp / "live.db", replayed = tmp / "replayed.db";
+
+  // 1. The live run, recorded from its first message.
+  {
+    test::Running launch({test::bin("fires"), "launch", graph, "--namespace", test::unique_namespace("rec"), "--record", live,
+                          "--json"});
+    const int code = launch.wait_exit(60);
+    CAPTURE(launch.output());
+    REQUIRE(code == 0);
+  }
+  auto r = run_capture({test::bin("fires"), "info", live, "--json"}, 30);
+  CAPTURE(r.err);
+  REQUIRE(r.exit_code() == 0);
+  const auto info = test::last_json_line(r.out);
+  CHECK(info["closed_cleanly"] == true);
+  CHECK(info["duration_s"].get<double>() > 9.9);
+  auto topics = test::info_topics(info);
+  for (const auto& [topic, n] : std::vector<std::pair<std::string, int>>{{"counter/out", 5000}, {"relay/out", 5000}, {"frames/out", 1000}}) {
+    CAPTURE(topic);
+    const auto& t = topics[topic];
+    CHECK(t["messages"] == n);
+    CHECK(t["published"] == n);  // the publisher's own count, from its end of stream
+    CHECK(t["lost"] == 0);
+    CHECK(t["overflow"] == 0);
+    CHECK(t["rejected"] == 0);
+    CHECK(t["gaps"] == 0);
+    CHECK(t["first_seq"] == 0);
+  }
+  CHECK(topics["frames/out"]["mean_bytes"].get<double>() > 307200);
+  CHECK(topics["counter/out"]["rate_hz"].get<double>() == doctest::Approx(500).epsilon(0.02));
+  CHECK(topics["frames/out"]["rate_hz"].get<double>() == doctest::Approx(100).epsilon(0.02));
+
+  // 2. The recording in place of both sources; fresh sinks check completeness, a fresh recorder
+  //    keeps what they were sent.
+  {
+    test::Running launch({test::bin("fires"), "launch", graph, "--namespace", test::unique_namespace("rep"), "--replace",
+                          "counter=replay:" + live, "--replace", "frames=replay:" + live, "--set",
+                          "sink.report=" + (tmp / "sink.json"), "--set", "framesink.report=" + (tmp / "framesink.json"),
+                          "--record", replayed, "--record-topic", "counter/out", "--record-topic", "frames/out"});
+    const int code = launch.wait_exit(60);
+    CAPTURE(launch.output());
+    REQUIRE(code == 0);
+  }
+  for (const auto& [report, n] : std::vector<std::pair<std::string, int>>{{"sink.json", 5000}, {"framesink.json", 1000}}) {
+    const auto j = json::parse(test::read_file(tmp / report));
+    CAPTURE(j.dump());
+    CHECK(j["ok"] == true);
+    CHECK(j["first_source_value"] == 0);
+    CHECK(j["values"]["received"] == n);
+  }
+  std::map<std::string, std::int64_t> first_source_live, first_source_replay;
+  for (const auto& [topic, node] : std::vector<std::pair<std::string, std::string>>{{"counter/out", "counter"}, {"frames/out", "frames"}}) {
+    CAPTURE(topic);
+    const auto a = test::read_stream(live, topic), b = test::read_stream(replayed, topic);
+    REQUIRE(a.size() == b.size());
+    CHECK(a.hashes == b.hashes);  // same payloads, same order
+    CHECK(std::all_of(b.origins.begin(), b.origins.end(), [&](const std::string& o) { return o == node; }));
+    // Inter-arrival times at the fresh sink against the original inter-message times (the
+    // recorded publish times, which the replay reproduces).
+    double worst = 0;
+    const double p95 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.95, &worst);
+    const double p50 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.50);
+    const double p95_rx = test::interarrival_error(a.receive_ns, b.receive_ns, 0.95);
+    MESSAGE(topic << ": inter-arrival at the fresh sink vs original: |error| p50 " << p50 * 1e3 << " ms, p95 " << p95 * 1e3
+                  << " ms, max " << worst * 1e3 << " ms (vs the live recorder's arrivals: p95 " << p95_rx * 1e3 << " ms)");
+#ifdef FIRES_SANITIZE
+    CHECK(p95 <= 0.010);  // timing is a Release property; under the sanitizers only gross errors fail
+#else
+    CHECK(p95 <= 0.002);
+#endif
+    // One offset for every stamp: source_ns differences are exactly the recorded ones.
+    bool same_offsets = true;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      same_offsets &= b.source_ns[i] - b.source_ns[0] == a.source_ns[i] - a.source_ns[0];
+    CHECK(same_offsets);
+    first_source_live[topic] = a.source_ns[0];
+    first_source_replay[topic] = b.source_ns[0];
+  }
+  // ... and the same offset for both replay processes (they share the start time).
+  CHECK(std::abs((first_source_replay["frames/out"] - first_source_replay["counter/out"]) -
+                 (first_source_live["frames/out"] - first_source_live["counter/out"])) < 1000);
+}
+
+TEST_CASE("--replace a source with a replay of itself: downstream outputs are byte-identical to the live run") {
+  test::TempDir tmp;
+  const std::string graph = test::source("config/demo.yaml");
+  const std::string live = tmp / "live.db", replayed = tmp / "replayed.db";
+  const std::vector<std::string> common = {"--set", "counter.count=2000", "--set", "sink.expect_count=2000", "--set",
+                                           "relay.scale=5", "--set", "relay.offset=3"};
+  auto launch_args = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a{test::bin("fires"), "launch", graph};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  {
+    test::Running launch(launch_args({"--namespace", test::unique_namespace("live"), "--record", live, "--record-topic",
+                                      "counter/out", "--record-topic", "relay/out"}));
+    const int code = launch.wait_exit(60);
+    CAPTURE(launch.output());
+    REQUIRE(code == 0);
+  }
+  {
+    test::Running launch(launch_args({"--namespace", test::unique_namespace("again"), "--replace", "counter=replay:" + live,
+                                      "--set", "sink.report=" + (tmp / "sink.json"), "--record", replayed, "--record-topic",
+                                      "relay/out"}));
+    const int code = launch.wait_exit(60);
+    CAPTURE(launch.output());
+    REQUIRE(code == 0);
+    CHECK(launch.output().find("[counter] info: replayed 2000 message(s)") != std::string::npos);
+  }
+  const auto sink = json::parse(test::read_file(tmp / "sink.json"));
+  CHECK(sink["ok"] == true);
+  CHECK(sink["values"]["received"] == 2000);
+  const auto a = test::read_stream(live, "relay/out", true), b = test::read_stream(replayed, "relay/out", true);
+  REQUIRE(a.size() == 2000);
+  REQUIRE(b.size() == 2000);
+  std::size_t identical = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) identical += a.payloads[i] == b.payloads[i];
+  CHECK(identical == 2000);
+  CHECK(std::all_of(b.origins.begin(), b.origins.end(), [](const std::string& o) { return o == "relay"; }));
+
+  // Standalone: `fires replay` publishes the recorded topics under their node ids.
+  const auto ns = test::unique_namespace("solo");
+  test::Running replay({test::bin("fires"), "replay", live, "--namespace", ns, "--rate", "4", "--loop", "--duration", "8"});
+  REQUIRE(replay.wait_for_output("graph ready", 20));
+  auto r = run_capture({test::bin("fires"), "tap", "relay/out", "--namespace", ns, "--count", "20", "--fields", "value,source_value"}, 20);
+  CAPTURE(r.err);
+  REQUIRE(r.exit_code() == 0);
+  int lines = 0;
+  std::istringstream ss(r.out);
+  for (std::string l; std::getline(ss, l); ++lines) {
+    const auto j = json::parse(l);
+    CHECK(j["origin"] == "relay");
+    CHECK(j["data"]["value"].get<std::uint64_t>() == 5 * j["data"]["source_value"].get<std::uint64_t>() + 3);
+  }
+  CHECK(lines == 20);
+  replay.signal(SIGINT);
+  CHECK(replay.wait_exit(10) == 0);
+}
