@@ -1,7 +1,7 @@
 // fires-bench-recording: how fast the recording writer stores 640x480 frames (no ZeroMQ): two
 // topics of `size`-byte payloads pushed as fast as the writer takes them (a full queue makes
 // the producer wait, so nothing is dropped), for `seconds`. Prints MB/s and msgs/s of ingest and
-// including the final checkpoint, as text and as one JSON line. tools/bench/record_throughput.sh
+// including the final checkpoint, as text and as one JSON line. tools/bench/recording/record_throughput.sh
 // runs it next to dd.
 #include <unistd.h>
 

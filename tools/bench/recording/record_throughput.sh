@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
 # Recording throughput of `fires record` against the disk's raw sequential write speed, measured
 # in the same run (dd), as ratios.
-#   tools/bench/record_throughput.sh [--dir DIR] [--seconds S] [--rates "120 240 480"]
+#   tools/bench/recording/record_throughput.sh [--dir DIR] [--seconds S] [--rates "120 240 480"]
 # 1. dd: raw sequential write (1 MiB blocks, fdatasync at the end) into DIR.
 # 2. storage only (fires-bench-recording): 640x480 frames pushed as fast as the writer takes them.
-# 3. end to end: fires launch tools/bench/stereo-120hz.yaml --record (two 640x480 Gray8 cameras,
+# 3. end to end: fires launch tools/bench/recording/stereo-120hz.yaml --record (two 640x480 Gray8 cameras,
 #    ZeroMQ, the recorder as a node) at the reference 120 Hz, then at higher rates; every message
 #    must be stored or counted (stored + lost + overflow == published), and a rate counts as
 #    sustained only with zero drops.
 # Needs a Release build in build/ (tools/setup.sh) and python3 (for reading the JSON summaries).
 set -euo pipefail
-cd "$(dirname "$0")/../.."
+cd "$(dirname "$0")/../../.."
 dir=${TMPDIR:-/tmp}/fires-bench-record
 seconds=10
 rates="120 240 480 960"
@@ -52,7 +52,7 @@ for r in $rates; do
   rm -f "$db" "$db-wal" "$db-shm"
   echo "== end to end: 2 x 640x480 at $r Hz for $seconds s (offered $(python3 -c "print('%.0f' % (2*307296*$r/1e6))") MB/s)" >&2
   t0=$(date +%s.%N)
-  $bin/fires launch tools/bench/stereo-120hz.yaml --namespace "bench$r" --set left.rate_hz=$r --set right.rate_hz=$r \
+  $bin/fires launch tools/bench/recording/stereo-120hz.yaml --namespace "bench$r" --set left.rate_hz=$r --set right.rate_hz=$r \
     --set left.count=$count --set right.count=$count --record "$db" > "$dir/launch-$r.log" 2>&1 || {
       echo "   the launch failed; see $dir/launch-$r.log" >&2; continue; }
   t1=$(date +%s.%N)
