@@ -1,5 +1,7 @@
 // `fires info FILE.db`: what a recording holds — duration, topics, counts, rates, sizes, sequence
 // gaps, and the recorder's own accounting (lost / overflow / rejected / published).
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -9,6 +11,8 @@
 #include "fires/graph/clock.hpp"
 #include "fires/graph/recording.hpp"
 #include "stream_common.hpp"
+
+namespace fs = std::filesystem;
 
 namespace fires::cli {
 
@@ -42,10 +46,19 @@ int cmd_info(int argc, char** argv) {
     return it == s.meta.end() ? std::string() : it->second;
   };
 
+  // Not closed: either its recorder still runs, or it was killed (the file then holds what was
+  // committed until then).
+  bool recording_now = false;
+  if (!s.closed_cleanly && !meta("recorder_pid").empty()) {
+    std::ifstream cmdline("/proc/" + meta("recorder_pid") + "/cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+    recording_now = args.find("record") != std::string::npos && args.find(fs::path(path).filename().string()) != std::string::npos;
+  }
   std::cout << path << ": FIRES recording (format " << meta("format") << "), " << human_bytes(static_cast<double>(s.file_bytes))
             << " on disk, "
-            << (s.closed_cleanly ? "closed cleanly"
-                                 : "NOT closed cleanly (the recorder was killed or crashed; it holds what was committed until then)")
+            << (s.closed_cleanly  ? "closed cleanly"
+                : recording_now ? "still being recorded (recorder pid " + meta("recorder_pid") + ")"
+                                : "NOT closed cleanly (the recorder was killed or crashed; it holds what was committed until then)")
             << "\n";
   std::cout << "graph '" << meta("graph") << "' (namespace " << meta("namespace") << "), recorded by " << meta("recorder")
             << " on " << meta("host") << ", started " << meta("started_utc") << "\n";
@@ -97,6 +110,7 @@ int cmd_info(int argc, char** argv) {
                                 {"format", meta("format")},
                                 {"file_bytes", s.file_bytes},
                                 {"closed_cleanly", s.closed_cleanly},
+                                {"recording_now", recording_now},
                                 {"graph", meta("graph")},
                                 {"namespace", meta("namespace")},
                                 {"started_utc", meta("started_utc")},

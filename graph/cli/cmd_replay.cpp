@@ -14,7 +14,6 @@
 // where origin is the recording's first publish time (+ --start) and T0 the replay's start: one
 // offset for every stamp (and every replay process of the same file), so latencies downstream
 // stay meaningful and messages that shared a capture time still share it.
-#include <fcntl.h>
 #include <malloc.h>
 #include <unistd.h>
 
@@ -252,33 +251,16 @@ class Player {
   bool started() const { return started_; }
 
  private:
-  /// The replay start T0, shared by every replay node of this launch (they all get "start"
-  /// within milliseconds): the first writes it to the namespace directory, the others read it.
-  /// So topics replayed by different processes keep their recorded relative timing, and
-  /// messages that shared a source_ns live still share it.
+  /// The replay start T0, the same in every replay node of one launch: the graph's common start
+  /// epoch (sent by the launcher with "start") plus a margin that covers the spread of the nodes'
+  /// start messages, plus --delay. So topics replayed by different processes keep their recorded
+  /// relative timing, and messages that shared a source_ns live still share it. A node that
+  /// starts long after the graph (a restart) starts from its own time instead of catching up.
   std::int64_t shared_start() const {
+    constexpr std::int64_t kMargin = 20'000'000;
     const auto now = now_ns();
-    const std::string dir = graph::namespace_dir(node_.graph().ns.empty() ? node_.graph().name : node_.graph().ns);
-    const std::string path = dir + "/replay-start." + std::to_string(::getppid());
-    const std::int64_t mine = now + 5'000'000;  // a little ahead, for the others
-    const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-    for (int attempt = 0; attempt < 2; ++attempt) {
-      {
-        std::ofstream f(tmp);
-        f << mine;
-      }
-      // link() publishes the complete file atomically, and fails when another node was first.
-      const bool first = ::link(tmp.c_str(), path.c_str()) == 0;
-      ::unlink(tmp.c_str());
-      if (first) return mine;
-      std::ifstream f(path);
-      long long t = 0;
-      // A value from an old launch whose pid was reused is far in the past: replace it.
-      if (f >> t && std::llabs(now - t) < 2'000'000'000) return t;
-      std::error_code ec;
-      fs::remove(path, ec);
-    }
-    return now;
+    const auto epoch = node_.graph_start_ns() + kMargin + s_to_ns(o_.delay);
+    return node_.graph_start_ns() > 0 && now < epoch + 1'000'000'000 ? epoch : now + kMargin;
   }
 
   std::int64_t at(std::int64_t recorded) const {
@@ -375,9 +357,7 @@ int run_as_node(const Options& o, const std::string& prog) {
   cargs.push_back(nullptr);
   return run_node(static_cast<int>(args.size()), cargs.data(), iface, [&](Node& n) {
     auto player = std::make_shared<Player>(n, o, reader, topics);
-    n.on_start([&n, player, delay = o.delay] {
-      n.after(delay, [player] { player->start(); });
-    });
+    n.on_start([player] { player->start(); });
   });
 }
 

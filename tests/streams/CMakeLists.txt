@@ -7,5 +7,7 @@ foreach(t record_replay stream_tools)
   fires_doctest(test_${t} SOURCES test_${t}.cpp LIBS fires_graph SQLite::SQLite3 TIMEOUT 180)
   add_dependencies(test_${t} ${stream_bins})
 endforeach()
+# It checks replay timing to 2 ms (p95): no other test beside it.
+set_tests_properties(test_record_replay PROPERTIES RUN_SERIAL TRUE)
 fires_doctest(test_stream_graph SOURCES test_stream_graph.cpp LIBS fires_graph TIMEOUT 60)
 add_dependencies(test_stream_graph fires fires-demo-counter fires-demo-relay fires-demo-sink)

@@ -83,8 +83,16 @@ TEST_CASE("record 10 s at 500 Hz + 300 KB at 100 Hz with zero drops; replay feed
     const double p95 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.95, &worst);
     const double p50 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.50);
     const double p95_rx = test::interarrival_error(a.receive_ns, b.receive_ns, 0.95);
+    // How punctual the live sources themselves were in this run (their timers against the
+    // nominal period): the machine's scheduling noise, for reading a failure.
+    const double period = topic == "counter/out" ? 1.0 / 500 : 1.0 / 100;
+    std::vector<double> live_jitter;
+    for (std::size_t i = 1; i < a.size(); ++i) live_jitter.push_back(std::abs(ns_to_s(a.publish_ns[i] - a.publish_ns[i - 1]) - period));
+    std::sort(live_jitter.begin(), live_jitter.end());
     MESSAGE(topic << ": inter-arrival at the fresh sink vs original: |error| p50 " << p50 * 1e3 << " ms, p95 " << p95 * 1e3
-                  << " ms, max " << worst * 1e3 << " ms (vs the live recorder's arrivals: p95 " << p95_rx * 1e3 << " ms)");
+                  << " ms, max " << worst * 1e3 << " ms (vs the live recorder's arrivals: p95 " << p95_rx * 1e3
+                  << " ms; the live source's own period error p95 " << live_jitter[live_jitter.size() * 95 / 100] * 1e3
+                  << " ms)");
 #ifdef FIRES_SANITIZE
     CHECK(p95 <= 0.010);  // timing is a Release property; under the sanitizers only gross errors fail
 #else
