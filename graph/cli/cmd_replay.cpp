@@ -34,6 +34,7 @@
 #include "fires/graph/launcher.hpp"
 #include "fires/graph/node.hpp"
 #include "fires/graph/recording.hpp"
+#include "fires/graph/stats.hpp"
 #include "fires/msgs/schema.hpp"
 
 namespace fs = std::filesystem;
@@ -268,7 +269,9 @@ class Player {
   }
 
   bool fetch() {
+    const auto t0 = now_ns();
     has_ = cursor_->next(view_);
+    fetch_max_ = std::max(fetch_max_, now_ns() - t0);
     return has_;
   }
 
@@ -280,6 +283,7 @@ class Player {
         node_.after(ns_to_s(due - now), [this] { tick(); });
         return;
       }
+      lateness_.add(ns_to_s(std::max<std::int64_t>(0, now - due)));
       publish();
       if (!fetch()) {
         if (!o_.loop) return finish();
@@ -311,8 +315,11 @@ class Player {
   }
 
   void finish() {
-    node_.log().info("replayed {} message(s){} from {}", published_, loops_ ? " in " + std::to_string(loops_ + 1) + " loops" : "",
-                     o_.file);
+    node_.log().info("replayed {} message(s){} from {}; publish time vs schedule: p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms "
+                     "(slowest read {:.3f} ms)",
+                     published_, loops_ ? " in " + std::to_string(loops_ + 1) + " loops" : "", o_.file,
+                     lateness_.percentile(0.5) * 1e3, lateness_.percentile(0.99) * 1e3, lateness_.max() * 1e3,
+                     ns_to_s(fetch_max_) * 1e3);
     node_.stop(0);  // ends every output with end-of-stream, so downstream finishes too
   }
 
@@ -328,6 +335,8 @@ class Player {
   std::int64_t origin_ = 0, to_ = 0, period_ = 0, t0_ = 0, loop_base_ = 0;
   std::uint64_t count_ = 0, published_ = 0, bad_ = 0, loops_ = 0;
   std::vector<std::uint64_t> buf_;
+  RollingSamples lateness_{100000};
+  std::int64_t fetch_max_ = 0;
 };
 
 int run_as_node(const Options& o, const std::string& prog) {

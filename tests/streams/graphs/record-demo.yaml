@@ -25,3 +25,9 @@ nodes:
     params: {expect_count: 1000}
     inputs:
       in: {from: frames/out, policy: queue, depth: 1000}
+  # An unrelated live source: in a replay run its own timing error shows how much scheduling
+  # noise the machine adds to any node at the same time (the control of the timing test).
+  - id: metronome
+    executable: fires-demo-counter
+    params: {rate_hz: 500, count: 5000}
+    outputs: {out: Counter}
