@@ -188,18 +188,37 @@ int cmd_record(int argc, char** argv) {
 
   StopSignals signals;
   std::unique_ptr<LauncherLink> link;
-  std::unique_ptr<wire::TopicPublisher> stats_pub;
+  std::unique_ptr<wire::TopicPublisher> stats_pub, diag_pub;
   const auto instance = wire::random_instance();
-  if (node_mode && !control.empty()) {
-    link = std::make_unique<LauncherLink>(control, node_id);
+  if (node_mode && !control.empty()) link = std::make_unique<LauncherLink>(control, node_id);
+  if (node_mode) {
     try {
       const auto ep = graph::output_endpoint(g, node_id, graph::kStatsOutput);
       stats_pub = std::make_unique<wire::TopicPublisher>(node_id + "/" + graph::kStatsOutput, ep.bind, "fires.msgs.Stats",
                                                          node_id, instance, std::vector<std::string>{}, 100);
+      const auto dep = graph::output_endpoint(g, node_id, graph::kDiagOutput);
+      diag_pub = std::make_unique<wire::TopicPublisher>(node_id + "/" + graph::kDiagOutput, dep.bind, "fires.msgs.Diagnostic",
+                                                        node_id, instance, std::vector<std::string>{}, 1000);
     } catch (const std::exception& e) {
-      std::cerr << "fires record: cannot publish " << node_id << "/_stats: " << e.what() << "\n";
+      std::cerr << "fires record: cannot publish " << node_id << "/_stats and _diag: " << e.what() << "\n";
     }
   }
+  // Drops and failures also go to _diag (at most once a second per kind), like any node's.
+  std::map<std::string, std::int64_t> last_diag;
+  auto diagnose = [&](msgs::Severity sev, const std::string& code, const std::string& text,
+                      const std::string& subject = {}) {
+    const auto now = now_ns();
+    if (now - last_diag[code] < 1'000'000'000) return false;
+    last_diag[code] = now;
+    std::cerr << "fires record: " << text << "\n";
+    if (diag_pub) {
+      flatbuffers::FlatBufferBuilder b(256);
+      b.Finish(msgs::CreateDiagnosticDirect(b, sev, code.c_str(), text.c_str(), subject.empty() ? output.c_str() : subject.c_str()));
+      diag_pub->send_copy(b.GetBufferPointer(), b.GetSize(), now);
+    }
+    return true;
+  };
+  std::uint64_t reported_overflow = 0, reported_lost = 0;
 
   const auto started = now_ns();
   auto build_stats = [&](flatbuffers::FlatBufferBuilder& b, const char* state) {
@@ -221,7 +240,6 @@ int cmd_record(int argc, char** argv) {
                                ns_to_s(now - started), b.CreateString(state), b.CreateVector(ts)));
   };
 
-  std::int64_t last_reject_log = 0;
   std::uint64_t rejects_unlogged = 0;
   auto handle = [&](RecTopic& t, wire::Event& ev) {
     if (ev.upstream_restarted) {
@@ -270,15 +288,13 @@ int cmd_record(int argc, char** argv) {
         break;
       case wire::EventKind::Rejected: {
         writer->note_rejected(t.id);
-        const auto now = now_ns();
-        if (now - last_reject_log > 1'000'000'000) {
-          std::cerr << "fires record: dropped a message: " << ev.reason
-                    << (rejects_unlogged ? " (" + std::to_string(rejects_unlogged) + " more since the last report)" : "") << "\n";
-          last_reject_log = now;
+        if (diagnose(msgs::Severity::Warning, "message_rejected",
+                     "dropped a message on " + t.name + ": " + ev.reason +
+                         (rejects_unlogged ? " (" + std::to_string(rejects_unlogged) + " more since the last report)" : ""),
+                     t.name))
           rejects_unlogged = 0;
-        } else {
+        else
           ++rejects_unlogged;
-        }
         break;
       }
     }
@@ -299,7 +315,9 @@ int cmd_record(int argc, char** argv) {
   items.push_back({nullptr, signals.fd(), ZMQ_POLLIN, 0});
   const std::size_t control_slot = items.size();
   if (link) items.push_back({link->socket().handle(), 0, ZMQ_POLLIN, 0});
+  const std::size_t pub_slot = items.size();
   if (stats_pub) items.push_back({stats_pub->socket().handle(), 0, ZMQ_POLLIN, 0});
+  if (diag_pub) items.push_back({diag_pub->socket().handle(), 0, ZMQ_POLLIN, 0});
 
   bool ready_sent = false, stopping = false;
   std::int64_t next_hb = 0, next_stats = started + s_to_ns(g.stats_interval_s), next_progress = started + 1'000'000'000;
@@ -320,7 +338,8 @@ int cmd_record(int argc, char** argv) {
     if (link && items[control_slot].revents)
       for (const auto& cmd : link->receive())
         if (cmd == "stop") stopping = true;
-    if (stats_pub && items.back().revents) stats_pub->handle_subscriptions();
+    if (stats_pub && items[pub_slot].revents) stats_pub->handle_subscriptions();
+    if (diag_pub && items[pub_slot + 1].revents) diag_pub->handle_subscriptions();
     bool more = true;
     for (int round = 0; more && round < 64; ++round) {
       more = false;
@@ -353,10 +372,21 @@ int cmd_record(int argc, char** argv) {
       next_progress = now + s_to_ns(progress_every);
     }
     if (writer->failed()) {
-      std::cerr << "fires record: " << writer->error() << "; stopping\n";
+      diagnose(msgs::Severity::Error, "recording_failed", writer->error() + "; stopping");
       exit_code = 1;
       stopping = true;
     }
+    // Totals so far, at most once a second each: what a suppressed report missed, the next says.
+    const auto wp = writer->progress();
+    if (wp.overflow > reported_overflow &&
+        diagnose(msgs::Severity::Warning, "recording_overflow",
+                 std::to_string(wp.overflow) + " message(s) dropped so far: the disk does not keep up (queue " +
+                     human_bytes(static_cast<double>(wp.queued_bytes)) + ")"))
+      reported_overflow = wp.overflow;
+    if (wp.lost > reported_lost &&
+        diagnose(msgs::Severity::Warning, "recording_lost",
+                 std::to_string(wp.lost) + " message(s) published but lost before reaching the recorder (sequence gaps)"))
+      reported_lost = wp.lost;
     if (duration > 0 && ns_to_s(now - started) >= duration) stopping = true;
     // Every data stream ended: wait a moment for the last _stats/_diag, then finish.
     const bool all_ended =

@@ -137,6 +137,75 @@ TEST_CASE("fires tap keeps running through corrupt and wrong-type messages and r
         std::string::npos);
 }
 
+TEST_CASE("the recorder as a graph node reports rejected messages on its _diag, stores the good ones and counts the rest") {
+  test::TempDir tmp;
+  const std::string path = tmp / "evilrec.yaml", db = tmp / "evil.db";
+  test::write_file(path,
+                   "graph: evilrec\nnodes:\n"
+                   "  - id: evil\n    executable: fires-demo-counter\n    outputs: {out: Counter}\n"
+                   "  - id: rec\n    executable: fires\n    args: [record]\n    inputs: {t0: evil/out}\n");
+  graph::Diagnostics d;
+  auto g = graph::load_graph(path, d);
+  REQUIRE(d.ok());
+  g.ns = test::unique_namespace("evilrec");
+  fs::create_directories(graph::namespace_dir(g.ns));
+  wire::TopicPublisher pub("evil/out", graph::output_endpoint(g, "evil", "out").bind, "fires.msgs.Counter", "evil",
+                           wire::random_instance(), {}, 100000);
+  // The recorder as the launcher runs it (node rec of the graph), here without a launcher.
+  test::Running rec({test::bin("fires"), "record", "-o", db, "--id", "rec", "--graph", path, "--namespace", g.ns, "--json"});
+  wire::TopicSubscriber diag("rec/_diag", graph::output_endpoint(g, "rec", graph::kDiagOutput).connect, "fires.msgs.Diagnostic",
+                             "test/diag");
+  auto deadline = now_ns() + 10'000'000'000;
+  while ((pub.attached_count() == 0 || !diag.welcomed()) && now_ns() < deadline) {
+    pub.handle_subscriptions();
+    while (diag.receive()) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  REQUIRE(pub.attached_count() == 1);
+  REQUIRE(diag.welcomed());
+
+  const std::string counter = "fires.msgs.Counter";
+  for (std::uint64_t i = 0; i < 100; ++i) {
+    flatbuffers::FlatBufferBuilder b;
+    b.Finish(msgs::CreateCounter(b, i, i));
+    pub.send_copy(b.GetBufferPointer(), b.GetSize(), now_ns());
+    if (i % 2 == 0)  // a Counter of another schema version
+      send_raw(pub, envelope(counter, msgs::schema_hash(counter) ^ 1, 999),
+               {b.GetBufferPointer(), b.GetBufferPointer() + b.GetSize()});
+  }
+  // The first report comes at once; the rate limit holds the rest back a second.
+  std::vector<std::pair<std::string, std::string>> reports;  // code, subject
+  std::string first_text;
+  deadline = now_ns() + 10'000'000'000;
+  while (reports.empty() && now_ns() < deadline) {
+    while (auto ev = diag.receive())
+      if (ev->kind == wire::EventKind::Data) {
+        const auto* m = flatbuffers::GetRoot<msgs::Diagnostic>(ev->data->payload);
+        reports.emplace_back(m->code()->str(), m->subject()->str());
+        if (first_text.empty()) first_text = m->text()->str();
+        CHECK(m->severity() == msgs::Severity::Warning);
+      }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  CAPTURE(first_text);
+  REQUIRE(reports.size() >= 1);
+  CHECK(reports[0].first == "message_rejected");
+  CHECK(reports[0].second == "evil/out");
+  CHECK(first_text.find("schema") != std::string::npos);
+
+  pub.send_end_of_stream();  // every data stream ended: the recorder finishes by itself
+  const int code = rec.wait_exit(20);
+  CAPTURE(rec.output());
+  REQUIRE(code == 0);
+  const auto summary = test::last_json_line(rec.output());
+  CHECK(summary["messages"] == 100);
+  CHECK(summary["rejected"] == 50);
+  CHECK(summary["dropped"] == 0);
+  const auto stream = test::read_stream(db, "evil/out");
+  CHECK(stream.size() == 100);
+}
+
 TEST_CASE("fires info on a truncated or non-SQLite file: one clear error line, exit 2") {
   test::TempDir tmp;
   const std::string good = tmp / "good.db";
