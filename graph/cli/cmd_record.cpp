@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <ctime>
+#include <future>
 #include <iostream>
 #include <map>
 
@@ -59,7 +60,7 @@ int cmd_record(int argc, char** argv) {
   // Keep large frames on the heap (see cmd_replay): no mmap + page faults per message.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
-  CLI::App app("Records topics of a running graph into an SQLite file (WAL mode, committed at least every 50 ms,\n"
+  CLI::App app("Records topics of a running graph into an SQLite file (WAL mode, committed at least every 25 ms,\n"
                "so even a killed recorder leaves a readable file). Every message is either stored or counted\n"
                "as dropped; the counts are in the file's stats table and printed at exit. To record from the\n"
                "very first message, let the launcher start the recorder: fires launch GRAPH --record FILE.db",
@@ -404,8 +405,19 @@ int cmd_record(int argc, char** argv) {
     for (auto& t : recs) more |= drain(t, 256);
   }
 
+  // The queue may hold seconds of data and the final checkpoint copies the whole WAL: finish on
+  // another thread and keep heartbeating meanwhile, or the launcher takes a long drain for a hang.
+  auto finished = std::async(std::launch::async, [&] { writer->finish(); });
+  while (finished.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+    if (link && now_ns() >= next_hb) {
+      flatbuffers::FlatBufferBuilder b(1024);
+      build_stats(b, "stopping");
+      link->send("hb", b.GetBufferPointer(), b.GetSize());
+      next_hb = now_ns() + s_to_ns(g.heartbeat_interval_s);
+    }
+  }
   try {
-    writer->finish();
+    finished.get();
   } catch (const rec::RecordingError& e) {
     std::cerr << "fires record: " << e.what() << "\n";
     exit_code = 1;

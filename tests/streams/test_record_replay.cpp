@@ -73,6 +73,10 @@ TEST_CASE("record 10 s at 500 Hz + 300 KB at 100 Hz with zero drops; replay feed
     for (std::size_t i = 1; i < m.size(); ++i) e.push_back(std::abs(ns_to_s(m.publish_ns[i] - m.publish_ns[i - 1]) - 1.0 / 500));
     std::sort(e.begin(), e.end());
     machine_p95 = e[e.size() * 95 / 100];
+    e.clear();
+    for (std::size_t i = 1; i < m.size(); ++i) e.push_back(std::abs(ns_to_s(m.receive_ns[i] - m.receive_ns[i - 1]) - 1.0 / 500));
+    std::sort(e.begin(), e.end());
+    MESSAGE("the same live node's messages at the recorder: inter-arrival error p95 " << e[e.size() * 95 / 100] * 1e3 << " ms");
   }
   MESSAGE("scheduling noise during the replay: a live 500 Hz node's period error p95 " << machine_p95 * 1e3 << " ms");
   for (const auto& [report, n] : std::vector<std::pair<std::string, int>>{{"sink.json", 5000}, {"framesink.json", 1000}}) {
@@ -95,6 +99,8 @@ TEST_CASE("record 10 s at 500 Hz + 300 KB at 100 Hz with zero drops; replay feed
     const double p95 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.95, &worst);
     const double p50 = test::interarrival_error(a.publish_ns, b.receive_ns, 0.50);
     const double p95_rx = test::interarrival_error(a.receive_ns, b.receive_ns, 0.95);
+    // The replay's own publish times against the original ones: its scheduling alone.
+    const double p95_pub = test::interarrival_error(a.publish_ns, b.publish_ns, 0.95);
     // How punctual the live sources themselves were in this run (their timers against the
     // nominal period): the machine's scheduling noise, for reading a failure.
     const double period = topic == "counter/out" ? 1.0 / 500 : 1.0 / 100;
@@ -103,7 +109,7 @@ TEST_CASE("record 10 s at 500 Hz + 300 KB at 100 Hz with zero drops; replay feed
     std::sort(live_jitter.begin(), live_jitter.end());
     MESSAGE(topic << ": inter-arrival at the fresh sink vs original: |error| p50 " << p50 * 1e3 << " ms, p95 " << p95 * 1e3
                   << " ms, max " << worst * 1e3 << " ms (vs the live recorder's arrivals: p95 " << p95_rx * 1e3
-                  << " ms; the live source's own period error p95 " << live_jitter[live_jitter.size() * 95 / 100] * 1e3
+                  << " ms; the replay's publish times: p95 " << p95_pub * 1e3 << " ms; the live source's own period error p95 " << live_jitter[live_jitter.size() * 95 / 100] * 1e3
                   << " ms)");
 #ifdef FIRES_SANITIZE
     CHECK(p95 <= 0.010);  // timing is a Release property; under the sanitizers only gross errors fail

@@ -19,8 +19,9 @@
 //                      rejected, published, updated_ns);
 //
 // Durability: WAL mode, synchronous=NORMAL; the writer commits at least every
-// `commit_interval_s` (50 ms), so a recorder killed with SIGKILL leaves a readable file that
-// misses at most the last commit interval plus what was still queued. Checkpoints (the copy
+// `commit_interval_s` (25 ms: a quarter of the 100 ms loss budget, the rest is slack for a
+// loaded machine), so a recorder killed with SIGKILL leaves a readable file that misses at most
+// the last commit interval plus what was still queued. Checkpoints (the copy
 // from the WAL into the database, with its fsync) run on a separate connection and thread, so a
 // slow disk never stalls a commit. The stats rows are written in the same transaction as the
 // messages they count, so they always agree with the file.
@@ -115,7 +116,7 @@ struct PendingMessage {
 
 struct WriterOptions {
   /// Upper bound between commits while messages arrive, seconds.
-  double commit_interval_s = 0.05;
+  double commit_interval_s = 0.025;
   /// Bytes the queue may hold before new messages are dropped (and counted).
   std::size_t max_queue_bytes = std::size_t{512} << 20;
   /// Replace an existing file (and its -wal/-shm) instead of refusing.
