@@ -534,7 +534,12 @@ RecordingReader::RecordingReader(const std::string& path) : path_(path) {
     const std::uint64_t page_size = ps == 1 ? 65536 : ps;
     const std::uint32_t pages = be32(h + 28);
     // The in-header page count is valid when the change counter matches "version-valid-for".
-    if (be32(h + 24) == be32(h + 92) && pages > 0 && page_size * pages > size)
+    // Not while a WAL is left beside the file: a writer killed during a checkpoint may have
+    // written page 1 (with the new count) before the last pages; the WAL still holds them all
+    // and SQLite reads through it.
+    const auto wal_size = fs::file_size(path + "-wal", ec);
+    const bool wal_left = !ec && wal_size > 0;
+    if (!wal_left && be32(h + 24) == be32(h + 92) && pages > 0 && page_size * pages > size)
       throw RecordingError(Kind::Truncated, path + " is truncated: its header says " + std::to_string(page_size * pages) +
                                                 " bytes but the file has " + std::to_string(size));
   }
