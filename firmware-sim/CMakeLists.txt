@@ -3,7 +3,7 @@
 # fault injection — no I/O) and the fires-pen-sim executable (pty transport, ground-truth log).
 add_library(fires_pen_motion STATIC src/motion.cpp src/motion_file.cpp)
 target_include_directories(fires_pen_motion PUBLIC include)
-target_link_libraries(fires_pen_motion PUBLIC Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(fires_pen_motion PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fires_yaml_context)
 
 add_library(fires_pen_sim STATIC src/imu_model.cpp src/firmware.cpp src/faults.cpp)
 target_include_directories(fires_pen_sim PUBLIC include)

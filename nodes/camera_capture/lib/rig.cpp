@@ -13,6 +13,8 @@
 #include <Eigen/LU>
 #include <yaml-cpp/yaml.h>
 
+#include "fires/yaml_context.hpp"
+
 #ifndef FIRES_CONFIG_SOURCE_DIR
 #define FIRES_CONFIG_SOURCE_DIR "config"
 #endif
@@ -22,33 +24,9 @@ namespace fires::vision {
 namespace {
 
 /// Error context: "FILE:LINE: problem".
-struct Ctx {
-  std::string file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& what) const {
-    const auto m = n.Mark();
-    throw std::invalid_argument(file + ":" + (m.line >= 0 ? std::to_string(m.line + 1) : "?") + ": " + what);
-  }
-  void keys(const YAML::Node& map, const std::string& what, std::initializer_list<const char*> allowed) const {
-    if (!map.IsMap()) fail(map, what + " must be a mapping");
-    std::set<std::string> ok(allowed.begin(), allowed.end());
-    for (const auto& kv : map) {
-      const auto k = kv.first.as<std::string>();
-      if (!ok.count(k)) {
-        std::string list;
-        for (const auto* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(kv.first, "unknown key '" + k + "' in " + what + " (allowed: " + list + ")");
-      }
-    }
-  }
-  double num(const YAML::Node& n, const std::string& what) const {
-    try {
-      const double v = n.as<double>();
-      if (!std::isfinite(v)) fail(n, what + " must be a finite number");
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(n, what + " must be a number");
-    }
-  }
+struct Ctx : fires::yaml::FileContext {
+  using FileContext::FileContext;
+  using FileContext::num;
   double num(const YAML::Node& map, const char* key, double def, double lo, double hi) const {
     const auto n = map[key];
     if (!n) return def;
