@@ -72,22 +72,7 @@ int main(int argc, char** argv) {
         continue;
       }
       // Centroid errors against the ideal projections (each camera at its own exposure).
-      for (int c = 0; c < 2; ++c) {
-        const auto& blobs = c == 0 ? bl.blobs : br.blobs;
-        for (const auto& p : em[static_cast<std::size_t>(c)]) {
-          const Eigen::Vector2d ideal = *srig.project(c, p);
-          double best = 2.0;
-          Eigen::Vector2d err;
-          Eigen::Matrix2d rep;
-          for (const auto& b : blobs)
-            if ((b.px - ideal).norm() < best) {
-              best = (b.px - ideal).norm();
-              err = b.px - ideal;
-              rep = b.cov;
-            }
-          if (best < 2.0) noise.add(c == 0 ? p.z() : srig.geometry().to_right(p).z(), err, rep);
-        }
-      }
+      add_centroid_errors(noise, srig, em, bl, br);
       // The truth at the instant the chain reports (the earlier exposure).
       const pen::PenState s_ref = motion.at(ns_to_s(res.t_ref_ns - 1'000'000'000));
       const std::array<Eigen::Vector3d, 2> truth{s_ref.point(a_pen), s_ref.point(b_pen)};

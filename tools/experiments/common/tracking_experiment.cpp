@@ -371,4 +371,24 @@ void Progress::tick(long done) {
 
 void Progress::done() { std::fprintf(stderr, "%s: %ld/%ld done\n", name_.c_str(), total_, total_); }
 
+void add_centroid_errors(CentroidNoise& noise, const StereoRig& rig, const std::array<std::vector<Eigen::Vector3d>, 2>& emitters,
+                         const CameraBlobs& left, const CameraBlobs& right) {
+  constexpr double kMatchPx = 2.0;
+  for (int c = 0; c < 2; ++c) {
+    const auto& blobs = c == 0 ? left.blobs : right.blobs;
+    for (const auto& p : emitters[static_cast<std::size_t>(c)]) {
+      const auto ideal = rig.project(c, p);
+      if (!ideal) continue;
+      const stereo_matcher::BlobObs* nearest = nullptr;
+      double best = kMatchPx;
+      for (const auto& b : blobs)
+        if ((b.px - *ideal).norm() < best) {
+          best = (b.px - *ideal).norm();
+          nearest = &b;
+        }
+      if (nearest) noise.add(c == 0 ? p.z() : rig.geometry().to_right(p).z(), nearest->px - *ideal, nearest->cov);
+    }
+  }
+}
+
 }  // namespace fires::experiments

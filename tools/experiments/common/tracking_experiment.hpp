@@ -136,6 +136,13 @@ class CentroidNoise {
   std::size_t n_ = 0;
 };
 
+/// Adds to `noise` the centroid error of every emitter of one frame pair: each emitter's ideal
+/// projection in camera c (at that camera's own exposure, `emitters[c]`) against the nearest
+/// detected blob within 2 px; emitters without such a blob add nothing. Depth is the emitter's z
+/// in that camera's frame.
+void add_centroid_errors(CentroidNoise& noise, const StereoRig& rig, const std::array<std::vector<Eigen::Vector3d>, 2>& emitters,
+                         const CameraBlobs& left, const CameraBlobs& right);
+
 /// Monte Carlo of the ideal single-frame bound: projections of the true points (both cameras at
 /// one instant) perturbed only by the measured centroid errors (CentroidNoise::draw), perfect
 /// matching; triangulated like the chain. Non-finite when a point does not project.

@@ -100,22 +100,7 @@ int main(int argc, char** argv) {
         continue;
       }
       ++visible_frames;
-      for (int c = 0; c < 2; ++c) {
-        const auto& blobs = c == 0 ? bl.blobs : br.blobs;
-        for (const auto& p : em[static_cast<std::size_t>(c)]) {
-          const Eigen::Vector2d ideal = *srig.project(c, p);
-          double best = 2.0;
-          Eigen::Vector2d err;
-          Eigen::Matrix2d rep;
-          for (const auto& b : blobs)
-            if ((b.px - ideal).norm() < best) {
-              best = (b.px - ideal).norm();
-              err = b.px - ideal;
-              rep = b.cov;
-            }
-          if (best < 2.0) noise.add(c == 0 ? p.z() : srig.geometry().to_right(p).z(), err, rep);
-        }
-      }
+      add_centroid_errors(noise, srig, em, bl, br);
       // The thesis keeps only frames where all four LEDs are seen and identified.
       if (id.mask != 0b1111) {
         ++not_identified;
