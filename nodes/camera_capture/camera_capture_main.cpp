@@ -16,6 +16,7 @@
 #include "fires/vision/synthetic_camera.hpp"
 #include "fires/vision/v4l2_capture.hpp"
 #include "fires/vision/wiimote.hpp"
+#include "fires/vision/wiimote_device.hpp"
 
 namespace {
 
@@ -291,6 +292,51 @@ void setup_v4l2(Node& node) {
   node.on_stop([cam] { cam->stop(); });
 }
 
+// A real Wiimote (libxwiimote): its on-board tracker's IR reports become BlobLists directly.
+void setup_wiimote(Node& node) {
+  const double sigma = node.param<double>("wiimote_sigma_px");
+  if (!(sigma > 0)) throw std::invalid_argument("wiimote_sigma_px must be > 0");
+#ifdef FIRES_HAVE_XWIIMOTE
+  auto wm = std::make_shared<WiimoteDevice>(node.param<std::string>("wiimote_device"));  // WiimoteError: exit 2
+  node.log().info("Wiimote '{}': IR camera open", wm->syspath());
+  const std::string id = node.param<std::string>("camera");
+  const auto max_frames = node.param<std::int64_t>("frames");
+  auto blobs = node.output<m::BlobList>("blobs");
+  auto count = std::make_shared<std::int64_t>(0);
+  node.on_start([&node, wm, blobs, id, max_frames, count, sigma]() mutable {
+    node.watch_fd(wm->fd(), POLLIN, [&node, wm, blobs, id, max_frames, count, sigma](short) mutable {
+      try {
+        const bool alive = wm->dispatch([&](const WiimoteIrFrame& f) {
+          if (max_frames > 0 && *count >= max_frames) return;
+          m::BlobListT bl;
+          bl.camera_id = id;
+          bl.frame_index = static_cast<std::uint64_t>((*count)++);
+          bl.width = 1024;  // the report grid
+          bl.height = 768;
+          // The driver reports no blob size; covariance as for the emulation (wiimote_sigma_px).
+          for (const auto& s : f.slots) bl.blobs.emplace_back(m::Vec2(s.x, s.y), m::Cov2(sigma * sigma, 0, sigma * sigma), 0, 0.0);
+          bl.exposure_start_ns = f.source_ns;
+          bl.flags.assign(f.slots.size(), 0);
+          blobs.publish(bl, f.source_ns);
+        });
+        if (!alive) {
+          node.diagnostic(m::Severity::Error, "device_gone", "Wiimote '" + wm->syspath() + "' disconnected", id);
+          node.stop(1);
+        } else if (max_frames > 0 && *count >= max_frames) {
+          node.stop(0);
+        }
+      } catch (const std::exception& e) {
+        node.diagnostic(m::Severity::Error, "device_failed", e.what(), id);
+        node.stop(1);
+      }
+    });
+  });
+#else
+  (void)node;
+  throw std::invalid_argument("source 'wiimote' (a real Wiimote through libxwiimote) is not built in: libxwiimote-dev was not installed when this was configured");
+#endif
+}
+
 void setup_files(Node& node) {
   FileSourceOptions o;
   o.inputs = node.param<std::vector<std::string>>("files");
@@ -355,9 +401,9 @@ int main(int argc, char** argv) {
                       "one camera: a V4L2 device, recorded images or video, one camera of a simulated rig (with ground "
                       "truth), or an emulated Wiimote camera (blobs on board)");
   iface.output<m::CameraFrame>("frames", "8-bit gray frames; source_ns = start of exposure (sources v4l2, files, synthetic)")
-      .output<m::BlobList>("blobs", "blob reports on the 1024x768 grid (source wiimote-sim)")
+      .output<m::BlobList>("blobs", "blob reports on the 1024x768 grid (sources wiimote-sim, wiimote)")
       .output<m::GroundTruth>("truth", "pen, LEDs, visibility and ideal projections per frame (sources synthetic, wiimote-sim)")
-      .param("source", "synthetic", "v4l2 | files | synthetic | wiimote-sim")
+      .param("source", "synthetic", "v4l2 | files | synthetic | wiimote-sim | wiimote")
       .param("camera", "left", "camera name: the rig camera to simulate, and camera_id of every message")
       .param("fps", 0.0, "frame rate; 0 = the rig's (simulated), 30 (v4l2), the files' own timing (files)")
       .param("frames", 0, "stop after this many frames (0 = until stopped or the files end)")
@@ -369,7 +415,8 @@ int main(int argc, char** argv) {
       .param("noise", true, "simulate sensor noise")
       .param("blur_samples", 1, "instants averaged over the exposure (motion blur; 1 = none)")
       .param("seed", 0, "noise seed (0 = the rig's per-camera seed)")
-      .param("wiimote_sigma_px", 1.0, "reported centroid σ per axis of an emulated Wiimote blob, report px")
+      .param("wiimote_sigma_px", 1.0, "reported centroid σ per axis of a Wiimote blob, report px (wiimote-sim, wiimote)")
+      .param("wiimote_device", "", "sysfs path of a real Wiimote (`xwiishow list`); empty = the first connected (wiimote)")
       .param("device", "/dev/video0", "V4L2 device (v4l2)")
       .param("width", 640, "frame width (v4l2)")
       .param("height", 480, "frame height (v4l2)")
@@ -385,8 +432,7 @@ int main(int argc, char** argv) {
     else if (source == "wiimote-sim") setup_wiimote_sim(node);
     else if (source == "v4l2") setup_v4l2(node);
     else if (source == "files") setup_files(node);
-    else if (source == "wiimote")
-      throw std::invalid_argument("source 'wiimote' (a real Wiimote through libxwiimote) is not built in: libxwiimote-dev is not installed");
-    else throw std::invalid_argument("unknown source '" + source + "' (use v4l2, files, synthetic or wiimote-sim)");
+    else if (source == "wiimote") setup_wiimote(node);
+    else throw std::invalid_argument("unknown source '" + source + "' (use v4l2, files, synthetic, wiimote-sim or wiimote)");
   });
 }

@@ -22,6 +22,7 @@
 
 #include "fires/graph/clock.hpp"
 #include "fires/pen/motion.hpp"
+#include "fires/vision/wiimote_device.hpp"
 #include "test_support.hpp"
 
 using namespace fires;
@@ -385,6 +386,26 @@ TEST_CASE("v4l2: streams through a v4l2loopback device when the machine has one"
   for (std::size_t k = 1; k < f.size(); ++k) {
     CHECK(f[k]["exposure_start_ns"].get<std::int64_t>() > f[k - 1]["exposure_start_ns"].get<std::int64_t>());
     CHECK(f[k]["width"] == 640);
+  }
+}
+
+TEST_CASE("wiimote (real, libxwiimote): a missing Wiimote is one clear sentence, exit 2") {
+  const std::string g = test::source("tests/vision/graphs/v4l2.yaml");
+  auto r = run_capture({test::bin("fires-camera-capture"), "--graph", g, "--id", "cam", "--set", "source=wiimote", "--set",
+                        "wiimote_device=/sys/bus/hid/devices/fires-no-such-wiimote"},
+                       20);
+  CHECK(r.exit_code() == 2);
+  if (vision::wiimote_device_supported()) {
+    CHECK(r.err.find("Wiimote '/sys/bus/hid/devices/fires-no-such-wiimote' does not exist") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    r = run_capture({test::bin("fires-camera-capture"), "--graph", g, "--id", "cam", "--set", "source=wiimote"}, 20);
+    if (r.err.find("no Wiimote is connected") != std::string::npos) {
+      CHECK(r.exit_code() == 2);
+    } else {
+      MESSAGE("a Wiimote is connected to this machine: " << r.err);
+    }
+  } else {
+    CHECK(r.err.find("not built in") != std::string::npos);
   }
 }
 

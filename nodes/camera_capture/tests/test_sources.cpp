@@ -10,6 +10,7 @@
 
 #include "fires/vision/file_source.hpp"
 #include "fires/vision/v4l2_capture.hpp"
+#include "fires/vision/wiimote_device.hpp"
 #include "test_support.hpp"
 
 using namespace fires;
@@ -138,4 +139,27 @@ TEST_CASE("files source: a video at its own frame rate") {
     ++n;
   }
   CHECK(n == 6);
+}
+
+TEST_CASE("real Wiimote reports: empty (1023, 1023) and off-grid slots are left out, slots keep their index") {
+  const auto r = wiimote_valid_slots({{{{1023, 1023}}, {{512, 384}}, {{1023, 700}}, {{0, 768}}}});
+  REQUIRE(r.size() == 2);
+  CHECK(r[0].slot == 1);
+  CHECK(r[0].x == 512);
+  CHECK(r[0].y == 384);
+  CHECK(r[1].slot == 2);  // x = 1023 alone is a real source on the right edge
+  CHECK(r[1].x == 1023);
+  CHECK(r[1].y == 700);
+  CHECK(wiimote_valid_slots({{{{-1, 5}}, {{5, -1}}, {{1024, 5}}, {{1023, 1023}}}}).empty());
+  const auto all = wiimote_valid_slots({{{{0, 0}}, {{1, 1}}, {{1022, 767}}, {{3, 4}}}});
+  CHECK(all.size() == 4);
+}
+
+TEST_CASE("real Wiimote event time: CLOCK_REALTIME stamp carried over to CLOCK_MONOTONIC by the clocks' offset") {
+  const std::int64_t real_now = 1'700'000'000'000'000'000, mono_now = 5'000'000'000;
+  CHECK(realtime_event_to_monotonic(real_now - 3'000'000, real_now, mono_now) == mono_now - 3'000'000);
+  CHECK(realtime_event_to_monotonic(real_now, real_now, mono_now) == mono_now);
+  // Wall clock stepped between the stamp and now: the dispatch time, not a wild value.
+  CHECK(realtime_event_to_monotonic(real_now + 1'000, real_now, mono_now) == mono_now);
+  CHECK(realtime_event_to_monotonic(real_now - 2'000'000'000, real_now, mono_now) == mono_now);
 }
