@@ -41,14 +41,40 @@ TEST_CASE("every failing fixture reports its problem at its line") {
 }
 
 TEST_CASE("the shipped graphs validate") {
+  // The replay examples read the recording their header comment makes (/tmp/fires-demo.db): they
+  // are validated against a fresh recording of the demo graph, in a copy naming that file.
+  test::TempDir tmp;
+  const std::string demo_db = tmp / "fires-demo.db";
+  const auto rec = run_capture({test::bin("fires"), "launch", test::source("config/demo.yaml"), "--namespace",
+                                test::unique_namespace("val"), "--record", demo_db, "--duration", "1"},
+                               60);
+  CAPTURE(rec.err);
+  REQUIRE(rec.exit_code() == 0);
+  int replay_graphs = 0;
   for (const auto& e : fs::directory_iterator(test::source("config"))) {
     if (e.path().extension() != ".yaml") continue;
-    const auto r = run_capture({test::bin("fires"), "validate", e.path().string()}, 30);
-    CAPTURE(e.path().string());
+    std::string path = e.path().string();
+    std::string text = test::read_file(path);
+    if (const auto at = text.find("/tmp/fires-demo.db"); at != std::string::npos) {
+      ++replay_graphs;
+      for (auto k = at; k != std::string::npos; k = text.find("/tmp/fires-demo.db", k)) text.replace(k, 18, demo_db);
+      path = tmp / e.path().filename().string();
+      test::write_file(path, text);
+    }
+    const auto r = run_capture({test::bin("fires"), "validate", path}, 30);
+    CAPTURE(path);
     CAPTURE(r.err);
     CHECK(r.exit_code() == 0);
     CHECK(r.out.find(": OK (") != std::string::npos);
   }
+  CHECK(replay_graphs >= 2);
+  // Without its recording a replay graph is one clear error naming the file.
+  test::write_file(tmp / "replay-missing.yaml",
+                   std::regex_replace(test::read_file(test::source("config/replay-demo.yaml")), std::regex("/tmp/fires-demo\\.db"),
+                                      tmp / "missing.db"));
+  const auto r = run_capture({test::bin("fires"), "validate", tmp / "replay-missing.yaml"}, 30);
+  CHECK(r.exit_code() == 2);
+  CHECK(r.err.find("missing.db: no such file") != std::string::npos);
 }
 
 TEST_CASE("validate and launch refuse a missing file and bad options with exit 2") {
