@@ -359,6 +359,13 @@ int parse_options(int argc, char** argv, const std::string& name, const std::str
     std::cerr << name << ": " << e.what() << " (try --help)\n";
     return 2;
   }
+  // The plots are written after the run: make sure they can be, before it starts.
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec || !std::filesystem::is_directory(o.out_dir)) {
+    std::cerr << name << ": --out '" << o.out_dir << "' is not a directory that can be created (" << ec.message() << ")\n";
+    return 2;
+  }
   return -1;
 }
 
