@@ -163,6 +163,8 @@ int main(int argc, char** argv) {
       .param("sample_distance", d.sample_distance, "distance-threshold sampling, m")
       .param("span_length", d.span_length, "B-spline knot span, m")
       .param("smoothness", d.smoothness, "B-spline second-difference regulariser (relative)")
+      .param("corner_angle", d.corner_angle_deg, "turn (deg) over ±corner_arm of arc that makes a C0 corner in the spline (0 = none)")
+      .param("corner_arm", d.corner_arm, "arc before and after a point over which its turn is measured, m")
       .param("spacing", d.spacing, "arc-length resampling spacing, m")
       .param("min_length", d.min_length, "strokes shorter than this are dropped (diagnostic), m")
       .param("min_samples", static_cast<std::int64_t>(d.min_samples), "strokes with fewer poses are dropped")
@@ -178,6 +180,8 @@ int main(int argc, char** argv) {
     p.sample_distance = node.param<double>("sample_distance");
     p.span_length = node.param<double>("span_length");
     p.smoothness = node.param<double>("smoothness");
+    p.corner_angle_deg = node.param<double>("corner_angle");
+    p.corner_arm = node.param<double>("corner_arm");
     p.spacing = node.param<double>("spacing");
     p.min_length = node.param<double>("min_length");
     p.min_samples = static_cast<int>(node.param<std::int64_t>("min_samples"));

@@ -174,6 +174,65 @@ FitResult fit_bspline(const std::vector<Eigen::Vector3d>& points, const std::vec
   return out;
 }
 
+FitResult fit_bspline_with_corners(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights,
+                                   const std::vector<std::size_t>& corners, const FitParams& params) {
+  if (points.size() < 2) throw std::invalid_argument("B-spline fit needs at least 2 points");
+  if (!weights.empty() && weights.size() != points.size())
+    throw std::invalid_argument("B-spline fit: one weight per point expected");
+  auto chord_of = [&](std::size_t a, std::size_t b) {
+    double c = 0;
+    for (std::size_t i = a + 1; i <= b; ++i) c += (points[i] - points[i - 1]).norm();
+    return c;
+  };
+  // Pieces of at least 2 points and non-zero chord; a corner that would leave less is dropped.
+  std::vector<std::size_t> bounds{0};
+  for (std::size_t c : corners)
+    if (c > bounds.back() && c + 1 < points.size() && chord_of(bounds.back(), c) > 0) bounds.push_back(c);
+  while (bounds.size() > 1 && !(chord_of(bounds.back(), points.size() - 1) > 0)) bounds.pop_back();
+  if (bounds.size() == 1) return fit_bspline(points, weights, params);
+  bounds.push_back(points.size() - 1);
+  // Chord length per piece: the share of [0, 1] each piece gets.
+  std::vector<double> chord(bounds.size() - 1, 0.0);
+  for (std::size_t k = 0; k + 1 < bounds.size(); ++k) chord[k] = chord_of(bounds[k], bounds[k + 1]);
+  double total = 0;
+  for (double c : chord) total += c;
+  if (!(total > 0)) throw std::invalid_argument("B-spline fit: the points have zero length");
+
+  FitResult out;
+  BSpline& s = out.spline;
+  s.degree = 3;
+  s.knots.assign(4, 0.0);
+  out.params.assign(points.size(), 0.0);
+  double u0 = 0;
+  for (std::size_t k = 0; k + 1 < bounds.size(); ++k) {
+    const std::size_t a = bounds[k], b = bounds[k + 1];
+    std::vector<Eigen::Vector3d> pp(points.begin() + static_cast<std::ptrdiff_t>(a), points.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+    std::vector<double> pw;
+    if (!weights.empty()) pw.assign(weights.begin() + static_cast<std::ptrdiff_t>(a), weights.begin() + static_cast<std::ptrdiff_t>(b) + 1);
+    const double share = chord[k] / total;
+    const double u1 = k + 2 == bounds.size() ? 1.0 : u0 + share;
+    const FitResult f = fit_bspline(pp, pw, params);
+    // Control points: the first piece's all, later pieces without their first (the shared corner).
+    for (std::size_t i = (s.control_points.empty() ? 0 : 1); i < f.spline.control_points.size(); ++i)
+      s.control_points.push_back(f.spline.control_points[i]);
+    // Interior knots of the piece, then the corner knot 3 times (4 at the end: clamped).
+    const auto& U = f.spline.knots;
+    for (std::size_t i = 4; i + 4 < U.size(); ++i) s.knots.push_back(u0 + (u1 - u0) * U[i]);
+    for (int r = 0; r < (k + 2 == bounds.size() ? 4 : 3); ++r) s.knots.push_back(u1);
+    for (std::size_t i = a; i <= b; ++i) out.params[i] = u0 + (u1 - u0) * f.params[i - a];
+    u0 = u1;
+  }
+  double se = 0;
+  int counted = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (!weights.empty() && !(weights[k] > 0)) continue;
+    se += (s.eval(out.params[k]) - points[k]).squaredNorm();
+    ++counted;
+  }
+  out.rms_residual = counted ? std::sqrt(se / counted) : 0.0;
+  return out;
+}
+
 namespace {
 // Dense samples (u, cumulative length) along the spline.
 void length_table(const BSpline& s, std::vector<double>& us, std::vector<double>& len) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fires::curve_smoother {
@@ -23,6 +24,52 @@ void SmootherParams::validate() const {
   if (min_samples < 2) throw std::invalid_argument("min_samples must be >= 2");
   if (!(min_confidence >= 0 && min_confidence <= 1)) throw std::invalid_argument("min_confidence must be in [0, 1]");
   if (!(history_s >= 0)) throw std::invalid_argument("history_s must be >= 0");
+  if (!(corner_angle_deg >= 0 && corner_angle_deg < 180)) throw std::invalid_argument("corner_angle_deg must be in [0, 180)");
+  positive(corner_arm, "corner_arm");
+  if (!(corner_slow_fraction > 0)) throw std::invalid_argument("corner_slow_fraction must be > 0");
+}
+
+std::vector<std::size_t> find_corners(const std::vector<Eigen::Vector3d>& pts, double arm, double min_angle_deg,
+                                      const std::vector<double>& speed, double slow_fraction) {
+  std::vector<std::size_t> out;
+  if (!(min_angle_deg > 0) || pts.size() < 3) return out;
+  if (!speed.empty() && speed.size() != pts.size()) throw std::invalid_argument("find_corners: one speed per point expected");
+  double slow = std::numeric_limits<double>::infinity();
+  if (!speed.empty()) {
+    std::vector<double> sorted = speed;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    slow = slow_fraction * sorted[sorted.size() / 2];
+  }
+  std::vector<double> s(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  const double cos_min = std::cos(min_angle_deg * M_PI / 180.0);
+  std::size_t a = 0, b = 0;
+  double best_cos = 2;
+  std::size_t best = 0;
+  bool in_run = false;
+  for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+    bool corner = false;
+    double c = 2;
+    if (s[i] >= arm && s.back() - s[i] >= arm) {
+      while (s[a + 1] <= s[i] - arm) ++a;  // last point at least `arm` before
+      if (b < i) b = i;
+      while (s[b] < s[i] + arm) ++b;  // first point at least `arm` after
+      const Eigen::Vector3d u = pts[i] - pts[a], v = pts[b] - pts[i];
+      if (u.norm() > 0 && v.norm() > 0) {
+        c = u.normalized().dot(v.normalized());
+        corner = c < cos_min && (speed.empty() || speed[i] < slow);
+      }
+    }
+    if (corner && (!in_run || c < best_cos)) {
+      best_cos = c;
+      best = i;
+    }
+    if (!corner && in_run) out.push_back(best);
+    in_run = corner;
+    if (!corner) best_cos = 2;
+  }
+  if (in_run) out.push_back(best);
+  return out;
 }
 
 std::vector<std::size_t> sample_by_distance(const std::vector<Eigen::Vector3d>& pts, double threshold) {
@@ -73,7 +120,14 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
     qw.push_back(w[i]);
   }
   if (q.size() < 2 || (q.back() - q.front()).norm() + length == 0) return fail("stroke " + std::to_string(s.id) + " collapses to a point");
-  const FitResult fit = fit_bspline(q, qw, {p.span_length, p.smoothness});
+  // Speed of the smoothed motion at each kept sample (central difference in time).
+  std::vector<double> qs;
+  for (std::size_t i : idx) {
+    const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < smooth.size() ? i + 1 : i;
+    qs.push_back(t[b] > t[a] ? (smooth[b] - smooth[a]).norm() / (t[b] - t[a]) : 0.0);
+  }
+  const auto corners = find_corners(q, p.corner_arm, p.corner_angle_deg, qs, p.corner_slow_fraction);
+  const FitResult fit = fit_bspline_with_corners(q, qw, corners, {p.span_length, p.smoothness});
 
   FinalCurve c;
   c.stroke_id = s.id;

@@ -3,6 +3,7 @@
 // keeps its radius within 1 %.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -199,4 +200,48 @@ TEST_CASE("stroke bracketing: history before the button, short strokes dropped, 
   std::string why;
   CHECK_FALSE(finalize(s[0], p, &why));
   CHECK(why.find("mm long") != std::string::npos);
+}
+
+TEST_CASE("corners: found where the pen slows and turns, kept sharp by the C0 spline join") {
+  // An L: 60 mm along x, then 40 mm along y, points every 1 mm; the pen stops at the vertex.
+  std::vector<Eigen::Vector3d> q;
+  std::vector<double> speed;
+  for (int i = 0; i <= 60; ++i) {
+    q.push_back(Eigen::Vector3d(0.001 * i, 0, 0.5));
+    speed.push_back(0.1 * std::min(1.0, std::abs(60 - i) / 10.0));
+  }
+  for (int i = 1; i <= 40; ++i) {
+    q.push_back(Eigen::Vector3d(0.06, 0.001 * i, 0.5));
+    speed.push_back(0.1 * std::min(1.0, i / 10.0));
+  }
+  const auto c = find_corners(q, 0.005, 45);
+  REQUIRE(c.size() == 1);
+  CHECK(c[0] == 60);
+  CHECK(find_corners(q, 0.005, 45, speed, 0.3) == std::vector<std::size_t>{60});
+  // The same turn taken at full speed (a jump of the estimate) is not a corner.
+  CHECK(find_corners(q, 0.005, 45, std::vector<double>(q.size(), 0.1), 0.3).empty());
+  CHECK(find_corners(q, 0.005, 0).empty());  // disabled
+  CHECK(find_corners(q, 0.005, 95).empty());  // a 90° turn is below 95°
+  // A circle of radius 50 mm turns by ~11° over ±5 mm: no corners.
+  std::vector<Eigen::Vector3d> circ;
+  for (int i = 0; i <= 300; ++i) circ.push_back(circle({0, 0, 0.5}, 0.05, 1.0, 0.9 * i / 300.0));
+  CHECK(find_corners(circ, 0.005, 45).empty());
+
+  // One spline through the L: C0 at the corner (triple knot), vertex and both legs exact.
+  const FitResult f = fit_bspline_with_corners(q, {}, c, {.span_length = 0.01});
+  const FitResult round = fit_bspline(q, {}, {.span_length = 0.01});
+  CHECK(f.spline.knots.size() == f.spline.control_points.size() + 4);
+  CHECK(f.spline.knots.front() == 0.0);
+  CHECK(f.spline.knots.back() == 1.0);
+  CHECK(std::count(f.spline.knots.begin(), f.spline.knots.end(), f.params[60]) == 3);
+  CHECK((f.spline.eval(f.params[60]) - q[60]).norm() < 1e-12);
+  CHECK(f.rms_residual < 1e-9);
+  CHECK(round.rms_residual > 1e-4);  // a single smooth spline rounds the corner off
+  CHECK((f.spline.eval(0) - q.front()).norm() < 1e-14);
+  CHECK((f.spline.eval(1) - q.back()).norm() < 1e-14);
+  double h = 0;
+  const auto pts = resample_arc_length(f.spline, 0.002, &h);
+  CHECK(h * (pts.size() - 1) == doctest::Approx(0.1).epsilon(1e-3));
+  // Corners that would leave a piece without length are dropped: the plain fit.
+  CHECK(fit_bspline_with_corners(q, {}, {0, 100}, {.span_length = 0.01}).spline.knots == round.spline.knots);
 }

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   std::string fit_name = "ls-line";
   double window = curve_smoother::SmootherParams{}.window_s, span = curve_smoother::SmootherParams{}.span_length;
   double min_confidence = curve_smoother::SmootherParams{}.min_confidence;
+  double corner_angle = curve_smoother::SmootherParams{}.corner_angle_deg;
   if (const int rc = parse_options(argc, argv, "fusion-test", "vision-only vs fused vs dead-reckoned tip error with occlusions", o,
                                    [&](CLI::App& app) {
                                      app.add_option("--occlusion-every", occlusion_every, "seconds between occlusions")->capture_default_str();
@@ -120,6 +121,8 @@ int main(int argc, char** argv) {
                                      app.add_option("--direction-fit", fit_name, "ls-line | known-spacing")->capture_default_str();
                                      app.add_option("--window", window, "curve smoother: Gaussian window, s")->capture_default_str();
                                      app.add_option("--span", span, "curve smoother: B-spline span, m")->capture_default_str();
+                                     app.add_option("--corner-angle", corner_angle, "curve smoother: corner turn, deg (0 = no corners)")
+                                         ->capture_default_str();
                                      app.add_option("--min-confidence", min_confidence,
                                                     "curve smoother: poses below this confidence are left out of the curve")
                                          ->capture_default_str()
@@ -181,6 +184,7 @@ int main(int argc, char** argv) {
     sp.window_s = window;
     sp.span_length = span;
     sp.min_confidence = min_confidence;
+    sp.corner_angle_deg = corner_angle;
     curve_smoother::StrokeRecorder strokes(sp);
     struct StrokeEval {
       double t0 = 0, t1 = 0;
@@ -317,6 +321,47 @@ int main(int argc, char** argv) {
       }
       return d;
     };
+    // Where the curve error sits: each curve point is classed by its nearest point on the true
+    // path — within 1 cm of arc from a stroke end ("ends"), within 1 cm of arc from a corner of
+    // the true path (direction turning by more than 30° over ±5 mm of arc: the polyline's
+    // vertices) ("corners"), or elsewhere ("middle").
+    struct PathInfo {
+      std::vector<Eigen::Vector3d> p;
+      std::vector<double> s;       // arc length
+      std::vector<bool> near_corner;
+    };
+    auto path_info = [](std::vector<Eigen::Vector3d> p) {
+      PathInfo pi;
+      pi.p = std::move(p);
+      pi.s.assign(pi.p.size(), 0.0);
+      for (std::size_t i = 1; i < pi.p.size(); ++i) pi.s[i] = pi.s[i - 1] + (pi.p[i] - pi.p[i - 1]).norm();
+      std::vector<double> corner_s;
+      std::size_t a = 0, b = 0;
+      for (std::size_t i = 0; i < pi.p.size(); ++i) {
+        while (a < i && pi.s[a + 1] <= pi.s[i] - 0.005) ++a;
+        while (b + 1 < pi.p.size() && pi.s[b] < pi.s[i] + 0.005) ++b;
+        const Eigen::Vector3d u = pi.p[i] - pi.p[a], v = pi.p[b] - pi.p[i];
+        if (u.norm() > 0.004 && v.norm() > 0.004 && u.normalized().dot(v.normalized()) < std::cos(30 * M_PI / 180))
+          corner_s.push_back(pi.s[i]);
+      }
+      pi.near_corner.assign(pi.p.size(), false);
+      for (std::size_t i = 0; i < pi.p.size(); ++i)
+        for (double cs : corner_s)
+          if (std::abs(pi.s[i] - cs) <= 0.01) pi.near_corner[i] = true;
+      return pi;
+    };
+    auto nearest_index = [](const PathInfo& pi, const Eigen::Vector3d& q) {
+      std::size_t best = 0;
+      double d = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < pi.p.size(); ++i)
+        if (const double di = (pi.p[i] - q).squaredNorm(); di < d) {
+          d = di;
+          best = i;
+        }
+      return best;
+    };
+    std::array<std::vector<double>, 3> split;  // ends, corners, middle
+    std::vector<double> stage_fused, stage_gauss;  // distance to the path of the fused poses and of the Gaussian output
     json stroke_json = json::array();
     std::vector<double> all_curve, all_vision, smooth_curve, smooth_vision;
     static const char* kinds[] = {"figure-eight", "circle", "polyline (sharp corner)"};
@@ -328,6 +373,25 @@ int main(int argc, char** argv) {
       const auto path = path_of(e.t0, e.t1);
       std::vector<double> d;
       for (const auto& q : c->points) d.push_back(distance_to(path, q));
+      {
+        const PathInfo pi = path_info(path);
+        for (const auto& q : c->points) {
+          const std::size_t n = nearest_index(pi, q);
+          const double dq = distance_to(path, q);
+          const bool end = pi.s[n] <= 0.01 || pi.s.back() - pi.s[n] <= 0.01;
+          split[end ? 0 : pi.near_corner[n] ? 1 : 2].push_back(dq);
+        }
+        std::vector<double> tt;
+        std::vector<Eigen::Vector3d> xx;
+        for (const auto& q : finished[i].samples) {
+          if (q.confidence < sp.min_confidence) continue;
+          tt.push_back(static_cast<double>(q.t_ns - finished[i].begin_ns) * 1e-9);
+          xx.push_back(q.tip);
+          stage_fused.push_back(distance_to(path, q.tip));
+        }
+        for (const auto& g : curve_smoother::gaussian_smooth(tt, xx, curve_smoother::GaussianKernel(sp.window_s, sp.kernel_taps), sp.passes))
+          stage_gauss.push_back(distance_to(path, g));
+      }
       const double curve_rms = rmse(d), vision_rms = rmse(e.vision_err);
       all_curve.insert(all_curve.end(), d.begin(), d.end());
       all_vision.insert(all_vision.end(), e.vision_err.begin(), e.vision_err.end());
@@ -382,8 +446,16 @@ int main(int argc, char** argv) {
     j["per_frame_tip_rmse_in_strokes_mm"] = rmse(all_vision) * 1e3;
     j["curve_to_per_frame_ratio"] = rmse(all_vision) > 0 ? rmse(all_curve) / rmse(all_vision) : 0.0;
     j["curve_to_per_frame_ratio_smooth_strokes"] = rmse(smooth_vision) > 0 ? rmse(smooth_curve) / rmse(smooth_vision) : 0.0;
+    static const char* split_names[] = {"ends", "corners", "middle"};
+    json sj;
+    for (int k = 0; k < 3; ++k)
+      sj[split_names[k]] = {{"points", split[static_cast<std::size_t>(k)].size()}, {"rms_mm", rmse(split[static_cast<std::size_t>(k)]) * 1e3}};
+    j["curve_error_split"] = sj;
+    // Distance to the true path after each stage (poses, Gaussian, final curve).
+    j["stage_rms_to_path_mm"] = {{"fused_poses", rmse(stage_fused) * 1e3}, {"gaussian", rmse(stage_gauss) * 1e3}, {"curve", rmse(all_curve) * 1e3}};
     j["smoother_window_s"] = sp.window_s;
     j["smoother_min_confidence"] = sp.min_confidence;
+    j["smoother_corner_angle_deg"] = sp.corner_angle_deg;
     j["late_imu"] = fuser.late_imu();
     j["rejected_vision"] = fuser.rejected_vision();
     const std::string png = o.out_dir + "/fusion-test-" + rig.name + ".png";

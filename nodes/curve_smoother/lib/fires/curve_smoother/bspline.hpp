@@ -51,6 +51,15 @@ struct FitResult {
 FitResult fit_bspline(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights,
                       const FitParams& params = {});
 
+/// The same fit with corners: the samples are split at the indices in `corners` (strictly
+/// inside, increasing), each piece is fitted alone with its end points interpolated, and the
+/// pieces are joined into one clamped spline with a knot of multiplicity 3 at each corner (C0
+/// there, so a corner is not rounded off; the parameter of each piece is its share of the chord
+/// length). Pieces with fewer than 2 points are merged into their neighbour. Same errors as
+/// fit_bspline.
+FitResult fit_bspline_with_corners(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& weights,
+                                   const std::vector<std::size_t>& corners, const FitParams& params = {});
+
 /// Points at equal arc length along the spline, first and last included: n = max(1,
 /// round(L / spacing)) intervals of length L / n (returned in *actual_spacing when given).
 /// Throws std::invalid_argument when spacing ≤ 0.

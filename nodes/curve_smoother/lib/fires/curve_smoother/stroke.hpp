@@ -35,6 +35,13 @@ struct SmootherParams {
   /// B-spline span length, m, and regulariser.
   double span_length = 0.01;
   double smoothness = 1e-6;
+  /// Corners: where the sampled curve turns by more than corner_angle_deg between the chords to
+  /// the points corner_arm of arc before and after (the largest turn of a run of such points),
+  /// the spline is split and joined C0 (0 = no corners).
+  double corner_angle_deg = 45;
+  double corner_arm = 0.005;
+  /// A corner needs the pen slower than this fraction of the stroke's median speed there.
+  double corner_slow_fraction = 0.3;
   /// Arc-length resampling spacing, m.
   double spacing = 0.002;
   /// Strokes shorter than this (raw arc length after smoothing, m) or with fewer than
@@ -86,6 +93,16 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
 
 /// Distance-threshold sampling: indices of the kept points (first and last always kept).
 std::vector<std::size_t> sample_by_distance(const std::vector<Eigen::Vector3d>& pts, double threshold);
+
+/// Corners of a polyline: indices i (strictly inside) where the direction from the point
+/// `arm` of arc before to p_i and from p_i to the point `arm` after differ by more than
+/// min_angle_deg; of consecutive such indices, the one with the largest turn. Points closer
+/// than `arm` to either end are never corners. Empty when min_angle_deg is 0. With `speed` (one
+/// per point, m/s), only points slower than slow_fraction × the median speed qualify: a hand
+/// slows down to draw a corner, while a jump of the estimate (vision back after dead
+/// reckoning) is fast.
+std::vector<std::size_t> find_corners(const std::vector<Eigen::Vector3d>& pts, double arm, double min_angle_deg,
+                                      const std::vector<double>& speed = {}, double slow_fraction = 0.3);
 
 /// Brackets the pose stream into strokes and keeps the live preview of the current one.
 class StrokeRecorder {
