@@ -167,13 +167,15 @@ class Matcher {
     for (int side = 0; side < 2; ++side) {
       const auto& v = side == 0 ? lb : rb;
       const bool is_later = (side == 1) == right_later;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        if (align_ && is_later && std::sqrt(later.untracked_variance(i, secs(t_ref), untracked_speed_)) > max_untracked_shift_) {
-          continue;
-        }
-        (side == 0 ? lmap : rmap).push_back(static_cast<int>(i));
-        (side == 0 ? ol : orr).push_back({to_eigen(v[i].centroid()), to_eigen(v[i].covariance())});
+      auto& map = side == 0 ? lmap : rmap;
+      if (align_ && is_later) {
+        map = stereo_matcher::matchable_later_blobs(later, v.size(), secs(t_ref), untracked_speed_, max_untracked_shift_);
+      } else {
+        map.resize(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) map[i] = static_cast<int>(i);
       }
+      for (int i : map)
+        (side == 0 ? ol : orr).push_back({to_eigen(v[static_cast<std::size_t>(i)].centroid()), to_eigen(v[static_cast<std::size_t>(i)].covariance())});
     }
     std::uint8_t prior_source = 0;
     const auto pr = prior(t_ref, prior_source);

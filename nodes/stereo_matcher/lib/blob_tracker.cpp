@@ -1,6 +1,7 @@
 #include "fires/stereo_matcher/blob_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace fires::stereo_matcher {
@@ -76,6 +77,14 @@ std::vector<Eigen::Vector2d> BlobTracker::at(double t) const {
     }
   }
   return out;
+}
+
+std::vector<int> matchable_later_blobs(const BlobTracker& later, std::size_t count, double t_ref, double max_speed_px_s,
+                                       double max_shift_px) {
+  std::vector<int> keep;
+  for (std::size_t i = 0; i < count; ++i)
+    if (std::sqrt(later.untracked_variance(i, t_ref, max_speed_px_s)) <= max_shift_px) keep.push_back(static_cast<int>(i));
+  return keep;
 }
 
 }  // namespace fires::stereo_matcher

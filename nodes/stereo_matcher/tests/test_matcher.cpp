@@ -184,3 +184,25 @@ TEST_CASE("blob tracker: no association across a gap or beyond the gate") {
   CHECK_FALSE(tr.tracked()[0]);  // 0.47 s gap
   CHECK(tr.at(0.6)[0] == Eigen::Vector2d(104, 100));
 }
+
+TEST_CASE("later camera: an untracked blob that may have moved more than max_untracked_shift_px is not matched") {
+  stereo_matcher::BlobTracker later;
+  later.update(0.0, {{100, 100}});
+  later.update(1.0 / 30, {{103, 100}, {300, 200}});  // blob 0 tracked, blob 1 new
+  REQUIRE(later.tracked() == std::vector<bool>{true, false});
+  const double t = 1.0 / 30;
+  // 300 px/s over 1 ms: the new blob may have moved 0.3 px ≤ 0.5 px — both kept.
+  CHECK(stereo_matcher::matchable_later_blobs(later, 2, t - 0.001, 300, 0.5) == std::vector<int>{0, 1});
+  // Over 10 ms it may have moved 3 px > 0.5 px — only the tracked blob is kept.
+  CHECK(stereo_matcher::matchable_later_blobs(later, 2, t - 0.010, 300, 0.5) == std::vector<int>{0});
+  // Around the limit: 300 px/s · 5 ms = 1.5 px, kept with 1.51 px allowed, dropped with 1.49 px.
+  CHECK(stereo_matcher::matchable_later_blobs(later, 2, t - 0.005, 300, 1.51) == std::vector<int>{0, 1});
+  CHECK(stereo_matcher::matchable_later_blobs(later, 2, t - 0.005, 300, 1.49) == std::vector<int>{0});
+  // Same instant: nothing moved. Blobs beyond the tracker's frame count as tracked (no variance).
+  CHECK(stereo_matcher::matchable_later_blobs(later, 3, t, 300, 0.0) == std::vector<int>{0, 1, 2});
+  // First frame of a camera: every blob untracked.
+  stereo_matcher::BlobTracker fresh;
+  fresh.update(0.0, {{10, 10}, {20, 20}});
+  CHECK(stereo_matcher::matchable_later_blobs(fresh, 2, -0.014, 300, 0.5).empty());
+  CHECK(stereo_matcher::matchable_later_blobs(fresh, 2, -0.014, 30, 0.5) == std::vector<int>{0, 1});  // 0.42 px
+}

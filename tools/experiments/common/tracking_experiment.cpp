@@ -146,14 +146,14 @@ FrontEnd::Result FrontEnd::process(const CameraBlobs& left, const CameraBlobs& r
     auto& map = side == 0 ? lmap : rmap;
     auto& use = side == 0 ? ml : mr;
     const bool is_later = (side == 1) == right_later;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      if (align_ && is_later && std::sqrt(later.untracked_variance(i, ns_to_s(r.t_ref_ns), untracked_speed_px_s_)) > max_untracked_shift_px_) {
-        ++r.dropped;
-        continue;
-      }
-      map.push_back(static_cast<int>(i));
-      use.push_back(v[i]);
+    if (align_ && is_later) {
+      map = stereo_matcher::matchable_later_blobs(later, v.size(), ns_to_s(r.t_ref_ns), untracked_speed_px_s_, max_untracked_shift_px_);
+      r.dropped += static_cast<int>(v.size() - map.size());
+    } else {
+      map.resize(v.size());
+      for (std::size_t i = 0; i < v.size(); ++i) map[i] = static_cast<int>(i);
     }
+    for (int i : map) use.push_back(v[static_cast<std::size_t>(i)]);
   }
   for (const auto& m : stereo_matcher::match(g_, ml, mr, mp_, prior)) {
     const int li = lmap[static_cast<std::size_t>(m.left)], ri = rmap[static_cast<std::size_t>(m.right)];

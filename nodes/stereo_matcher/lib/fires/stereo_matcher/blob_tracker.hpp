@@ -66,4 +66,14 @@ class BlobTracker {
   std::vector<std::vector<Sample>> hist_;
 };
 
+/// The matcher's rule for the later camera of a stereo pair that is brought to the earlier
+/// camera's instant t_ref: which of its `count` current blobs may enter the matching. A tracked
+/// blob always may (it is moved along its track). A blob without a track keeps its own
+/// instant's position; when it may have moved more than max_shift_px meanwhile —
+/// max_speed_px_s·|t_ref − later.time()|, the first frame after the pen reappears — it is left
+/// out: triangulated across the exposure offset it would be centimetres off. Returns the
+/// indices kept, increasing.
+std::vector<int> matchable_later_blobs(const BlobTracker& later, std::size_t count, double t_ref, double max_speed_px_s,
+                                       double max_shift_px);
+
 }  // namespace fires::stereo_matcher
