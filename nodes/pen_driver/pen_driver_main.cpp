@@ -54,6 +54,9 @@ class Driver {
     if (!(co.link_latency_s >= 0)) throw std::invalid_argument("link_latency must be ≥ 0 s");
     clock_ = DeviceClock(co);
     wait_s_ = node.param<double>("wait_for_device");
+    quiet_s_ = node.param<double>("quiet_wait");
+    loss_grace_s_ = node.param<double>("loss_grace");
+    if (!(quiet_s_ >= 0) || !(loss_grace_s_ >= 0)) throw std::invalid_argument("quiet_wait and loss_grace must be ≥ 0 s");
     backoff_min_ = node.param<double>("reconnect_min");
     backoff_max_ = node.param<double>("reconnect_max");
     give_up_s_ = node.param<double>("give_up_after");
@@ -89,6 +92,13 @@ class Driver {
   }
 
   void stop() {
+    if (loss_timer_ >= 0) {
+      // The link went away just before the stop: the pen simulator (or the pen) stopped with the
+      // graph and closed its end first. Part of the shutdown, not a fault.
+      node_.cancel(loss_timer_);
+      loss_timer_ = -1;
+      node_.log().info("{} closed while stopping ({})", what_, loss_why_);
+    }
     if (fd_ >= 0 && connected_) {
       // Clean shutdown: tell the pen to stop streaming (BT_STOP) before letting go.
       const unsigned char stop = ':';
@@ -143,7 +153,13 @@ class Driver {
       node_.stop(1);
       return;
     }
-    if (r.error != last_error_) {  // one line per distinct problem, not per retry
+    // Quiet retries: at start, a device that appears within quiet_wait (the simulator's pty link
+    // is created a moment after the driver starts); after a loss, within loss_grace (its warning
+    // is still pending and says it).
+    const bool quiet = ever_connected_ ? loss_timer_ >= 0 : since_start < quiet_s_;
+    if (quiet) {
+      node_.log().debug("{}; retrying", r.error);
+    } else if (r.error != last_error_) {  // one line per distinct problem, not per retry
       last_error_ = r.error;
       node_.diagnostic(msgs::Severity::Warning, "device_retry", r.error + "; retrying", what_);
     }
@@ -202,7 +218,14 @@ class Driver {
     handle_packets(now);
     close_device();
     lost_ns_ = now;
-    node_.diagnostic(msgs::Severity::Warning, "device_lost", "lost " + what_ + " (" + why + "); reconnecting", what_);
+    // The warning waits loss_grace: when the node is stopped meanwhile, the other end stopped
+    // with the graph (stop() says so at info level).
+    loss_why_ = why;
+    if (loss_timer_ >= 0) node_.cancel(loss_timer_);
+    loss_timer_ = node_.after(loss_grace_s_, [this] {
+      loss_timer_ = -1;
+      node_.diagnostic(msgs::Severity::Warning, "device_lost", "lost " + what_ + " (" + loss_why_ + "); reconnecting", what_);
+    });
     publish_event(msgs::PenEventKind::Disconnected, 0, 0, 0, "lost " + what_ + " (" + why + ")", now, 0);
     backoff_ = 0;
     retry_timer_ = node_.after(backoff_min_, [this] { attempt(); });
@@ -366,7 +389,9 @@ class Driver {
 
   int fd_ = -1;
   bool connected_ = false, ever_connected_ = false;
-  int retry_timer_ = -1;
+  int retry_timer_ = -1, loss_timer_ = -1;
+  double quiet_s_ = 2, loss_grace_s_ = 0.5;
+  std::string loss_why_;
   double backoff_ = 0;
   std::string last_error_;
   std::int64_t start_ns_ = 0, lost_ns_ = 0, last_rx_ns_ = 0, last_stats_ns_ = 0;
@@ -390,6 +415,8 @@ int main(int argc, char** argv) {
       .param("rate_hz", 100.0, "nominal packet rate (first guess of the device clock)")
       .param("link_latency", 22 * 10 / 230400.0, "minimum capture-to-receive latency subtracted by the device clock (s; 22 bytes at 230400 baud)")
       .param("wait_for_device", 10.0, "at start, keep trying a missing device this long before failing (s)")
+      .param("quiet_wait", 2.0, "at start, retry a missing device this long without a warning (s; the simulator's link may not exist yet)")
+      .param("loss_grace", 0.5, "report a lost device after this long, unless the node stops meanwhile (s; the simulator stops with the graph)")
       .param("reconnect_min", 0.1, "first reconnect delay after a loss (s); doubles per failed attempt")
       .param("reconnect_max", 2.0, "longest reconnect delay (s)")
       .param("max_stall", 1.0, "longest delivery stall (s) not mistaken for 256+ lost packets when counting counter wraps")

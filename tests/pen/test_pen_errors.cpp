@@ -50,6 +50,26 @@ TEST_CASE("a missing device: retries, then one clear line and exit 2") {
   CHECK(errors[0].find("gave up after waiting 0.4 s") != std::string::npos);
 }
 
+TEST_CASE("a missing device: retried without a warning for quiet_wait (the simulator's link comes a moment later), then one") {
+  auto retry_lines = [](const std::string& text) {
+    int n = 0;
+    std::istringstream ss(text);
+    for (std::string l; std::getline(ss, l);) n += l.find("retrying") != std::string::npos ? 1 : 0;
+    return n;
+  };
+  TempDir dir;
+  const std::string path = dir / "rfcomm9";
+  const auto quiet = run_driver(dir, "device: \"" + path + "\", wait_for_device: 0.6, quiet_wait: 1.0, reconnect_min: 0.05, reconnect_max: 0.1");
+  CAPTURE(quiet.err);
+  CHECK(quiet.exit_code() == 2);
+  CHECK(retry_lines(quiet.err) == 0);
+  CHECK(error_lines(quiet.err).size() == 1);  // still the clear error when it never appears
+  const auto warned = run_driver(dir, "device: \"" + path + "\", wait_for_device: 0.6, quiet_wait: 0.1, reconnect_min: 0.05, reconnect_max: 0.1");
+  CAPTURE(warned.err);
+  CHECK(warned.exit_code() == 2);
+  CHECK(retry_lines(warned.err) == 1);  // one line per distinct problem after the quiet time
+}
+
 TEST_CASE("a device that is not a tty fails at once with exit 2") {
   TempDir dir;
   write_file(dir / "plain", "not a serial port");
