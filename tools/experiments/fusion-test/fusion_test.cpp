@@ -361,6 +361,7 @@ int main(int argc, char** argv) {
       return best;
     };
     std::array<std::vector<double>, 3> split;  // ends, corners, middle
+    std::array<std::vector<double>, 3> by_occlusion;  // seen (> 0.2 s after an occlusion), within 0.2 s after one, occluded
     std::vector<double> stage_fused, stage_gauss;  // distance to the path of the fused poses and of the Gaussian output
     json stroke_json = json::array();
     std::vector<double> all_curve, all_vision, smooth_curve, smooth_vision;
@@ -380,6 +381,14 @@ int main(int argc, char** argv) {
           const double dq = distance_to(path, q);
           const bool end = pi.s[n] <= 0.01 || pi.s.back() - pi.s[n] <= 0.01;
           split[end ? 0 : pi.near_corner[n] ? 1 : 2].push_back(dq);
+          // The path is sampled every 1 ms from e.t0: the nearest point's time.
+          const double tn = e.t0 + 0.001 * static_cast<double>(n);
+          const double since_occ = [&] {
+            for (double back = 0; back <= 0.6; back += 0.001)
+              if (occluded(tn - back)) return back;
+            return 1.0;
+          }();
+          by_occlusion[occluded(tn) ? 2 : since_occ < 0.2 ? 1 : 0].push_back(dq);
         }
         std::vector<double> tt;
         std::vector<Eigen::Vector3d> xx;
@@ -451,6 +460,12 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k)
       sj[split_names[k]] = {{"points", split[static_cast<std::size_t>(k)].size()}, {"rms_mm", rmse(split[static_cast<std::size_t>(k)]) * 1e3}};
     j["curve_error_split"] = sj;
+    static const char* occ_names[] = {"seen", "after_occlusion_0.2s", "occluded"};
+    json oj;
+    for (int k = 0; k < 3; ++k)
+      oj[occ_names[k]] = {{"points", by_occlusion[static_cast<std::size_t>(k)].size()},
+                          {"rms_mm", rmse(by_occlusion[static_cast<std::size_t>(k)]) * 1e3}};
+    j["curve_error_by_occlusion"] = oj;
     // Distance to the true path after each stage (poses, Gaussian, final curve).
     j["stage_rms_to_path_mm"] = {{"fused_poses", rmse(stage_fused) * 1e3}, {"gaussian", rmse(stage_gauss) * 1e3}, {"curve", rmse(all_curve) * 1e3}};
     j["smoother_window_s"] = sp.window_s;
