@@ -41,7 +41,7 @@ class Smoother {
     if (msg->valid() && msg->tip()) {
       const std::int64_t t = msg->time_ns() != 0 ? msg->time_ns() : msg.info.source_ns;
       const Eigen::Vector3d tip = to_eigen(*msg->tip());
-      if (tip.allFinite() && rec_.add({t, tip, std::clamp(msg->confidence(), 0.0, 1.0)}) && publish_preview_)
+      if (tip.allFinite() && rec_.add({t, tip, std::clamp(msg->confidence(), 0.0, 1.0), msg->source() == m::PoseSource::DeadReckoned}) && publish_preview_)
         publish_preview(msg.info.source_ns);
     }
     flush(now_ns());
@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
       .param("smoothness", d.smoothness, "B-spline second-difference regulariser (relative)")
       .param("corner_angle", d.corner_angle_deg, "turn (deg) over ±corner_arm of arc that makes a C0 corner in the spline (0 = none)")
       .param("corner_arm", d.corner_arm, "arc before and after a point over which its turn is measured, m")
+      .param("correct_drift", d.correct_drift, "final curve: move a dead-reckoned span by the drift seen when vision returns")
       .param("spacing", d.spacing, "arc-length resampling spacing, m")
       .param("min_length", d.min_length, "strokes shorter than this are dropped (diagnostic), m")
       .param("min_samples", static_cast<std::int64_t>(d.min_samples), "strokes with fewer poses are dropped")
@@ -182,6 +183,7 @@ int main(int argc, char** argv) {
     p.smoothness = node.param<double>("smoothness");
     p.corner_angle_deg = node.param<double>("corner_angle");
     p.corner_arm = node.param<double>("corner_arm");
+    p.correct_drift = node.param<bool>("correct_drift");
     p.spacing = node.param<double>("spacing");
     p.min_length = node.param<double>("min_length");
     p.min_samples = static_cast<int>(node.param<std::int64_t>("min_samples"));

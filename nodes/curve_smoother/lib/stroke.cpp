@@ -72,6 +72,32 @@ std::vector<std::size_t> find_corners(const std::vector<Eigen::Vector3d>& pts, d
   return out;
 }
 
+void correct_drift(const std::vector<double>& t, std::vector<Eigen::Vector3d>& x, const std::vector<bool>& dr, double max_gap_s) {
+  if (t.size() != x.size() || dr.size() != x.size()) throw std::invalid_argument("correct_drift: times, points and flags differ in size");
+  const std::size_t n = x.size();
+  std::size_t i = 0;
+  while (i < n) {
+    if (!dr[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;  // [i, j) is a dead-reckoned run
+    while (j < n && dr[j]) ++j;
+    if (i > 0 && j < n && t[j] - t[j - 1] <= max_gap_s && t[j] > t[i - 1]) {
+      const double ta = t[i - 1], tb = t[j];
+      const std::size_t last = j - 1;
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      if (last > i && t[last] > t[last - 1]) v = (x[last] - x[last - 1]) / (t[last] - t[last - 1]);
+      const Eigen::Vector3d drift = x[j] - (x[last] + v * (tb - t[last]));
+      for (std::size_t k = i; k < j; ++k) {
+        const double f = (t[k] - ta) / (tb - ta);
+        x[k] += drift * (f * f);
+      }
+    }
+    i = j;
+  }
+}
+
 std::vector<std::size_t> sample_by_distance(const std::vector<Eigen::Vector3d>& pts, double threshold) {
   std::vector<std::size_t> idx;
   if (pts.empty()) return idx;
@@ -91,12 +117,15 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
   std::vector<double> t;
   std::vector<Eigen::Vector3d> x;
   std::vector<double> w;
+  std::vector<bool> dr;
   for (const auto& q : s.samples) {
     if (q.confidence < p.min_confidence) continue;
     t.push_back(static_cast<double>(q.t_ns - s.begin_ns) * 1e-9);
     x.push_back(q.tip);
     w.push_back(std::clamp(q.confidence, 0.0, 1.0));
+    dr.push_back(q.dead_reckoned);
   }
+  if (p.correct_drift) correct_drift(t, x, dr);
   auto fail = [&](std::string r) -> std::optional<FinalCurve> {
     if (reason) *reason = std::move(r);
     return std::nullopt;

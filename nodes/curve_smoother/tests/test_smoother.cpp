@@ -245,3 +245,43 @@ TEST_CASE("corners: found where the pen slows and turns, kept sharp by the C0 sp
   // Corners that would leave a piece without length are dropped: the plain fit.
   CHECK(fit_bspline_with_corners(q, {}, {0, 100}, {.span_length = 0.01}).spline.knots == round.spline.knots);
 }
+
+TEST_CASE("dead-reckoning drift: removed when vision returns, left alone without a fix after it") {
+  // Straight motion at 0.1 m/s, 100 Hz; samples 20..49 dead-reckoned with an accelerometer bias
+  // b integrated twice from the last fix (t_a = 0.19 s); vision back at 0.50 s.
+  const Eigen::Vector3d v(0.1, 0.02, 0), b(0.5, -0.3, 0.2);  // m/s, m/s²
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> truth, x;
+  std::vector<bool> dr;
+  for (int i = 0; i < 80; ++i) {
+    t.push_back(0.01 * i);
+    truth.push_back(v * t.back());
+    const bool reckoned = i >= 20 && i < 50;
+    const double since = t.back() - 0.19;
+    x.push_back(truth.back() + (reckoned ? Eigen::Vector3d(0.5 * b * since * since) : Eigen::Vector3d::Zero()));
+    dr.push_back(reckoned);
+  }
+  std::vector<Eigen::Vector3d> c = x;
+  correct_drift(t, c, dr);
+  double worst_before = 0, worst_after = 0;
+  for (int i = 0; i < 80; ++i) {
+    worst_before = std::max(worst_before, (x[i] - truth[i]).norm());
+    worst_after = std::max(worst_after, (c[i] - truth[i]).norm());
+    if (!dr[i]) CHECK(c[i] == x[i]);  // fixes are never moved
+  }
+  // What is left: the last velocity's one-step extrapolation error, at most |b|·dt².
+  CHECK(worst_before > 0.02);
+  CHECK(worst_after <= b.norm() * 1e-4 + 1e-12);
+  // A run that ends the stroke, or that is followed by a gap (no fix within 0.1 s), stays.
+  std::vector<bool> tail(80, false);
+  for (int i = 60; i < 80; ++i) tail[i] = true;
+  std::vector<Eigen::Vector3d> c2 = x;
+  correct_drift(t, c2, tail);
+  CHECK(c2 == x);
+  std::vector<double> gap = t;
+  for (int i = 50; i < 80; ++i) gap[i] += 0.2;
+  std::vector<Eigen::Vector3d> c3 = x;
+  correct_drift(gap, c3, dr);
+  CHECK(c3 == x);
+  CHECK_THROWS_AS(correct_drift(t, c3, std::vector<bool>(3, false)), std::invalid_argument);
+}

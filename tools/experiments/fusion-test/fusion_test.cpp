@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
   double window = curve_smoother::SmootherParams{}.window_s, span = curve_smoother::SmootherParams{}.span_length;
   double min_confidence = curve_smoother::SmootherParams{}.min_confidence;
   double corner_angle = curve_smoother::SmootherParams{}.corner_angle_deg;
+  bool correct_drift = curve_smoother::SmootherParams{}.correct_drift;
   if (const int rc = parse_options(argc, argv, "fusion-test", "vision-only vs fused vs dead-reckoned tip error with occlusions", o,
                                    [&](CLI::App& app) {
                                      app.add_option("--occlusion-every", occlusion_every, "seconds between occlusions")->capture_default_str();
@@ -121,6 +122,9 @@ int main(int argc, char** argv) {
                                      app.add_option("--direction-fit", fit_name, "ls-line | known-spacing")->capture_default_str();
                                      app.add_option("--window", window, "curve smoother: Gaussian window, s")->capture_default_str();
                                      app.add_option("--span", span, "curve smoother: B-spline span, m")->capture_default_str();
+                                     app.add_option("--correct-drift", correct_drift,
+                                                    "curve smoother: remove the dead-reckoning drift seen when vision returns")
+                                         ->capture_default_str();
                                      app.add_option("--corner-angle", corner_angle, "curve smoother: corner turn, deg (0 = no corners)")
                                          ->capture_default_str();
                                      app.add_option("--min-confidence", min_confidence,
@@ -185,6 +189,7 @@ int main(int argc, char** argv) {
     sp.span_length = span;
     sp.min_confidence = min_confidence;
     sp.corner_angle_deg = corner_angle;
+    sp.correct_drift = correct_drift;
     curve_smoother::StrokeRecorder strokes(sp);
     struct StrokeEval {
       double t0 = 0, t1 = 0;
@@ -257,7 +262,7 @@ int main(int argc, char** argv) {
         evals.back().t1 = t_ref;
       }
       drawing = draw_now;
-      if (f.valid) strokes.add({to_ns(t_ref), f.tip, f.confidence});
+      if (f.valid) strokes.add({to_ns(t_ref), f.tip, f.confidence, f.source == kalman_fuser::Source::DeadReckoned});
       for (auto& s : strokes.take_finished(to_ns(t_ref))) finished.push_back(std::move(s));
       if (drawing && v.valid) evals.back().vision_err.push_back((v.tip - truth).norm());
       if (id.visible >= 2 && t_ref > 2.0) {
@@ -392,12 +397,15 @@ int main(int argc, char** argv) {
         }
         std::vector<double> tt;
         std::vector<Eigen::Vector3d> xx;
+        std::vector<bool> dd;
         for (const auto& q : finished[i].samples) {
           if (q.confidence < sp.min_confidence) continue;
           tt.push_back(static_cast<double>(q.t_ns - finished[i].begin_ns) * 1e-9);
           xx.push_back(q.tip);
+          dd.push_back(q.dead_reckoned);
           stage_fused.push_back(distance_to(path, q.tip));
         }
+        if (sp.correct_drift) curve_smoother::correct_drift(tt, xx, dd);
         for (const auto& g : curve_smoother::gaussian_smooth(tt, xx, curve_smoother::GaussianKernel(sp.window_s, sp.kernel_taps), sp.passes))
           stage_gauss.push_back(distance_to(path, g));
       }
@@ -471,6 +479,7 @@ int main(int argc, char** argv) {
     j["smoother_window_s"] = sp.window_s;
     j["smoother_min_confidence"] = sp.min_confidence;
     j["smoother_corner_angle_deg"] = sp.corner_angle_deg;
+    j["smoother_correct_drift"] = sp.correct_drift;
     j["late_imu"] = fuser.late_imu();
     j["rejected_vision"] = fuser.rejected_vision();
     const std::string png = o.out_dir + "/fusion-test-" + rig.name + ".png";

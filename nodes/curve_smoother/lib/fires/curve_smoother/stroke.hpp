@@ -30,6 +30,10 @@ struct SmootherParams {
   double window_s = 0.08;
   int kernel_taps = 300;
   int passes = 3;
+  /// Dead-reckoning drift correction (the final curve only): a dead-reckoned span that ends in
+  /// a vision fix is moved by the drift seen at that fix, growing as (time since the last fix)²
+  /// (see correct_drift).
+  bool correct_drift = true;
   /// Distance-threshold sampling, m.
   double sample_distance = 0.002;
   /// B-spline span length, m, and regulariser.
@@ -64,6 +68,8 @@ struct PoseSample {
   std::int64_t t_ns = 0;
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   double confidence = 1.0;
+  /// Predicted from the IMU since the last vision fix (kalman_fuser's DeadReckoned source).
+  bool dead_reckoned = false;
 };
 
 /// A stroke: the samples between StrokeBegin and StrokeEnd.
@@ -90,6 +96,16 @@ struct FinalCurve {
 
 /// The final chain on one stroke. std::nullopt with *reason set when the stroke is too short.
 std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, std::string* reason = nullptr);
+
+/// Dead-reckoning drift, removed after the fact. For every run of dead-reckoned samples between
+/// a fix at t_a (the sample before the run) and a fix at t_b (the sample after it), the drift at
+/// t_b is J = x_b − (x_last + v·(t_b − t_last)), the first fix minus the run's last pose carried
+/// on with the run's last velocity; each sample of the run is moved by J·((t − t_a)/(t_b − t_a))²
+/// (an accelerometer bias integrated twice: zero error at the last fix, quadratic growth). Runs
+/// at the ends of the stroke or followed by a gap longer than max_gap_s are left as they are.
+/// `times` in seconds, non-decreasing; sizes must match (std::invalid_argument otherwise).
+void correct_drift(const std::vector<double>& times, std::vector<Eigen::Vector3d>& points, const std::vector<bool>& dead_reckoned,
+                   double max_gap_s = 0.1);
 
 /// Distance-threshold sampling: indices of the kept points (first and last always kept).
 std::vector<std::size_t> sample_by_distance(const std::vector<Eigen::Vector3d>& pts, double threshold);
