@@ -103,7 +103,29 @@ FitResult fit_bspline(const std::vector<Eigen::Vector3d>& points, const std::vec
   BSpline& s = out.spline;
   s.degree = p;
   s.knots.assign(static_cast<std::size_t>(n + p + 1), 0.0);
+  // Interior knots at quantiles of the samples' parameters (each span holds about as many
+  // samples; a gap in the samples falls inside a span with data on both sides instead of
+  // leaving spans held only by the regulariser, where the fit can swing), uniform when the
+  // quantiles do not increase strictly.
+  std::vector<double> used;
+  for (int k = 0; k < m; ++k)
+    if (weight_of(k) > 0) used.push_back(out.params[static_cast<std::size_t>(k)]);
   for (int i = 0; i <= spans; ++i) s.knots[static_cast<std::size_t>(p + i)] = static_cast<double>(i) / spans;
+  if (params.knots_at_quantiles && used.size() >= static_cast<std::size_t>(spans + 1)) {
+    std::vector<double> q(static_cast<std::size_t>(spans + 1));
+    q.front() = 0;
+    q.back() = 1;
+    for (int i = 1; i < spans; ++i) {
+      const double pos = static_cast<double>(i) * static_cast<double>(used.size() - 1) / spans;
+      const auto lo = static_cast<std::size_t>(pos);
+      const double f = pos - static_cast<double>(lo);
+      q[static_cast<std::size_t>(i)] = used[lo] + f * (used[std::min(lo + 1, used.size() - 1)] - used[lo]);
+    }
+    bool increasing = true;
+    for (int i = 1; i <= spans; ++i) increasing &= q[static_cast<std::size_t>(i)] > q[static_cast<std::size_t>(i - 1)] + 1e-9;
+    if (increasing)
+      for (int i = 0; i <= spans; ++i) s.knots[static_cast<std::size_t>(p + i)] = q[static_cast<std::size_t>(i)];
+  }
   for (int i = 0; i < p; ++i) s.knots[static_cast<std::size_t>(n + 1 + i)] = 1.0;
   s.control_points.assign(static_cast<std::size_t>(n), Eigen::Vector3d::Zero());
   s.control_points.front() = points.front();  // end points interpolated (clamped knots)

@@ -26,6 +26,7 @@ void SmootherParams::validate() const {
   if (!(history_s >= 0)) throw std::invalid_argument("history_s must be >= 0");
   if (!(corner_angle_deg >= 0 && corner_angle_deg < 180)) throw std::invalid_argument("corner_angle_deg must be in [0, 180)");
   positive(corner_arm, "corner_arm");
+  if (!(corner_window_s >= 0)) throw std::invalid_argument("corner_window_s must be >= 0");
   if (!(corner_slow_fraction > 0)) throw std::invalid_argument("corner_slow_fraction must be > 0");
 }
 
@@ -155,7 +156,25 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
     const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < smooth.size() ? i + 1 : i;
     qs.push_back(t[b] > t[a] ? (smooth[b] - smooth[a]).norm() / (t[b] - t[a]) : 0.0);
   }
-  const auto corners = find_corners(q, p.corner_arm, p.corner_angle_deg, qs, p.corner_slow_fraction);
+  // A corner is trusted only on vision: no dead-reckoned pose and no gap in the poses (over 2.5
+  // median intervals) within corner_window_s of it — a drift, its correction or a bridged gap
+  // can look like a slow sharp turn, and a C0 join there lets the pieces swing free.
+  std::vector<std::size_t> corners;
+  if (p.corner_angle_deg > 0) {
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    const double max_gap = 2.5 * dt[dt.size() / 2];
+    for (std::size_t c : find_corners(q, p.corner_arm, p.corner_angle_deg, qs, p.corner_slow_fraction)) {
+      const double tc = t[idx[c]];
+      bool trusted = true;
+      for (std::size_t i = 0; i < t.size() && trusted; ++i) {
+        if (t[i] < tc - p.corner_window_s || t[i] > tc + p.corner_window_s) continue;
+        if (dr[i] || (i > 0 && t[i] - t[i - 1] > max_gap) || (i + 1 < t.size() && t[i + 1] - t[i] > max_gap)) trusted = false;
+      }
+      if (trusted) corners.push_back(c);
+    }
+  }
   const FitResult fit = fit_bspline_with_corners(q, qw, corners, {p.span_length, p.smoothness});
 
   FinalCurve c;

@@ -285,3 +285,39 @@ TEST_CASE("dead-reckoning drift: removed when vision returns, left alone without
   CHECK(c3 == x);
   CHECK_THROWS_AS(correct_drift(t, c3, std::vector<bool>(3, false)), std::invalid_argument);
 }
+
+TEST_CASE("B-spline knots at the samples' quantiles: a gap in the samples is bridged without swinging") {
+  // A quarter circle (r = 50 mm) at 1 mm spacing with no samples over its first 40 mm of arc
+  // (the pen was occluded when the stroke began; the first pose is the stroke's start).
+  std::vector<Eigen::Vector3d> q;
+  const double r = 0.05;
+  for (int i = 0; i <= 78; ++i) {
+    if (i > 0 && i < 40) continue;
+    const double a = i * 0.001 / r;
+    q.push_back(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.5));
+  }
+  auto worst_in_gap = [&](const FitResult& f) {
+    // Distance of the curve to the circle over the gap's parameter range.
+    double worst = 0;
+    for (double u = 0; u <= f.params[1]; u += f.params[1] / 200)
+      worst = std::max(worst, std::abs(f.spline.eval(u).head<2>().norm() - r));
+    return worst;
+  };
+  FitParams uniform{.span_length = 0.01};
+  uniform.knots_at_quantiles = false;
+  const FitResult fu = fit_bspline(q, {}, uniform);
+  const FitResult fq = fit_bspline(q, {}, {.span_length = 0.01});
+  MESSAGE("gap of 40 mm: uniform knots swing " << worst_in_gap(fu) * 1e3 << " mm, quantile knots " << worst_in_gap(fq) * 1e3 << " mm");
+  CHECK(worst_in_gap(fq) < 0.5 * worst_in_gap(fu));
+  CHECK(worst_in_gap(fq) < 0.004);  // a 40 mm chord of this circle has a 4 mm sagitta
+  CHECK(fq.rms_residual < 1e-4);
+  // Knots stay clamped, increasing and inside (0, 1).
+  for (std::size_t i = 1; i < fq.spline.knots.size(); ++i) CHECK(fq.spline.knots[i] >= fq.spline.knots[i - 1]);
+  CHECK(fq.spline.knots[4] > 0.0);
+  // Evenly spread samples: the quantiles are the uniform knots (to the spacing of the samples).
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 100; ++i) line.push_back(Eigen::Vector3d(0.001 * i, 0, 0.5));
+  const FitResult lu = fit_bspline(line, {}, uniform), lq = fit_bspline(line, {}, {.span_length = 0.01});
+  REQUIRE(lu.spline.knots.size() == lq.spline.knots.size());
+  for (std::size_t i = 0; i < lq.spline.knots.size(); ++i) CHECK(lq.spline.knots[i] == doctest::Approx(lu.spline.knots[i]).epsilon(1e-9));
+}

@@ -35,6 +35,8 @@ struct FitParams {
   double span_length = 0.01;
   /// Relative weight of the second-difference regulariser (scaled by the mean weight).
   double smoothness = 1e-6;
+  /// Interior knots at quantiles of the sample parameters instead of uniform.
+  bool knots_at_quantiles = true;
 };
 
 struct FitResult {

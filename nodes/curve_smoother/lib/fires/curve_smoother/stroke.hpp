@@ -46,6 +46,8 @@ struct SmootherParams {
   double corner_arm = 0.005;
   /// A corner needs the pen slower than this fraction of the stroke's median speed there.
   double corner_slow_fraction = 0.3;
+  /// ... and only vision poses without gaps within this time of it, s.
+  double corner_window_s = 0.15;
   /// Arc-length resampling spacing, m.
   double spacing = 0.002;
   /// Strokes shorter than this (raw arc length after smoothing, m) or with fewer than
