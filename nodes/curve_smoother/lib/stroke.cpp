@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fires::curve_smoother {
@@ -23,6 +24,79 @@ void SmootherParams::validate() const {
   if (min_samples < 2) throw std::invalid_argument("min_samples must be >= 2");
   if (!(min_confidence >= 0 && min_confidence <= 1)) throw std::invalid_argument("min_confidence must be in [0, 1]");
   if (!(history_s >= 0)) throw std::invalid_argument("history_s must be >= 0");
+  if (!(corner_angle_deg >= 0 && corner_angle_deg < 180)) throw std::invalid_argument("corner_angle_deg must be in [0, 180)");
+  positive(corner_arm, "corner_arm");
+  if (!(corner_window_s >= 0)) throw std::invalid_argument("corner_window_s must be >= 0");
+  if (!(corner_slow_fraction > 0)) throw std::invalid_argument("corner_slow_fraction must be > 0");
+}
+
+std::vector<std::size_t> find_corners(const std::vector<Eigen::Vector3d>& pts, double arm, double min_angle_deg,
+                                      const std::vector<double>& speed, double slow_fraction) {
+  std::vector<std::size_t> out;
+  if (!(min_angle_deg > 0) || pts.size() < 3) return out;
+  if (!speed.empty() && speed.size() != pts.size()) throw std::invalid_argument("find_corners: one speed per point expected");
+  double slow = std::numeric_limits<double>::infinity();
+  if (!speed.empty()) {
+    std::vector<double> sorted = speed;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    slow = slow_fraction * sorted[sorted.size() / 2];
+  }
+  std::vector<double> s(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  const double cos_min = std::cos(min_angle_deg * M_PI / 180.0);
+  std::size_t a = 0, b = 0;
+  double best_cos = 2;
+  std::size_t best = 0;
+  bool in_run = false;
+  for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+    bool corner = false;
+    double c = 2;
+    if (s[i] >= arm && s.back() - s[i] >= arm) {
+      while (s[a + 1] <= s[i] - arm) ++a;  // last point at least `arm` before
+      if (b < i) b = i;
+      while (s[b] < s[i] + arm) ++b;  // first point at least `arm` after
+      const Eigen::Vector3d u = pts[i] - pts[a], v = pts[b] - pts[i];
+      if (u.norm() > 0 && v.norm() > 0) {
+        c = u.normalized().dot(v.normalized());
+        corner = c < cos_min && (speed.empty() || speed[i] < slow);
+      }
+    }
+    if (corner && (!in_run || c < best_cos)) {
+      best_cos = c;
+      best = i;
+    }
+    if (!corner && in_run) out.push_back(best);
+    in_run = corner;
+    if (!corner) best_cos = 2;
+  }
+  if (in_run) out.push_back(best);
+  return out;
+}
+
+void correct_drift(const std::vector<double>& t, std::vector<Eigen::Vector3d>& x, const std::vector<bool>& dr, double max_gap_s) {
+  if (t.size() != x.size() || dr.size() != x.size()) throw std::invalid_argument("correct_drift: times, points and flags differ in size");
+  const std::size_t n = x.size();
+  std::size_t i = 0;
+  while (i < n) {
+    if (!dr[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;  // [i, j) is a dead-reckoned run
+    while (j < n && dr[j]) ++j;
+    if (i > 0 && j < n && t[j] - t[j - 1] <= max_gap_s && t[j] > t[i - 1]) {
+      const double ta = t[i - 1], tb = t[j];
+      const std::size_t last = j - 1;
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      if (last > i && t[last] > t[last - 1]) v = (x[last] - x[last - 1]) / (t[last] - t[last - 1]);
+      const Eigen::Vector3d drift = x[j] - (x[last] + v * (tb - t[last]));
+      for (std::size_t k = i; k < j; ++k) {
+        const double f = (t[k] - ta) / (tb - ta);
+        x[k] += drift * (f * f);
+      }
+    }
+    i = j;
+  }
 }
 
 std::vector<std::size_t> sample_by_distance(const std::vector<Eigen::Vector3d>& pts, double threshold) {
@@ -44,12 +118,15 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
   std::vector<double> t;
   std::vector<Eigen::Vector3d> x;
   std::vector<double> w;
+  std::vector<bool> dr;
   for (const auto& q : s.samples) {
     if (q.confidence < p.min_confidence) continue;
     t.push_back(static_cast<double>(q.t_ns - s.begin_ns) * 1e-9);
     x.push_back(q.tip);
     w.push_back(std::clamp(q.confidence, 0.0, 1.0));
+    dr.push_back(q.dead_reckoned);
   }
+  if (p.correct_drift) correct_drift(t, x, dr);
   auto fail = [&](std::string r) -> std::optional<FinalCurve> {
     if (reason) *reason = std::move(r);
     return std::nullopt;
@@ -73,7 +150,32 @@ std::optional<FinalCurve> finalize(const RawStroke& s, const SmootherParams& p, 
     qw.push_back(w[i]);
   }
   if (q.size() < 2 || (q.back() - q.front()).norm() + length == 0) return fail("stroke " + std::to_string(s.id) + " collapses to a point");
-  const FitResult fit = fit_bspline(q, qw, {p.span_length, p.smoothness});
+  // Speed of the smoothed motion at each kept sample (central difference in time).
+  std::vector<double> qs;
+  for (std::size_t i : idx) {
+    const std::size_t a = i > 0 ? i - 1 : i, b = i + 1 < smooth.size() ? i + 1 : i;
+    qs.push_back(t[b] > t[a] ? (smooth[b] - smooth[a]).norm() / (t[b] - t[a]) : 0.0);
+  }
+  // A corner is trusted only on vision: no dead-reckoned pose and no gap in the poses (over 2.5
+  // median intervals) within corner_window_s of it — a drift, its correction or a bridged gap
+  // can look like a slow sharp turn, and a C0 join there lets the pieces swing free.
+  std::vector<std::size_t> corners;
+  if (p.corner_angle_deg > 0) {
+    std::vector<double> dt;
+    for (std::size_t i = 1; i < t.size(); ++i) dt.push_back(t[i] - t[i - 1]);
+    std::nth_element(dt.begin(), dt.begin() + static_cast<std::ptrdiff_t>(dt.size() / 2), dt.end());
+    const double max_gap = 2.5 * dt[dt.size() / 2];
+    for (std::size_t c : find_corners(q, p.corner_arm, p.corner_angle_deg, qs, p.corner_slow_fraction)) {
+      const double tc = t[idx[c]];
+      bool trusted = true;
+      for (std::size_t i = 0; i < t.size() && trusted; ++i) {
+        if (t[i] < tc - p.corner_window_s || t[i] > tc + p.corner_window_s) continue;
+        if (dr[i] || (i > 0 && t[i] - t[i - 1] > max_gap) || (i + 1 < t.size() && t[i + 1] - t[i] > max_gap)) trusted = false;
+      }
+      if (trusted) corners.push_back(c);
+    }
+  }
+  const FitResult fit = fit_bspline_with_corners(q, qw, corners, {p.span_length, p.smoothness});
 
   FinalCurve c;
   c.stroke_id = s.id;

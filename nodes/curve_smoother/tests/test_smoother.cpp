@@ -3,6 +3,7 @@
 // keeps its radius within 1 %.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -199,4 +200,124 @@ TEST_CASE("stroke bracketing: history before the button, short strokes dropped, 
   std::string why;
   CHECK_FALSE(finalize(s[0], p, &why));
   CHECK(why.find("mm long") != std::string::npos);
+}
+
+TEST_CASE("corners: found where the pen slows and turns, kept sharp by the C0 spline join") {
+  // An L: 60 mm along x, then 40 mm along y, points every 1 mm; the pen stops at the vertex.
+  std::vector<Eigen::Vector3d> q;
+  std::vector<double> speed;
+  for (int i = 0; i <= 60; ++i) {
+    q.push_back(Eigen::Vector3d(0.001 * i, 0, 0.5));
+    speed.push_back(0.1 * std::min(1.0, std::abs(60 - i) / 10.0));
+  }
+  for (int i = 1; i <= 40; ++i) {
+    q.push_back(Eigen::Vector3d(0.06, 0.001 * i, 0.5));
+    speed.push_back(0.1 * std::min(1.0, i / 10.0));
+  }
+  const auto c = find_corners(q, 0.005, 45);
+  REQUIRE(c.size() == 1);
+  CHECK(c[0] == 60);
+  CHECK(find_corners(q, 0.005, 45, speed, 0.3) == std::vector<std::size_t>{60});
+  // The same turn taken at full speed (a jump of the estimate) is not a corner.
+  CHECK(find_corners(q, 0.005, 45, std::vector<double>(q.size(), 0.1), 0.3).empty());
+  CHECK(find_corners(q, 0.005, 0).empty());  // disabled
+  CHECK(find_corners(q, 0.005, 95).empty());  // a 90° turn is below 95°
+  // A circle of radius 50 mm turns by ~11° over ±5 mm: no corners.
+  std::vector<Eigen::Vector3d> circ;
+  for (int i = 0; i <= 300; ++i) circ.push_back(circle({0, 0, 0.5}, 0.05, 1.0, 0.9 * i / 300.0));
+  CHECK(find_corners(circ, 0.005, 45).empty());
+
+  // One spline through the L: C0 at the corner (triple knot), vertex and both legs exact.
+  const FitResult f = fit_bspline_with_corners(q, {}, c, {.span_length = 0.01});
+  const FitResult round = fit_bspline(q, {}, {.span_length = 0.01});
+  CHECK(f.spline.knots.size() == f.spline.control_points.size() + 4);
+  CHECK(f.spline.knots.front() == 0.0);
+  CHECK(f.spline.knots.back() == 1.0);
+  CHECK(std::count(f.spline.knots.begin(), f.spline.knots.end(), f.params[60]) == 3);
+  CHECK((f.spline.eval(f.params[60]) - q[60]).norm() < 1e-12);
+  CHECK(f.rms_residual < 1e-9);
+  CHECK(round.rms_residual > 1e-4);  // a single smooth spline rounds the corner off
+  CHECK((f.spline.eval(0) - q.front()).norm() < 1e-14);
+  CHECK((f.spline.eval(1) - q.back()).norm() < 1e-14);
+  double h = 0;
+  const auto pts = resample_arc_length(f.spline, 0.002, &h);
+  CHECK(h * (pts.size() - 1) == doctest::Approx(0.1).epsilon(1e-3));
+  // Corners that would leave a piece without length are dropped: the plain fit.
+  CHECK(fit_bspline_with_corners(q, {}, {0, 100}, {.span_length = 0.01}).spline.knots == round.spline.knots);
+}
+
+TEST_CASE("dead-reckoning drift: removed when vision returns, left alone without a fix after it") {
+  // Straight motion at 0.1 m/s, 100 Hz; samples 20..49 dead-reckoned with an accelerometer bias
+  // b integrated twice from the last fix (t_a = 0.19 s); vision back at 0.50 s.
+  const Eigen::Vector3d v(0.1, 0.02, 0), b(0.5, -0.3, 0.2);  // m/s, m/s²
+  std::vector<double> t;
+  std::vector<Eigen::Vector3d> truth, x;
+  std::vector<bool> dr;
+  for (int i = 0; i < 80; ++i) {
+    t.push_back(0.01 * i);
+    truth.push_back(v * t.back());
+    const bool reckoned = i >= 20 && i < 50;
+    const double since = t.back() - 0.19;
+    x.push_back(truth.back() + (reckoned ? Eigen::Vector3d(0.5 * b * since * since) : Eigen::Vector3d::Zero()));
+    dr.push_back(reckoned);
+  }
+  std::vector<Eigen::Vector3d> c = x;
+  correct_drift(t, c, dr);
+  double worst_before = 0, worst_after = 0;
+  for (int i = 0; i < 80; ++i) {
+    worst_before = std::max(worst_before, (x[i] - truth[i]).norm());
+    worst_after = std::max(worst_after, (c[i] - truth[i]).norm());
+    if (!dr[i]) CHECK(c[i] == x[i]);  // fixes are never moved
+  }
+  // What is left: the last velocity's one-step extrapolation error, at most |b|·dt².
+  CHECK(worst_before > 0.02);
+  CHECK(worst_after <= b.norm() * 1e-4 + 1e-12);
+  // A run that ends the stroke, or that is followed by a gap (no fix within 0.1 s), stays.
+  std::vector<bool> tail(80, false);
+  for (int i = 60; i < 80; ++i) tail[i] = true;
+  std::vector<Eigen::Vector3d> c2 = x;
+  correct_drift(t, c2, tail);
+  CHECK(c2 == x);
+  std::vector<double> gap = t;
+  for (int i = 50; i < 80; ++i) gap[i] += 0.2;
+  std::vector<Eigen::Vector3d> c3 = x;
+  correct_drift(gap, c3, dr);
+  CHECK(c3 == x);
+  CHECK_THROWS_AS(correct_drift(t, c3, std::vector<bool>(3, false)), std::invalid_argument);
+}
+
+TEST_CASE("B-spline knots at the samples' quantiles: a gap in the samples is bridged without swinging") {
+  // A quarter circle (r = 50 mm) at 1 mm spacing with no samples over its first 40 mm of arc
+  // (the pen was occluded when the stroke began; the first pose is the stroke's start).
+  std::vector<Eigen::Vector3d> q;
+  const double r = 0.05;
+  for (int i = 0; i <= 78; ++i) {
+    if (i > 0 && i < 40) continue;
+    const double a = i * 0.001 / r;
+    q.push_back(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.5));
+  }
+  auto worst_in_gap = [&](const FitResult& f) {
+    // Distance of the curve to the circle over the gap's parameter range.
+    double worst = 0;
+    for (double u = 0; u <= f.params[1]; u += f.params[1] / 200)
+      worst = std::max(worst, std::abs(f.spline.eval(u).head<2>().norm() - r));
+    return worst;
+  };
+  FitParams uniform{.span_length = 0.01};
+  uniform.knots_at_quantiles = false;
+  const FitResult fu = fit_bspline(q, {}, uniform);
+  const FitResult fq = fit_bspline(q, {}, {.span_length = 0.01});
+  MESSAGE("gap of 40 mm: uniform knots swing " << worst_in_gap(fu) * 1e3 << " mm, quantile knots " << worst_in_gap(fq) * 1e3 << " mm");
+  CHECK(worst_in_gap(fq) < 0.5 * worst_in_gap(fu));
+  CHECK(worst_in_gap(fq) < 0.004);  // a 40 mm chord of this circle has a 4 mm sagitta
+  CHECK(fq.rms_residual < 1e-4);
+  // Knots stay clamped, increasing and inside (0, 1).
+  for (std::size_t i = 1; i < fq.spline.knots.size(); ++i) CHECK(fq.spline.knots[i] >= fq.spline.knots[i - 1]);
+  CHECK(fq.spline.knots[4] > 0.0);
+  // Evenly spread samples: the quantiles are the uniform knots (to the spacing of the samples).
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i <= 100; ++i) line.push_back(Eigen::Vector3d(0.001 * i, 0, 0.5));
+  const FitResult lu = fit_bspline(line, {}, uniform), lq = fit_bspline(line, {}, {.span_length = 0.01});
+  REQUIRE(lu.spline.knots.size() == lq.spline.knots.size());
+  for (std::size_t i = 0; i < lq.spline.knots.size(); ++i) CHECK(lq.spline.knots[i] == doctest::Approx(lu.spline.knots[i]).epsilon(1e-9));
 }
