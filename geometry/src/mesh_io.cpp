@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -159,12 +160,13 @@ void check_binary_ply_length(const std::string& path) {
   }
   if (format.rfind("binary", 0) != 0 || !in) return;
   const auto data_start = static_cast<long long>(in.tellg());
-  in.seekg(0, std::ios::end);
-  const auto file_size = static_cast<long long>(in.tellg());
-  in.seekg(data_start);
   // Walk the elements in order; list properties need reading their counts (little endian
-  // only — big-endian files are rare and OpenMesh handles their errors itself).
+  // only — big-endian files are rare and OpenMesh handles their errors itself). The payload is
+  // read into memory once: a seek and a read per face made this check cost seconds on a
+  // 270k-face file (each seekg drops the stream buffer).
   if (format != "binary_little_endian") return;
+  const std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const auto file_size = data_start + static_cast<long long>(data.size());
   long long pos = data_start;
   bool short_of_data = false;
   for (const auto& e : elements) {
@@ -179,9 +181,8 @@ void check_binary_ply_length(const std::string& path) {
         short_of_data = true;
         break;
       }
-      in.seekg(pos);
       unsigned char b[4] = {0, 0, 0, 0};
-      in.read(reinterpret_cast<char*>(b), e.list_count_bytes);
+      for (int k = 0; k < e.list_count_bytes; ++k) b[k] = static_cast<unsigned char>(data[static_cast<std::size_t>(pos - data_start + k)]);
       const long long n = b[0] | (b[1] << 8) | (static_cast<long long>(b[2]) << 16) | (static_cast<long long>(b[3]) << 24);
       pos += e.list_count_bytes + n * e.list_item_bytes;
       if (pos > file_size) break;
