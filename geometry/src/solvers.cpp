@@ -3,6 +3,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -44,12 +45,22 @@ bool cholmod_available() {
 #endif
 }
 
+#ifdef FIRES_HAVE_CHOLMOD
+// CHOLMOD's LLᵀ with access to the factor, for its reciprocal condition estimate: the
+// simplicial factorisation accepts a singular positive semi-definite matrix (a Laplacian with
+// nothing fixed) when rounding leaves its last pivot a tiny positive number.
+class Cholmod : public Eigen::CholmodDecomposition<SparseMatrix> {
+ public:
+  double rcond() { return m_cholmodFactor ? cholmod_rcond(m_cholmodFactor, &cholmod()) : 0.0; }
+};
+#endif
+
 struct LinearSolver::Impl {
   // Eigen's iterative solvers keep a reference to the matrix: it lives here, at a stable address.
   SparseMatrix a;
   std::optional<Eigen::SimplicialLDLT<SparseMatrix>> ldlt;
 #ifdef FIRES_HAVE_CHOLMOD
-  std::optional<Eigen::CholmodSupernodalLLT<SparseMatrix>> cholmod;
+  std::optional<Cholmod> cholmod;
 #endif
   std::optional<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>> pcg;
   std::optional<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>> cg;
@@ -72,6 +83,7 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
   resolved_ = k;
   impl_ = std::make_unique<Impl>();
   impl_->a = A;
+  impl_->a.makeCompressed();
   const SparseMatrix& M = impl_->a;
   const int max_it = options_.max_iterations > 0 ? options_.max_iterations : 1000;
   switch (k) {
@@ -85,8 +97,23 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
     case SolverKind::Cholmod:
 #ifdef FIRES_HAVE_CHOLMOD
       impl_->cholmod.emplace();
+      // Simplicial LLᵀ: the supernodes of a mesh Laplacian's factor are small, and the
+      // supernodal kernels went to the (reference) BLAS at ~60 % of NL-SDF's time; simplicial
+      // factorises and, above all, solves faster here (tools/bench/smoothing/README.md).
+      impl_->cholmod->setMode(Eigen::CholmodSimplicialLLt);
+      {
+        // Orderings: METIS nested dissection and AMD, the one with less fill kept. On the
+        // 134k-vertex igea Laplacian nested dissection halves the factorisation's flops
+        // (1.1e9 against 2.6e9); CHOLMOD's default stops at AMD when its fill looks modest.
+        // Without METIS in the CHOLMOD build the first method fails and AMD is used.
+        cholmod_common& cc = impl_->cholmod->cholmod();
+        cc.nmethods = 2;
+        cc.method[0].ordering = CHOLMOD_METIS;
+        cc.method[1].ordering = CHOLMOD_AMD;
+        cc.postorder = 1;
+      }
       impl_->cholmod->compute(M);
-      if (impl_->cholmod->info() != Eigen::Success) throw SolverError("CHOLMOD factorisation failed: the matrix is not positive definite");
+      check_cholmod();
 #endif
       break;
     case SolverKind::PCG:
@@ -116,6 +143,59 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
       break;
     case SolverKind::Auto:
       break;
+  }
+}
+
+void LinearSolver::check_cholmod() {
+#ifdef FIRES_HAVE_CHOLMOD
+  if (impl_->cholmod->info() != Eigen::Success) throw SolverError("CHOLMOD factorisation failed: the matrix is not positive definite");
+  // (min/max pivot)² of LLᵀ: at rounding level the matrix is singular (e.g. a Laplacian with
+  // no vertex fixed), and solutions would be noise amplified by 1/rcond.
+  const double rc = impl_->cholmod->rcond();
+  if (!(rc > 1e-13)) throw SolverError("CHOLMOD factorisation: the matrix is singular to working precision (reciprocal condition estimate " + std::to_string(rc) + "), not positive definite");
+#endif
+}
+
+void LinearSolver::compute_same_pattern(const SparseMatrix& A, bool spd) {
+  const bool direct = resolved_ == SolverKind::Cholmod || resolved_ == SolverKind::SimplicialLDLT;
+  SparseMatrix M = A;
+  M.makeCompressed();
+  const SparseMatrix& old = impl_->a;
+  const bool same = direct && spd && M.rows() == old.rows() && M.cols() == old.cols() && M.nonZeros() == old.nonZeros() &&
+                    old.isCompressed() &&
+                    std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1, old.outerIndexPtr()) &&
+                    std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), old.innerIndexPtr());
+  if (!same) {
+    compute(M, spd);
+    return;
+  }
+  impl_->a = std::move(M);
+  switch (resolved_) {
+    case SolverKind::SimplicialLDLT:
+      impl_->ldlt->factorize(impl_->a);
+      if (impl_->ldlt->info() != Eigen::Success) throw SolverError("sparse LDLT factorisation failed: the matrix is singular or not positive definite");
+      if (impl_->ldlt->vectorD().minCoeff() <= 0) throw SolverError("sparse LDLT factorisation: the matrix is not positive definite");
+      break;
+#ifdef FIRES_HAVE_CHOLMOD
+    case SolverKind::Cholmod:
+      impl_->cholmod->factorize(impl_->a);
+      check_cholmod();
+      break;
+#endif
+    default:
+      break;
+  }
+  ++pattern_reuses_;
+}
+
+Eigen::MatrixXd LinearSolver::solve_factorised(const Eigen::MatrixXd& B) {
+  if (B.rows() != impl_->a.rows()) throw std::invalid_argument("LinearSolver::solve_factorised: right-hand side has the wrong number of rows");
+  switch (resolved_) {
+    case SolverKind::SimplicialLDLT: return impl_->ldlt->solve(B);
+#ifdef FIRES_HAVE_CHOLMOD
+    case SolverKind::Cholmod: return impl_->cholmod->solve(B);
+#endif
+    default: return solve(B);
   }
 }
 
@@ -182,6 +262,26 @@ SquaredLaplacianSolver::SquaredLaplacianSolver(const SparseMatrix& A, double lam
   shifted_.compute(shifted, true);
 }
 
+SquaredLaplacianSolver::SquaredLaplacianSolver(const SparseMatrix& A, double lambda, LinearSolver&& prepared, const SolverOptions& options)
+    : a_(A), lambda_(lambda), options_(options), shifted_(std::move(prepared)) {
+  if (A.rows() != A.cols()) throw std::invalid_argument("SquaredLaplacianSolver: the matrix must be square");
+  if (!(lambda >= 0)) throw std::invalid_argument("SquaredLaplacianSolver: lambda must be non-negative");
+  SparseMatrix shifted = -A;
+  if (lambda > 0) {
+    SparseMatrix I(A.rows(), A.cols());
+    I.setIdentity();
+    shifted += std::sqrt(lambda) * I;
+  }
+  if (shifted_.kind() == SolverKind::Cholmod || shifted_.kind() == SolverKind::SimplicialLDLT) {
+    shifted_.compute_same_pattern(shifted, true);
+  } else {
+    SolverOptions direct = options;
+    if (direct.kind != SolverKind::SimplicialLDLT && direct.kind != SolverKind::Cholmod) direct.kind = SolverKind::Auto;
+    shifted_ = LinearSolver(direct);
+    shifted_.compute(shifted, true);
+  }
+}
+
 SquaredLaplacianSolver::~SquaredLaplacianSolver() = default;
 SquaredLaplacianSolver::SquaredLaplacianSolver(SquaredLaplacianSolver&&) noexcept = default;
 
@@ -190,11 +290,16 @@ Eigen::MatrixXd SquaredLaplacianSolver::approximate_solve(const Eigen::MatrixXd&
   return shifted_.solve(shifted_.solve(B));
 }
 
+// Inside the CG loop the preconditioner's own residual checks (a matrix product each) are
+// skipped: the CG tests its residual every iteration and the result's finiteness at the end.
+Eigen::MatrixXd SquaredLaplacianSolver::precondition(const Eigen::MatrixXd& R) {
+  return shifted_.solve_factorised(shifted_.solve_factorised(R));
+}
+
 Eigen::MatrixXd SquaredLaplacianSolver::solve(const Eigen::MatrixXd& B, const Eigen::MatrixXd* guess) {
   if (B.rows() != a_.rows()) throw std::invalid_argument("SquaredLaplacianSolver::solve: right-hand side has the wrong number of rows");
   const int max_it = options_.max_iterations > 0 ? options_.max_iterations : 200;
   auto apply = [&](const Eigen::MatrixXd& x) -> Eigen::MatrixXd { return a_ * (a_ * x) + lambda_ * x; };
-  auto precondition = [&](const Eigen::MatrixXd& r) { return shifted_.solve(shifted_.solve(r)); };
   // Block-of-columns CG: the columns are independent, iterated together so the
   // preconditioner's triangular solves handle all of them at once.
   const Eigen::Index k = B.cols();

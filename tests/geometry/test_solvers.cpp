@@ -165,6 +165,52 @@ TEST_CASE("the squared-Laplacian solver: (L̄² + λI) X = B in a few iterations
   CHECK_THROWS_AS(SquaredLaplacianSolver(L.Lbar, 0.0), SolverError);  // λ = 0 needs a definite L̄
 }
 
+TEST_CASE("compute_same_pattern refactorises a direct solver numerically and falls back otherwise") {
+  TriMesh sphere = make_icosphere(3);
+  add_noise(sphere, {0.3, 0.3, 5});
+  const Laplacian L = laplacian(sphere, {LaplacianWeights::Cotangent, LaplacianNormalization::Identity});
+  const Eigen::MatrixXd B = vertex_positions(sphere);
+  const SparseMatrix A1 = mcf_system(sphere, 0.2);
+  // Same pattern, other values: the shifted Laplacian of step 2 (√λI − L̄).
+  const SparseMatrix A2 = SparseMatrix(std::sqrt(0.5) * identity(L.size()) - L.Lbar);
+  const Eigen::MatrixXd exact2 = Eigen::MatrixXd(A2).ldlt().solve(B);
+  std::vector<SolverKind> direct = {SolverKind::SimplicialLDLT};
+  if (cholmod_available()) direct.push_back(SolverKind::Cholmod);
+  for (SolverKind k : direct) {
+    const std::string name = to_string(k);
+    CAPTURE(name);
+    LinearSolver s({k});
+    s.compute(A1, true);
+    s.compute_same_pattern(A2, true);
+    CHECK(s.pattern_reuses() == 1);
+    CHECK((s.solve(B) - exact2).norm() <= 1e-6 * exact2.norm());
+    CHECK((s.solve_factorised(B) - exact2).norm() <= 1e-6 * exact2.norm());
+    // A different pattern (the identity) is a full compute, not a reuse.
+    s.compute_same_pattern(identity(L.size()), true);
+    CHECK(s.pattern_reuses() == 1);
+    CHECK((s.solve(B) - B).norm() <= 1e-12 * B.norm());
+    // Refactorising to an indefinite matrix of the same pattern is an error.
+    LinearSolver t({k});
+    t.compute(A1, true);
+    CHECK_THROWS_WITH_AS(t.compute_same_pattern(SparseMatrix(-1.0 * A1), true), doctest::Contains("positive definite"), SolverError);
+  }
+  // An iterative kind just recomputes.
+  LinearSolver cg({SolverKind::JacobiCG});
+  cg.compute(A1, true);
+  cg.compute_same_pattern(A2, true);
+  CHECK(cg.pattern_reuses() == 0);
+  CHECK((cg.solve(B) - exact2).norm() <= 1e-5 * exact2.norm());
+  // The squared-Laplacian solver built on a prepared Cholesky of A1 (same pattern as √λI − L̄).
+  LinearSolver prepared;
+  prepared.compute(A1, true);
+  SquaredLaplacianSolver sq(L.Lbar, 0.5, std::move(prepared));
+  CHECK(sq.shifted_solver().pattern_reuses() == 1);
+  const SparseMatrix M = SparseMatrix(L.Lbar * L.Lbar) + 0.5 * identity(L.size());
+  const Eigen::MatrixXd exact = Eigen::MatrixXd(M).ldlt().solve(B);
+  CHECK((sq.solve(B) - exact).norm() <= 1e-5 * exact.norm());
+  CHECK(sq.last_iterations() <= 15);
+}
+
 TEST_CASE("noise (eq. 2.36, DESIGN §10): seeded, bounded by c·ē, signed along the normal") {
   const TriMesh clean = make_icosphere(3, 2.0);
   const double e = edge_lengths(clean).mean;

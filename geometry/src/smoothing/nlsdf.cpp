@@ -110,6 +110,7 @@ SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOption
     A += SparseMatrix(dw.cwiseInverse().asDiagonal());
     return std::make_pair(std::make_unique<detail::ConstrainedSystem>(A, fixed, true, o.step1_solver), Eigen::VectorXd(dw.cwiseInverse()));
   };
+  LinearSolver step1_solver;  // its ordering and symbolic analysis are reused by step 2
   try {
     auto [system, dinv] = make_step1(lw, scale);
     for (int it = 0; it < o.iterations; ++it) {
@@ -122,6 +123,7 @@ SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOption
       rep.solver = system->solver().kind();
       if (o.progress) o.progress(it + 1, o.iterations + 1);
     }
+    step1_solver = std::move(system->solver());
   } catch (const SolverError& e) {
     throw SolverError(std::string(who) + " step 1: " + e.what());
   }
@@ -179,7 +181,11 @@ SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOption
       SparseMatrix Lff(nf, nf), Lfc(nf, static_cast<Eigen::Index>(n));
       Lff.setFromTriplets(tff.begin(), tff.end());
       Lfc.setFromTriplets(tfc.begin(), tfc.end());  // columns: full indices of the fixed vertices
-      squared = std::make_unique<SquaredLaplacianSolver>(Lff, o.lambda, o.step2_solver);
+      // √λI − L̄_ff has the sparsity pattern of the step-1 matrix whenever the same vertices are
+      // free (always, unless λ = 0 fixed an extra vertex): step 1's Cholesky is refactorised
+      // numerically, its ordering and symbolic analysis kept.
+      squared = std::make_unique<SquaredLaplacianSolver>(Lff, o.lambda, std::move(step1_solver), o.step2_solver);
+      if (squared->shifted_solver().pattern_reuses() > 0) rep.notes.push_back("step 2 reused the ordering and symbolic factorisation of step 1");
       const Eigen::MatrixXd c = gather(target) - Lfc * x0;
       const Eigen::MatrixXd rhs = Lff * c + o.lambda * gather(x0);
       const Eigen::MatrixXd guess = gather(x0);

@@ -26,7 +26,8 @@ enum class SolverKind {
   Auto,            ///< symmetric positive definite: Cholmod if built in, else SimplicialLDLT;
                    ///< otherwise SparseLU
   SimplicialLDLT,  ///< Eigen's sparse LDLᵀ (AMD ordering); SPD
-  Cholmod,         ///< SuiteSparse CHOLMOD supernodal Cholesky; SPD (throws when not built in)
+  Cholmod,         ///< SuiteSparse CHOLMOD simplicial Cholesky (nested-dissection or AMD
+                   ///< ordering, whichever fills less); SPD (throws when not built in)
   PCG,             ///< conjugate gradient, incomplete-Cholesky preconditioner; SPD (§1.6)
   JacobiCG,        ///< conjugate gradient, diagonal preconditioner; SPD. Never breaks down and
                    ///< is the fastest on the well-conditioned unit-Laplacian flow systems
@@ -58,10 +59,22 @@ class LinearSolver {
   /// Throws SolverError when the factorisation fails (e.g. A is not positive definite).
   void compute(const SparseMatrix& A, bool spd);
 
+  /// Like compute(A, spd) for a matrix with the same sparsity pattern as the one prepared last
+  /// (compressed, same row indices): the direct kinds keep their fill-reducing ordering and
+  /// symbolic analysis and only factorise numerically. A different pattern, an iterative kind or
+  /// a solver not prepared yet gets a full compute(). Throws as compute() does.
+  void compute_same_pattern(const SparseMatrix& A, bool spd);
+  /// How many compute_same_pattern() calls reused the analysis (for reports and tests).
+  int pattern_reuses() const { return pattern_reuses_; }
+
   /// Solves A X = B column by column with the prepared factorisation/preconditioner.
   /// `guess` (same shape as B) warm-starts the iterative solvers. Throws SolverError on
   /// non-convergence or a non-finite result, std::logic_error before compute().
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B, const Eigen::MatrixXd* guess = nullptr);
+
+  /// The direct kinds' triangular solves alone, without solve()'s residual check — for a
+  /// preconditioner whose caller tests convergence itself. Other kinds: solve(B).
+  Eigen::MatrixXd solve_factorised(const Eigen::MatrixXd& B);
 
   /// The solver actually used (Auto resolved).
   SolverKind kind() const { return resolved_; }
@@ -72,11 +85,13 @@ class LinearSolver {
 
  private:
   struct Impl;
+  void check_cholmod();
   SolverOptions options_;
   SolverKind resolved_ = SolverKind::Auto;
   std::unique_ptr<Impl> impl_;  // holds the matrix too (Krylov solvers reference it)
   int last_iterations_ = 0;
   double last_residual_ = 0;
+  int pattern_reuses_ = 0;
 };
 
 /// Solves (A² + λI) X = B for a symmetric negative semi-definite A (a Laplacian L̄ with D = I,
@@ -92,6 +107,12 @@ class SquaredLaplacianSolver {
   /// Throws SolverError when μI − A cannot be factorised (A not negative semi-definite, or
   /// singular with λ = 0), std::invalid_argument for λ < 0 or a non-square A.
   SquaredLaplacianSolver(const SparseMatrix& A, double lambda, const SolverOptions& options = {});
+  /// Same, refactorising the direct solver `prepared` (e.g. the one of an earlier system on the
+  /// same mesh) when μI − A has the sparsity pattern it was prepared for: the ordering and
+  /// symbolic analysis are reused (LinearSolver::compute_same_pattern).
+  SquaredLaplacianSolver(const SparseMatrix& A, double lambda, LinearSolver&& prepared, const SolverOptions& options = {});
+  /// The Cholesky solver of μI − A.
+  const LinearSolver& shifted_solver() const { return shifted_; }
   ~SquaredLaplacianSolver();
   SquaredLaplacianSolver(SquaredLaplacianSolver&&) noexcept;
   /// Column by column to relative residual options.tolerance; throws SolverError on
@@ -103,6 +124,7 @@ class SquaredLaplacianSolver {
   int last_iterations() const { return last_iterations_; }
 
  private:
+  Eigen::MatrixXd precondition(const Eigen::MatrixXd& R);
   SparseMatrix a_;
   double lambda_;
   SolverOptions options_;
