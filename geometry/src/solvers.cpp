@@ -46,12 +46,28 @@ bool cholmod_available() {
 }
 
 #ifdef FIRES_HAVE_CHOLMOD
-// CHOLMOD's LLᵀ with access to the factor, for its reciprocal condition estimate: the
-// simplicial factorisation accepts a singular positive semi-definite matrix (a Laplacian with
-// nothing fixed) when rounding leaves its last pivot a tiny positive number.
+// CHOLMOD's LLᵀ with access to the factor: the simplicial factorisation accepts a singular
+// positive semi-definite matrix (a Laplacian with nothing fixed) when rounding leaves its last
+// pivot a tiny positive number. For A = LLᵀ (permuted) every pivot satisfies L_jj² ≤ A_jj, and
+// a pivot that lost all but rounding, L_jj² ≤ 1e-12·A_jj, means A is singular to working
+// precision. The test is per row, so it does not mistake a badly scaled matrix for singular.
 class Cholmod : public Eigen::CholmodDecomposition<SparseMatrix> {
  public:
-  double rcond() { return m_cholmodFactor ? cholmod_rcond(m_cholmodFactor, &cholmod()) : 0.0; }
+  double smallest_pivot_ratio(const SparseMatrix& A) const {
+    const cholmod_factor* f = m_cholmodFactor;
+    if (!f || f->is_super || !f->is_ll || f->xtype != CHOLMOD_REAL) return 1.0;
+    const auto* p = static_cast<const int*>(f->p);
+    const auto* x = static_cast<const double*>(f->x);
+    const auto* perm = static_cast<const int*>(f->Perm);
+    const Eigen::VectorXd d = A.diagonal();
+    double worst = 1.0;
+    for (std::size_t j = 0; j < f->n; ++j) {
+      const double a = d[perm ? perm[j] : static_cast<int>(j)];
+      const double l = x[p[j]];  // the diagonal entry comes first in its column
+      if (a > 0) worst = std::min(worst, l * l / a);
+    }
+    return worst;
+  }
 };
 #endif
 
@@ -149,10 +165,9 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
 void LinearSolver::check_cholmod() {
 #ifdef FIRES_HAVE_CHOLMOD
   if (impl_->cholmod->info() != Eigen::Success) throw SolverError("CHOLMOD factorisation failed: the matrix is not positive definite");
-  // (min/max pivot)² of LLᵀ: at rounding level the matrix is singular (e.g. a Laplacian with
-  // no vertex fixed), and solutions would be noise amplified by 1/rcond.
-  const double rc = impl_->cholmod->rcond();
-  if (!(rc > 1e-13)) throw SolverError("CHOLMOD factorisation: the matrix is singular to working precision (reciprocal condition estimate " + std::to_string(rc) + "), not positive definite");
+  if (!(impl_->cholmod->smallest_pivot_ratio(impl_->a) > 1e-12)) {
+    throw SolverError("CHOLMOD factorisation: the matrix is singular to working precision (a pivot lost all but rounding), not positive definite");
+  }
 #endif
 }
 

@@ -194,6 +194,14 @@ TEST_CASE("compute_same_pattern refactorises a direct solver numerically and fal
     t.compute(A1, true);
     CHECK_THROWS_WITH_AS(t.compute_same_pattern(SparseMatrix(-1.0 * A1), true), doctest::Contains("positive definite"), SolverError);
   }
+  // Badly scaled is not singular: a diagonal spanning 30 orders of magnitude factorises.
+  if (cholmod_available()) {
+    Eigen::VectorXd d = Eigen::VectorXd::Ones(L.size());
+    d[0] = 1e-30;
+    const SparseMatrix scaled = SparseMatrix(d.asDiagonal()) + 1e-40 * A1;  // rows of very different size, still SPD
+    LinearSolver c({SolverKind::Cholmod});
+    CHECK_NOTHROW(c.compute(scaled, true));
+  }
   // An iterative kind just recomputes.
   LinearSolver cg({SolverKind::JacobiCG});
   cg.compute(A1, true);
