@@ -118,17 +118,21 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
       // factorises and, above all, solves faster here (tools/bench/smoothing/README.md).
       impl_->cholmod->setMode(Eigen::CholmodSimplicialLLt);
       {
-        // Orderings: METIS nested dissection and AMD, the one with less fill kept. On the
-        // 134k-vertex igea Laplacian nested dissection halves the factorisation's flops
-        // (1.1e9 against 2.6e9); CHOLMOD's default stops at AMD when its fill looks modest.
-        // Without METIS in the CHOLMOD build the first method fails and AMD is used.
+        // Ordering: METIS nested dissection. On the 134k-vertex igea Laplacian it halves the
+        // factorisation's flops against AMD (1.1e9 against 2.6e9); CHOLMOD's default stops at
+        // AMD when its fill looks modest. A CHOLMOD built without METIS fails the analysis,
+        // and AMD is used then.
         cholmod_common& cc = impl_->cholmod->cholmod();
-        cc.nmethods = 2;
+        cc.nmethods = 1;
         cc.method[0].ordering = CHOLMOD_METIS;
-        cc.method[1].ordering = CHOLMOD_AMD;
         cc.postorder = 1;
+        impl_->cholmod->analyzePattern(M);
+        if (impl_->cholmod->info() != Eigen::Success) {
+          cc.method[0].ordering = CHOLMOD_AMD;
+          impl_->cholmod->analyzePattern(M);
+        }
       }
-      impl_->cholmod->compute(M);
+      impl_->cholmod->factorize(M);
       check_cholmod();
 #endif
       break;
