@@ -3,6 +3,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -44,12 +45,38 @@ bool cholmod_available() {
 #endif
 }
 
+#ifdef FIRES_HAVE_CHOLMOD
+// CHOLMOD's LLᵀ with access to the factor: the simplicial factorisation accepts a singular
+// positive semi-definite matrix (a Laplacian with nothing fixed) when rounding leaves its last
+// pivot a tiny positive number. For A = LLᵀ (permuted) every pivot satisfies L_jj² ≤ A_jj, and
+// a pivot that lost all but rounding, L_jj² ≤ 1e-12·A_jj, means A is singular to working
+// precision. The test is per row, so it does not mistake a badly scaled matrix for singular.
+class Cholmod : public Eigen::CholmodDecomposition<SparseMatrix> {
+ public:
+  double smallest_pivot_ratio(const SparseMatrix& A) const {
+    const cholmod_factor* f = m_cholmodFactor;
+    if (!f || f->is_super || !f->is_ll || f->xtype != CHOLMOD_REAL) return 1.0;
+    const auto* p = static_cast<const int*>(f->p);
+    const auto* x = static_cast<const double*>(f->x);
+    const auto* perm = static_cast<const int*>(f->Perm);
+    const Eigen::VectorXd d = A.diagonal();
+    double worst = 1.0;
+    for (std::size_t j = 0; j < f->n; ++j) {
+      const double a = d[perm ? perm[j] : static_cast<int>(j)];
+      const double l = x[p[j]];  // the diagonal entry comes first in its column
+      if (a > 0) worst = std::min(worst, l * l / a);
+    }
+    return worst;
+  }
+};
+#endif
+
 struct LinearSolver::Impl {
   // Eigen's iterative solvers keep a reference to the matrix: it lives here, at a stable address.
   SparseMatrix a;
   std::optional<Eigen::SimplicialLDLT<SparseMatrix>> ldlt;
 #ifdef FIRES_HAVE_CHOLMOD
-  std::optional<Eigen::CholmodSupernodalLLT<SparseMatrix>> cholmod;
+  std::optional<Cholmod> cholmod;
 #endif
   std::optional<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>> pcg;
   std::optional<Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>> cg;
@@ -72,6 +99,7 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
   resolved_ = k;
   impl_ = std::make_unique<Impl>();
   impl_->a = A;
+  impl_->a.makeCompressed();
   const SparseMatrix& M = impl_->a;
   const int max_it = options_.max_iterations > 0 ? options_.max_iterations : 1000;
   switch (k) {
@@ -85,8 +113,27 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
     case SolverKind::Cholmod:
 #ifdef FIRES_HAVE_CHOLMOD
       impl_->cholmod.emplace();
-      impl_->cholmod->compute(M);
-      if (impl_->cholmod->info() != Eigen::Success) throw SolverError("CHOLMOD factorisation failed: the matrix is not positive definite");
+      // Simplicial LLᵀ: the supernodes of a mesh Laplacian's factor are small, and the
+      // supernodal kernels went to the (reference) BLAS at ~60 % of NL-SDF's time; simplicial
+      // factorises and, above all, solves faster here (tools/bench/smoothing/README.md).
+      impl_->cholmod->setMode(Eigen::CholmodSimplicialLLt);
+      {
+        // Ordering: METIS nested dissection. On the 134k-vertex igea Laplacian it halves the
+        // factorisation's flops against AMD (1.1e9 against 2.6e9); CHOLMOD's default stops at
+        // AMD when its fill looks modest. A CHOLMOD built without METIS fails the analysis,
+        // and AMD is used then.
+        cholmod_common& cc = impl_->cholmod->cholmod();
+        cc.nmethods = 1;
+        cc.method[0].ordering = CHOLMOD_METIS;
+        cc.postorder = 1;
+        impl_->cholmod->analyzePattern(M);
+        if (impl_->cholmod->info() != Eigen::Success) {
+          cc.method[0].ordering = CHOLMOD_AMD;
+          impl_->cholmod->analyzePattern(M);
+        }
+      }
+      impl_->cholmod->factorize(M);
+      check_cholmod();
 #endif
       break;
     case SolverKind::PCG:
@@ -116,6 +163,58 @@ void LinearSolver::compute(const SparseMatrix& A, bool spd) {
       break;
     case SolverKind::Auto:
       break;
+  }
+}
+
+void LinearSolver::check_cholmod() {
+#ifdef FIRES_HAVE_CHOLMOD
+  if (impl_->cholmod->info() != Eigen::Success) throw SolverError("CHOLMOD factorisation failed: the matrix is not positive definite");
+  if (!(impl_->cholmod->smallest_pivot_ratio(impl_->a) > 1e-12)) {
+    throw SolverError("CHOLMOD factorisation: the matrix is singular to working precision (a pivot lost all but rounding), not positive definite");
+  }
+#endif
+}
+
+void LinearSolver::compute_same_pattern(const SparseMatrix& A, bool spd) {
+  const bool direct = resolved_ == SolverKind::Cholmod || resolved_ == SolverKind::SimplicialLDLT;
+  SparseMatrix M = A;
+  M.makeCompressed();
+  const SparseMatrix& old = impl_->a;
+  const bool same = direct && spd && M.rows() == old.rows() && M.cols() == old.cols() && M.nonZeros() == old.nonZeros() &&
+                    old.isCompressed() &&
+                    std::equal(M.outerIndexPtr(), M.outerIndexPtr() + M.outerSize() + 1, old.outerIndexPtr()) &&
+                    std::equal(M.innerIndexPtr(), M.innerIndexPtr() + M.nonZeros(), old.innerIndexPtr());
+  if (!same) {
+    compute(M, spd);
+    return;
+  }
+  impl_->a = std::move(M);
+  switch (resolved_) {
+    case SolverKind::SimplicialLDLT:
+      impl_->ldlt->factorize(impl_->a);
+      if (impl_->ldlt->info() != Eigen::Success) throw SolverError("sparse LDLT factorisation failed: the matrix is singular or not positive definite");
+      if (impl_->ldlt->vectorD().minCoeff() <= 0) throw SolverError("sparse LDLT factorisation: the matrix is not positive definite");
+      break;
+#ifdef FIRES_HAVE_CHOLMOD
+    case SolverKind::Cholmod:
+      impl_->cholmod->factorize(impl_->a);
+      check_cholmod();
+      break;
+#endif
+    default:
+      break;
+  }
+  ++pattern_reuses_;
+}
+
+Eigen::MatrixXd LinearSolver::solve_factorised(const Eigen::MatrixXd& B) {
+  if (B.rows() != impl_->a.rows()) throw std::invalid_argument("LinearSolver::solve_factorised: right-hand side has the wrong number of rows");
+  switch (resolved_) {
+    case SolverKind::SimplicialLDLT: return impl_->ldlt->solve(B);
+#ifdef FIRES_HAVE_CHOLMOD
+    case SolverKind::Cholmod: return impl_->cholmod->solve(B);
+#endif
+    default: return solve(B);
   }
 }
 
@@ -182,6 +281,26 @@ SquaredLaplacianSolver::SquaredLaplacianSolver(const SparseMatrix& A, double lam
   shifted_.compute(shifted, true);
 }
 
+SquaredLaplacianSolver::SquaredLaplacianSolver(const SparseMatrix& A, double lambda, LinearSolver&& prepared, const SolverOptions& options)
+    : a_(A), lambda_(lambda), options_(options), shifted_(std::move(prepared)) {
+  if (A.rows() != A.cols()) throw std::invalid_argument("SquaredLaplacianSolver: the matrix must be square");
+  if (!(lambda >= 0)) throw std::invalid_argument("SquaredLaplacianSolver: lambda must be non-negative");
+  SparseMatrix shifted = -A;
+  if (lambda > 0) {
+    SparseMatrix I(A.rows(), A.cols());
+    I.setIdentity();
+    shifted += std::sqrt(lambda) * I;
+  }
+  if (shifted_.kind() == SolverKind::Cholmod || shifted_.kind() == SolverKind::SimplicialLDLT) {
+    shifted_.compute_same_pattern(shifted, true);
+  } else {
+    SolverOptions direct = options;
+    if (direct.kind != SolverKind::SimplicialLDLT && direct.kind != SolverKind::Cholmod) direct.kind = SolverKind::Auto;
+    shifted_ = LinearSolver(direct);
+    shifted_.compute(shifted, true);
+  }
+}
+
 SquaredLaplacianSolver::~SquaredLaplacianSolver() = default;
 SquaredLaplacianSolver::SquaredLaplacianSolver(SquaredLaplacianSolver&&) noexcept = default;
 
@@ -190,11 +309,16 @@ Eigen::MatrixXd SquaredLaplacianSolver::approximate_solve(const Eigen::MatrixXd&
   return shifted_.solve(shifted_.solve(B));
 }
 
+// Inside the CG loop the preconditioner's own residual checks (a matrix product each) are
+// skipped: the CG tests its residual every iteration and the result's finiteness at the end.
+Eigen::MatrixXd SquaredLaplacianSolver::precondition(const Eigen::MatrixXd& R) {
+  return shifted_.solve_factorised(shifted_.solve_factorised(R));
+}
+
 Eigen::MatrixXd SquaredLaplacianSolver::solve(const Eigen::MatrixXd& B, const Eigen::MatrixXd* guess) {
   if (B.rows() != a_.rows()) throw std::invalid_argument("SquaredLaplacianSolver::solve: right-hand side has the wrong number of rows");
   const int max_it = options_.max_iterations > 0 ? options_.max_iterations : 200;
   auto apply = [&](const Eigen::MatrixXd& x) -> Eigen::MatrixXd { return a_ * (a_ * x) + lambda_ * x; };
-  auto precondition = [&](const Eigen::MatrixXd& r) { return shifted_.solve(shifted_.solve(r)); };
   // Block-of-columns CG: the columns are independent, iterated together so the
   // preconditioner's triangular solves handle all of them at once.
   const Eigen::Index k = B.cols();
