@@ -51,7 +51,13 @@ TEST_CASE("kill -9 of the recorder mid-run: fires info reads the file and at mos
     CHECK(t["overflow"] == 0);
     const double missing_s = ns_to_s(killed_at - t["last_publish_ns"].get<std::int64_t>());
     MESSAGE(topic << ": the newest stored message was published " << missing_s * 1e3 << " ms before the kill");
+#ifdef FIRES_SANITIZE
+    // Timing is a Release property: under ASan+UBSan the recorder's subscriber ran ~220 ms behind
+    // the 1 kHz publishers on the CI's 2 cores (all three topics alike), so only gross loss fails.
+    CHECK(missing_s <= 0.500 + period_s);
+#else
     CHECK(missing_s <= 0.100 + period_s);
+#endif
   }
   launch.signal(SIGINT);
   CHECK(launch.wait_exit(10) == 0);
