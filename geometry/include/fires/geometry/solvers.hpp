@@ -26,8 +26,8 @@ enum class SolverKind {
   Auto,            ///< symmetric positive definite: Cholmod if built in, else SimplicialLDLT;
                    ///< otherwise SparseLU
   SimplicialLDLT,  ///< Eigen's sparse LDLᵀ (AMD ordering); SPD
-  Cholmod,         ///< SuiteSparse CHOLMOD simplicial Cholesky (nested-dissection or AMD
-                   ///< ordering, whichever fills less); SPD (throws when not built in)
+  Cholmod,         ///< SuiteSparse CHOLMOD simplicial Cholesky, METIS nested-dissection
+                   ///< ordering (AMD when CHOLMOD lacks METIS); SPD (throws when not built in)
   PCG,             ///< conjugate gradient, incomplete-Cholesky preconditioner; SPD (§1.6)
   JacobiCG,        ///< conjugate gradient, diagonal preconditioner; SPD. Never breaks down and
                    ///< is the fastest on the well-conditioned unit-Laplacian flow systems
