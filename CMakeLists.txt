@@ -59,6 +59,7 @@ include(tools/cmake/fires.cmake)
 # Core layers, in dependency order.
 add_subdirectory(msgs)
 add_subdirectory(yaml)
+add_subdirectory(args)
 add_subdirectory(graph)
 if(EXISTS ${CMAKE_SOURCE_DIR}/geometry/CMakeLists.txt)
   add_subdirectory(geometry)

@@ -1,9 +1,27 @@
-# Shared doctest main and test support, then the project-level test folders.
-add_library(fires_test_main STATIC support/test_main.cpp support/test_support.cpp)
-target_include_directories(fires_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_compile_definitions(fires_test_main PRIVATE
+# Test support (tests/support, a library by the layout rule): fires_test_support (paths, temporary
+# directories, files) for every test, fires_test_process (children, the launcher's output) for
+# those that start processes, and the doctest main. fires_doctest links fires_test_main, and
+# fires_test_process when a source includes fires/test/process.hpp (tools/cmake/fires.cmake).
+add_library(fires_test_support STATIC support/src/support.cpp)
+target_include_directories(fires_test_support PUBLIC support/include)
+target_compile_definitions(fires_test_support PRIVATE
   FIRES_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FIRES_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FIRES_DEFAULT_SHARED_DIR="${FIRES_SHARED_DIR}")
-target_link_libraries(fires_test_main PUBLIC doctest::doctest fires_runtime fires_launch nlohmann_json::nlohmann_json)
+
+add_library(fires_test_process STATIC support/src/process.cpp)
+target_link_libraries(fires_test_process PUBLIC fires_test_support fires_launch)
+
+add_library(fires_test_main STATIC support/src/test_main.cpp)
+target_link_libraries(fires_test_main PUBLIC doctest::doctest fires_test_support nlohmann_json::nlohmann_json)
 
 fires_add_subdirectories(tests)
+
+# A node executable links neither SQLite nor the launcher; the check is shown to fail on `fires`,
+# which links both.
+if(TARGET fires-triangulator)
+  add_test(NAME test_node_links_no_sqlite COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:fires-triangulator>
+                                                  -P ${CMAKE_SOURCE_DIR}/tools/cmake/check_not_linked.cmake)
+endif()
+add_test(NAME test_node_links_check_fails_on_fires COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:fires>
+                                                           -P ${CMAKE_SOURCE_DIR}/tools/cmake/check_not_linked.cmake)
+set_tests_properties(test_node_links_check_fails_on_fires PROPERTIES PASS_REGULAR_EXPRESSION "links SQLite")

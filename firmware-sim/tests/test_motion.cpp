@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "fires/pen/motion.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::pen;
 using Eigen::Vector3d;

@@ -10,7 +10,7 @@
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 namespace fs = std::filesystem;
 using namespace fires::geometry;

@@ -16,7 +16,7 @@
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
 #include "fires/geometry/vertex_area.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

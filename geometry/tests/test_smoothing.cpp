@@ -17,7 +17,7 @@
 #include "fires/geometry/smoothing/mcf.hpp"
 #include "fires/geometry/smoothing/nlsdf.hpp"
 #include "fires/geometry/smoothing/tvf.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

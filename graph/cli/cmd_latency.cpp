@@ -99,7 +99,7 @@ int cmd_latency(int argc, char** argv) {
       taps.push_back(std::move(t));
     }
     stats_subs.push_back(std::make_unique<runtime::TopicSubscriber>(
-        n.id + "/" + graph_file::kStatsOutput, graph_file::output_endpoint(g, n.id, graph_file::kStatsOutput).connect,
+        n.id + "/" + runtime::kStatsOutput, graph_file::output_endpoint(g, n.id, runtime::kStatsOutput).connect,
         "fires.msgs.Stats", owner + "/s" + std::to_string(stats_subs.size()), 10));
   }
   std::map<std::string, std::vector<std::uint8_t>> stats;

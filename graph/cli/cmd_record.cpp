@@ -21,6 +21,7 @@
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
 #include "fires/runtime/clock.hpp"
+#include "fires/runtime/control_link.hpp"
 #include "fires/runtime/event_loop.hpp"
 #include "fires/runtime/stats.hpp"
 #include "fires/runtime/wire.hpp"
@@ -52,8 +53,8 @@ std::string utc_now() {
 }
 
 bool is_internal(const std::string& topic) {
-  return topic.ends_with(std::string("/") + graph_file::kStatsOutput) ||
-         topic.ends_with(std::string("/") + graph_file::kDiagOutput);
+  return topic.ends_with(std::string("/") + runtime::kStatsOutput) ||
+         topic.ends_with(std::string("/") + runtime::kDiagOutput);
 }
 
 }  // namespace
@@ -146,10 +147,10 @@ int cmd_record(int argc, char** argv) {
     if (t.type.empty()) {
       const auto* n = g.find_node(node);
       const auto* o = n ? n->find_output(out) : nullptr;
-      t.type = o                                 ? o->type
-               : out == graph_file::kStatsOutput ? "fires.msgs.Stats"
-               : out == graph_file::kDiagOutput  ? "fires.msgs.Diagnostic"
-                                                 : "";
+      t.type = o                              ? o->type
+               : out == runtime::kStatsOutput ? "fires.msgs.Stats"
+               : out == runtime::kDiagOutput  ? "fires.msgs.Diagnostic"
+                                              : "";
     }
     if (t.type.empty() || msgs::schema_hash(t.type) == 0)
       return usage("topic '" + t.name + "' has no known message type in graph '" + g.name + "' (is it launched?)");
@@ -197,18 +198,18 @@ int cmd_record(int argc, char** argv) {
   }
 
   runtime::StopSignals::install();
-  std::unique_ptr<LauncherLink> link;
+  std::unique_ptr<runtime::ControlLink> link;
   std::unique_ptr<runtime::TopicPublisher> stats_pub, diag_pub;
   const auto instance = runtime::random_instance();
-  if (node_mode && !control.empty()) link = std::make_unique<LauncherLink>(control, node_id);
+  if (node_mode && !control.empty()) link = std::make_unique<runtime::ControlLink>(control, node_id);
   if (node_mode) {
     try {
-      const auto ep = graph_file::output_endpoint(g, node_id, graph_file::kStatsOutput);
-      stats_pub = std::make_unique<runtime::TopicPublisher>(node_id + "/" + graph_file::kStatsOutput, ep.bind,
-                                                            "fires.msgs.Stats", node_id, instance,
-                                                            std::vector<std::string>{}, 100);
-      const auto dep = graph_file::output_endpoint(g, node_id, graph_file::kDiagOutput);
-      diag_pub = std::make_unique<runtime::TopicPublisher>(node_id + "/" + graph_file::kDiagOutput, dep.bind,
+      const auto ep = graph_file::output_endpoint(g, node_id, runtime::kStatsOutput);
+      stats_pub =
+          std::make_unique<runtime::TopicPublisher>(node_id + "/" + runtime::kStatsOutput, ep.bind, "fires.msgs.Stats",
+                                                    node_id, instance, std::vector<std::string>{}, 100);
+      const auto dep = graph_file::output_endpoint(g, node_id, runtime::kDiagOutput);
+      diag_pub = std::make_unique<runtime::TopicPublisher>(node_id + "/" + runtime::kDiagOutput, dep.bind,
                                                            "fires.msgs.Diagnostic", node_id, instance,
                                                            std::vector<std::string>{}, 1000);
     } catch (const std::exception& e) {
@@ -334,7 +335,7 @@ int cmd_record(int argc, char** argv) {
   if (link)
     loop.watch_socket(link->socket(), [&](short) {
       for (const auto& cmd : link->receive())
-        if (cmd == "stop") stopping = true;
+        if (cmd.kind == "stop") stopping = true;
     });
   if (stats_pub) loop.watch_socket(stats_pub->socket(), [&](short) { stats_pub->handle_subscriptions(); });
   if (diag_pub) loop.watch_socket(diag_pub->socket(), [&](short) { diag_pub->handle_subscriptions(); });

@@ -30,11 +30,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "fires/graph_file/graph_file.hpp"
 #include "fires/graph_file/run_node.hpp"
 #include "fires/launch/launcher.hpp"
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
 #include "fires/runtime/clock.hpp"
+#include "fires/runtime/endpoints.hpp"
 #include "fires/runtime/node.hpp"
 #include "fires/runtime/stats.hpp"
 
@@ -158,7 +160,7 @@ std::string node_of(const std::string& topic) { return topic.substr(0, topic.fin
 std::string output_of(const std::string& topic) { return topic.substr(topic.find('/') + 1); }
 bool internal(const std::string& topic) {
   const auto out = output_of(topic);
-  return out == graph_file::kStatsOutput || out == graph_file::kDiagOutput;
+  return out == runtime::kStatsOutput || out == runtime::kDiagOutput;
 }
 
 /// Nodes with data topics in the recording, and their topics.
@@ -442,8 +444,8 @@ int run_standalone(const Options& o) {
   e << YAML::EndSeq << YAML::EndMap;
   reader.reset();
   std::error_code ec;
-  fs::create_directories(graph_file::run_dir(), ec);
-  const std::string path = graph_file::run_dir() + "/replay-" + std::to_string(::getpid()) + ".yaml";
+  fs::create_directories(runtime::run_dir(), ec);
+  const std::string path = runtime::run_dir() + "/replay-" + std::to_string(::getpid()) + ".yaml";
   {
     std::ofstream f(path);
     f << e.c_str() << "\n";

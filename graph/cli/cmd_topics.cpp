@@ -20,8 +20,8 @@ namespace {
 std::map<std::string, std::vector<std::uint8_t>> collect_stats(const graph_file::GraphSpec& g, double wait_s) {
   std::vector<std::unique_ptr<runtime::TopicSubscriber>> subs;
   for (const auto& n : g.nodes) {
-    const auto ep = graph_file::output_endpoint(g, n.id, graph_file::kStatsOutput);
-    subs.push_back(std::make_unique<runtime::TopicSubscriber>(n.id + "/" + graph_file::kStatsOutput, ep.connect,
+    const auto ep = graph_file::output_endpoint(g, n.id, runtime::kStatsOutput);
+    subs.push_back(std::make_unique<runtime::TopicSubscriber>(n.id + "/" + runtime::kStatsOutput, ep.connect,
                                                               "fires.msgs.Stats",
                                                               "topics-" + std::to_string(::getpid()) + "/" + n.id, 10));
   }
@@ -96,8 +96,8 @@ int cmd_topics(int argc, char** argv) {
     std::vector<std::pair<std::string, std::string>> outs;  // name, type
     for (const auto& o : n.outputs) outs.emplace_back(o.name, o.type);
     if (all) {
-      outs.emplace_back(graph_file::kStatsOutput, "fires.msgs.Stats");
-      outs.emplace_back(graph_file::kDiagOutput, "fires.msgs.Diagnostic");
+      outs.emplace_back(runtime::kStatsOutput, "fires.msgs.Stats");
+      outs.emplace_back(runtime::kDiagOutput, "fires.msgs.Diagnostic");
     }
     const auto it = stats.find(n.id);
     const auto* pub_buf = it == stats.end() ? nullptr : &it->second;

@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "fires/graph_file/graph_file.hpp"
+#include "fires/launch/describe.hpp"
 
 namespace fires::cli {
 
@@ -23,14 +24,12 @@ int cmd_validate(int argc, char** argv) {
   graph_file::Diagnostics diag;
   graph_file::GraphSpec g = graph_file::load_graph(path, diag);
   if (diag.ok()) {
-    for (const auto& s : sets)
-      if (auto e = graph_file::apply_set(g, s); !e.empty()) diag.error({}, e);
-    for (const auto& r : replaces)
-      if (auto e = graph_file::apply_replace(g, r); !e.empty()) diag.error({}, e);
+    for (const auto& s : sets) graph_file::apply_set(g, s, diag);
+    for (const auto& r : replaces) graph_file::apply_replace(g, r, diag);
   }
   if (diag.ok() || !g.nodes.empty()) {
     graph_file::ValidateOptions vo;
-    vo.describe = !no_describe;
+    if (!no_describe) vo.describe = launch::describe_executable;
     graph_file::validate_graph(g, diag, vo);
   }
   if (!diag.ok()) {

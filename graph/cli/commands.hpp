@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
+#include "fires/args/parse.hpp"
 
 namespace fires::cli {
 
@@ -26,8 +26,7 @@ int cmd_record(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
 
-/// Parses with CLI11 and maps its outcomes onto the CLI contract: --help prints and returns 0,
-/// a usage error prints one sentence and returns 2. Returns -1 when parsing succeeded.
-int parse(CLI::App& app, int argc, char** argv);
+/// CLI11 under the CLI contract: 0 after --help, 2 after a usage error, -1 to go on.
+using args::parse;
 
 }  // namespace fires::cli

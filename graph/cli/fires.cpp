@@ -21,19 +21,6 @@ const std::vector<Command>& commands() {
   return list;
 }
 
-int parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << " (try --help)\n";
-    return 2;
-  }
-  return -1;
-}
-
 }  // namespace fires::cli
 
 int main(int argc, char** argv) {

@@ -5,7 +5,6 @@
 #include <cstring>
 
 #include "fires/launch/discovery.hpp"
-#include "fires/runtime/wire.hpp"
 
 namespace fires::cli {
 
@@ -47,38 +46,6 @@ std::optional<GraphTarget> find_graph(const std::string& graph_path, const std::
   t.graph = std::move(live[0].graph);
   t.live = true;
   return t;
-}
-
-LauncherLink::LauncherLink(const std::string& endpoint, const std::string& node_id)
-    : socket_(runtime::context(), zmq::socket_type::dealer) {
-  socket_.set(zmq::sockopt::routing_id, node_id);
-  socket_.set(zmq::sockopt::linger, 200);
-  socket_.set(zmq::sockopt::sndhwm, 100);
-  socket_.connect(endpoint);
-}
-
-void LauncherLink::send(const char* kind, const std::uint8_t* data, std::size_t size) {
-  try {
-    if (data) {
-      socket_.send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-      socket_.send(zmq::buffer(data, size), zmq::send_flags::dontwait);
-    } else {
-      socket_.send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::dontwait);
-    }
-  } catch (const zmq::error_t&) {
-    // The launcher is gone or slow; heartbeats are best effort (as in the node runtime).
-  }
-}
-
-std::vector<std::string> LauncherLink::receive() {
-  std::vector<std::string> out;
-  for (;;) {
-    zmq::message_t m;
-    if (!socket_.recv(m, zmq::recv_flags::dontwait)) break;
-    out.push_back(m.to_string());
-    while (m.more()) (void)socket_.recv(m, zmq::recv_flags::dontwait);
-  }
-  return out;
 }
 
 std::string human_bytes(double b) {

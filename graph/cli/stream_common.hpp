@@ -1,5 +1,5 @@
 // Helpers shared by the stream tools (tap, topics, latency, record, replay): finding the graph,
-// joining a launch as a node, number formatting.
+// number formatting.
 #pragma once
 
 #include <cstdint>
@@ -7,8 +7,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <zmq.hpp>
 
 #include "fires/graph_file/graph_file.hpp"
 
@@ -25,21 +23,6 @@ struct GraphTarget {
 /// the one graph running here (restricted to `ns` when given). nullopt + error sentence when
 /// nothing fits.
 std::optional<GraphTarget> find_graph(const std::string& graph_path, const std::string& ns, std::string& error);
-
-/// A tool that takes part in a launch as a node (`fires record` under `fires launch --record`):
-/// the launcher's control protocol — "ready" once connected, heartbeats (with a Stats buffer),
-/// "bye" with the exit code; receives "start" and "stop".
-class LauncherLink {
- public:
-  LauncherLink(const std::string& endpoint, const std::string& node_id);
-  zmq::socket_t& socket() { return socket_; }
-  void send(const char* kind, const std::uint8_t* data = nullptr, std::size_t size = 0);
-  /// Pending commands ("start", "stop"), without blocking.
-  std::vector<std::string> receive();
-
- private:
-  zmq::socket_t socket_;
-};
 
 /// "12.3 MB", "950 B" (decimal units).
 std::string human_bytes(double bytes);

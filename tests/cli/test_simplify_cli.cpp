@@ -9,7 +9,7 @@
 
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
 using namespace fires::geometry;

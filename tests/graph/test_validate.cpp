@@ -7,7 +7,7 @@
 #include <regex>
 
 #include "fires/launch/process.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/runtime/clock.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/graph_file/graph_file.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::runtime;

@@ -94,7 +94,10 @@ PenRig::PenRig(std::vector<std::string> sim_args, const std::string& driver_para
   g.ns = ns;
   runtime::NodeInterface iface("pen_sink", "test sink");
   iface.input<msgs::ImuSample>("imu", "").input<msgs::PenEvent>("events", "").input<msgs::PenLinkStats>("link", "");
-  sink_ = std::make_unique<runtime::Node>(g, "sink", iface);
+  graph_file::Diagnostics node_diag;
+  const auto node_cfg = graph_file::node_config(g, "sink", iface, node_diag);
+  REQUIRE_MESSAGE(node_diag.ok(), node_diag.summary());
+  sink_ = std::make_unique<runtime::Node>(node_cfg, iface);
   sink_->on_message<msgs::ImuSample>("imu", [this](const runtime::Message<msgs::ImuSample>& m) {
     std::lock_guard lk(got.mu);
     got.imu.push_back(std::unique_ptr<msgs::ImuSampleT>(m->UnPack()));

@@ -17,7 +17,7 @@
 
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/node.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 namespace fires::test::pen {
 

@@ -9,7 +9,7 @@
 
 #include "fires/launch/process.hpp"
 #include "fires/runtime/clock.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::runtime;

@@ -10,7 +10,7 @@
 
 #include "fires/launch/process.hpp"
 #include "fires/pen/motion.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

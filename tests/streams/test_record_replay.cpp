@@ -12,7 +12,7 @@
 
 #include "fires/runtime/clock.hpp"
 #include "stream_test_util.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

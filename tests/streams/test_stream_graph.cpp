@@ -9,7 +9,7 @@
 #include "fires/launch/recorder_node.hpp"
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::runtime;
@@ -70,7 +70,9 @@ void make_recording(const std::string& path, const std::vector<std::string>& top
 
 TEST_CASE("--replace NODE=replay:FILE runs fires replay under the node's id, without its params and inputs") {
   auto g = demo();
-  CHECK(graph_file::apply_replace(g, "relay=replay:rec/session.db --rate 2 --loop").empty());
+  graph_file::Diagnostics d;
+  CHECK(graph_file::apply_replace(g, "relay=replay:rec/session.db --rate 2 --loop", d));
+  CHECK(d.ok());
   const auto* n = g.find_node("relay");
   CHECK(n->executable == "fires");
   CHECK(n->args == std::vector<std::string>{"replay",
@@ -79,8 +81,11 @@ TEST_CASE("--replace NODE=replay:FILE runs fires replay under the node's id, wit
   CHECK(n->inputs.empty());
   CHECK_FALSE((n->params.IsDefined() && n->params.size() > 0));
   CHECK(n->outputs.size() == 1);  // the outputs downstream is wired to stay
-  CHECK(graph_file::apply_replace(g, "relay=replay:").find("expected NODE=replay:FILE.db") != std::string::npos);
-  CHECK(graph_file::apply_replace(g, "rela=replay:x.db").find("did you mean 'relay'") != std::string::npos);
+  graph_file::Diagnostics no_file, typo;
+  CHECK_FALSE(graph_file::apply_replace(g, "relay=replay:", no_file));
+  CHECK(no_file.summary() == "--replace 'relay=replay:': expected NODE=replay:FILE.db");
+  CHECK_FALSE(graph_file::apply_replace(g, "rela=replay:x.db", typo));
+  CHECK(typo.summary().find("did you mean 'relay'") != std::string::npos);
 }
 
 TEST_CASE("the recorder node subscribes to every topic (or the chosen ones) so that publishers wait for it") {

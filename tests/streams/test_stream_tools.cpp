@@ -14,7 +14,7 @@
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/wire.hpp"
 #include "stream_test_util.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;
@@ -89,7 +89,7 @@ TEST_CASE("fires tap keeps running through corrupt and wrong-type messages and r
   auto g = graph_file::load_graph(path, d);
   REQUIRE(d.ok());
   g.ns = test::unique_namespace("evil");
-  fs::create_directories(graph_file::namespace_dir(g.ns));
+  fs::create_directories(runtime::namespace_dir(g.ns));
   // A publisher that greets properly and then mixes good messages with damaged ones.
   runtime::TopicPublisher pub("evil/out", graph_file::output_endpoint(g, "evil", "out").bind, "fires.msgs.Counter",
                               "evil", runtime::random_instance(), {}, 100000);
@@ -163,13 +163,13 @@ TEST_CASE(
   auto g = graph_file::load_graph(path, d);
   REQUIRE(d.ok());
   g.ns = test::unique_namespace("evilrec");
-  fs::create_directories(graph_file::namespace_dir(g.ns));
+  fs::create_directories(runtime::namespace_dir(g.ns));
   runtime::TopicPublisher pub("evil/out", graph_file::output_endpoint(g, "evil", "out").bind, "fires.msgs.Counter",
                               "evil", runtime::random_instance(), {}, 100000);
   // The recorder as the launcher runs it (node rec of the graph), here without a launcher.
   test::Running rec(
       {test::bin("fires"), "record", "-o", db, "--id", "rec", "--graph", path, "--namespace", g.ns, "--json"});
-  runtime::TopicSubscriber diag("rec/_diag", graph_file::output_endpoint(g, "rec", graph_file::kDiagOutput).connect,
+  runtime::TopicSubscriber diag("rec/_diag", graph_file::output_endpoint(g, "rec", runtime::kDiagOutput).connect,
                                 "fires.msgs.Diagnostic", "test/diag");
   auto deadline = now_ns() + 10'000'000'000;
   while ((pub.attached_count() == 0 || !diag.welcomed()) && now_ns() < deadline) {

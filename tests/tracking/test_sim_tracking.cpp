@@ -14,7 +14,7 @@
 
 #include "fires/pen/motion.hpp"
 #include "fires/runtime/clock.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

@@ -13,10 +13,9 @@
 #include "fires/vision/rig.hpp"
 #include "fires/vision/spot_renderer.hpp"
 #include "fires/vision/synthetic_camera.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::vision;
 
 namespace {

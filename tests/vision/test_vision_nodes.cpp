@@ -22,8 +22,8 @@
 
 #include "fires/pen/motion.hpp"
 #include "fires/runtime/clock.hpp"
+#include "fires/test/process.hpp"
 #include "fires/vision/wiimote_device.hpp"
-#include "test_support.hpp"
 
 using namespace fires;
 using namespace fires::launch;

@@ -358,6 +358,16 @@ std::string Diagnostics::format() const {
   return os.str();
 }
 
+std::string Diagnostics::summary() const {
+  std::string out;
+  for (const auto& p : problems) {
+    if (!out.empty()) out += "; ";
+    out += p.message;
+    if (!p.hint.empty()) out += " (" + p.hint + ")";
+  }
+  return out;
+}
+
 const InputSpec* NodeSpec::find_input(const std::string& n) const {
   for (const auto& i : inputs)
     if (i.name == n) return &i;

@@ -9,7 +9,6 @@
 #include <sstream>
 
 #include "fires/graph_file/graph_file.hpp"
-#include "fires/launch/process.hpp"
 #include "fires/msgs/schema.hpp"
 
 namespace fs = std::filesystem;
@@ -117,8 +116,8 @@ int global_output_index(const GraphSpec& g, const std::string& node, const std::
     if (n.id == node) {
       for (std::size_t i = 0; i < n.outputs.size(); ++i)
         if (n.outputs[i].name == output) return index + static_cast<int>(i);
-      if (output == kStatsOutput) return index + static_cast<int>(n.outputs.size());
-      if (output == kDiagOutput) return index + static_cast<int>(n.outputs.size()) + 1;
+      if (output == runtime::kStatsOutput) return index + static_cast<int>(n.outputs.size());
+      if (output == runtime::kDiagOutput) return index + static_cast<int>(n.outputs.size()) + 1;
       return -1;
     }
     index += static_cast<int>(n.outputs.size()) + 2;
@@ -209,63 +208,76 @@ static std::vector<std::string> node_ids(const GraphSpec& g) {
   return ids;
 }
 
-static std::string unknown_node(const GraphSpec& g, const std::string& id) {
+/// "no node 'x' in the graph", with the closest id (or the list of ids) as the hint.
+static void unknown_node(const GraphSpec& g, const std::string& id, const std::string& prefix, Mark m, Diagnostics& d) {
   const auto near = closest(id, node_ids(g));
-  return "no node '" + id + "' in the graph" +
-         (near.empty() ? " (nodes: " + join(node_ids(g)) + ")" : " (did you mean '" + near + "'?)");
+  d.error(m, prefix + "no node '" + id + "' in the graph",
+          near.empty() ? "nodes: " + join(node_ids(g)) : "did you mean '" + near + "'?");
 }
 
-std::string apply_set(GraphSpec& g, const std::string& a) {
+bool apply_set(GraphSpec& g, const std::string& a, Diagnostics& d) {
   const auto eq = a.find('=');
   const auto dot = a.find('.');
-  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
-    return "--set '" + a + "': expected NODE.PARAM=VALUE";
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq) {
+    d.error({}, "--set '" + a + "': expected NODE.PARAM=VALUE");
+    return false;
+  }
   const std::string id = a.substr(0, dot), param = a.substr(dot + 1, eq - dot - 1), value = a.substr(eq + 1);
   auto* n = g.find_node(id);
-  if (!n) return "--set '" + a + "': " + unknown_node(g, id);
+  if (!n) {
+    unknown_node(g, id, "--set '" + a + "': ", {}, d);
+    return false;
+  }
   YAML::Node v;
   try {
     v = YAML::Load(value);
   } catch (const YAML::Exception& e) {
-    return "--set '" + a + "': the value is not valid YAML (" + e.msg + ")";
+    d.error({}, "--set '" + a + "': the value is not valid YAML (" + e.msg + ")");
+    return false;
   }
   if (!n->params || !n->params.IsMap()) n->params = YAML::Node(YAML::NodeType::Map);
   n->params[param] = v.IsNull() ? YAML::Node(std::string()) : v;
-  return {};
+  return true;
 }
 
-std::string apply_replace(GraphSpec& g, const std::string& a) {
+bool apply_replace(GraphSpec& g, const std::string& a, Diagnostics& d) {
   const auto eq = a.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
-    return "--replace '" + a + "': expected NODE=EXECUTABLE";
+  auto malformed = [&](const char* expected) {
+    d.error({}, "--replace '" + a + "': expected " + expected);
+    return false;
+  };
+  if (eq == std::string::npos || eq == 0 || eq + 1 == a.size()) return malformed("NODE=EXECUTABLE");
   const std::string id = a.substr(0, eq);
   auto* n = g.find_node(id);
-  if (!n) return "--replace '" + a + "': " + unknown_node(g, id);
+  if (!n) {
+    unknown_node(g, id, "--replace '" + a + "': ", {}, d);
+    return false;
+  }
   std::istringstream words(a.substr(eq + 1));
   std::vector<std::string> parts;
   for (std::string w; words >> w;) parts.push_back(w);
-  if (parts.empty()) return "--replace '" + a + "': expected NODE=EXECUTABLE";
+  if (parts.empty()) return malformed("NODE=EXECUTABLE");
   if (parts[0].starts_with("replay:")) {
     // A recording stands in for the node: `fires replay FILE --node ID` publishes what the node
     // published, under its id. The recording is found relative to the working directory.
     const std::string file = parts[0].substr(7);
-    if (file.empty()) return "--replace '" + a + "': expected NODE=replay:FILE.db";
+    if (file.empty()) return malformed("NODE=replay:FILE.db");
     n->executable = "fires";
     n->args = {"replay", fs::absolute(file).lexically_normal().string(), "--node", id};
     n->args.insert(n->args.end(), parts.begin() + 1, parts.end());
     n->params = YAML::Node();
     n->inputs.clear();
-    return {};
+    return true;
   }
   n->executable = parts[0];
   n->args.assign(parts.begin() + 1, parts.end());
-  return {};
+  return true;
 }
 
 // ---- executables and interfaces -------------------------------------------------------------
 
-std::string resolve_executable(const std::string& exe, const std::string& graph_dir) {
-  if (exe.empty()) return {};
+std::optional<std::string> resolve_executable(const std::string& exe, const std::string& graph_dir) {
+  if (exe.empty()) return std::nullopt;
   if (exe.find('/') != std::string::npos) {
     std::vector<fs::path> candidates;
     if (fs::path(exe).is_absolute()) {
@@ -276,7 +288,7 @@ std::string resolve_executable(const std::string& exe, const std::string& graph_
     }
     for (const auto& c : candidates)
       if (is_executable_file(c)) return fs::absolute(c).lexically_normal().string();
-    return {};
+    return std::nullopt;
   }
   std::vector<fs::path> dirs;
   if (const char* d = std::getenv("FIRES_BIN_DIR")) dirs.push_back(d);
@@ -288,55 +300,32 @@ std::string resolve_executable(const std::string& exe, const std::string& graph_
   }
   for (const auto& d : dirs)
     if (is_executable_file(d / exe)) return (d / exe).lexically_normal().string();
-  return {};
+  return std::nullopt;
 }
 
-std::optional<runtime::NodeInterface> describe_executable(const std::string& exe, std::string& error,
-                                                          const std::vector<std::string>& args) {
-  std::vector<std::string> argv{exe};
-  argv.insert(argv.end(), args.begin(), args.end());
-  argv.push_back("--describe");
-  const std::string shown = "'" + join(argv, " ") + "'";
-  const auto r = launch::run_capture(argv, 5.0);
-  if (r.timed_out) {
-    error = shown + " did not answer within 5 s";
-    return std::nullopt;
-  }
-  if (r.exit_code() != 0) {
-    std::string first = r.err.substr(0, r.err.find('\n'));
-    error = shown + " " + launch::describe_status(r.status) + (first.empty() ? "" : ": " + first);
-    return std::nullopt;
-  }
-  // The description is the last non-empty stdout line.
-  std::string line, last;
-  std::istringstream ss(r.out);
-  while (std::getline(ss, line))
-    if (!line.empty()) last = line;
-  try {
-    return runtime::NodeInterface::from_json(last);
-  } catch (const std::exception& e) {
-    error = "'" + exe + "' is not a FIRES node (" + e.what() + ")";
-    return std::nullopt;
-  }
-}
-
-Params resolve_params(const NodeSpec& node, const runtime::NodeInterface& iface) {
+Params resolve_params(const NodeSpec& node, const runtime::NodeInterface& iface, Diagnostics& d) {
   std::map<std::string, ParamValue> values;
   for (const auto& p : iface.params()) values[p.name] = p.default_value;
   if (node.params && node.params.IsMap()) {
-    for (auto it = node.params.begin(); it != node.params.end(); ++it) {
-      const std::string name = it->first.Scalar();
+    for (auto p = node.params.begin(); p != node.params.end(); ++p) {
+      const std::string name = p->first.Scalar();
+      const Mark m = p->first.Mark().is_null() ? node.mark_of("params")
+                                               : Mark{p->first.Mark().line + 1, p->first.Mark().column + 1};
       const auto* decl = iface.find_param(name);
       if (!decl) {
         std::vector<std::string> names;
-        for (const auto& p : iface.params()) names.push_back(p.name);
+        for (const auto& x : iface.params()) names.push_back(x.name);
         const auto near = closest(name, names);
-        throw std::invalid_argument("node '" + node.id + "' has no parameter '" + name + "'" +
-                                    (near.empty()
-                                         ? (names.empty() ? " (it takes none)" : " (parameters: " + join(names) + ")")
-                                         : " (did you mean '" + near + "'?)"));
+        d.error(m, "node '" + node.id + "' has no parameter '" + name + "'",
+                near.empty() ? (names.empty() ? std::string("it takes no parameters") : "parameters: " + join(names))
+                             : "did you mean '" + near + "'?");
+        continue;
       }
-      values[name] = convert_param(it->second, *decl, node.id);
+      try {
+        values[name] = convert_param(p->second, *decl, node.id);
+      } catch (const std::invalid_argument& e) {
+        d.error(m, e.what());
+      }
     }
   }
   return Params(std::move(values));
@@ -346,7 +335,7 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
   InterfaceMap ifaces;
   const std::string graph_dir = g.path.empty() ? std::string() : fs::path(g.path).parent_path().string();
   std::map<std::string, std::optional<runtime::NodeInterface>> by_exe;
-  std::map<std::string, std::string> exe_error;
+  std::map<std::string, std::vector<Problem>> exe_problems;
 
   // 1. hosts, executables, interfaces
   std::vector<std::string> host_names;
@@ -359,8 +348,8 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
           near.empty() ? "declare it: hosts: {" + n.host + ": {address: 127.0.0.1}}" : "did you mean '" + near + "'?");
     }
     if (n.executable.empty()) continue;
-    const std::string path = resolve_executable(n.executable, graph_dir);
-    if (path.empty()) {
+    const auto path = resolve_executable(n.executable, graph_dir);
+    if (!path) {
       std::vector<std::string> known;
       std::error_code ec;
       for (const auto& dir : {self_dir()})
@@ -371,19 +360,20 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
               near.empty() ? "looked in " + self_dir() + " and PATH" : "did you mean '" + near + "'?");
       continue;
     }
-    n.executable = path;
+    n.executable = *path;
     if (!opts.describe) continue;
     // The interface may depend on the node's args (fires replay FILE), so describe per both.
-    const std::string key = path + '\0' + join(n.args, "\x1f");
+    const std::string key = *path + '\0' + join(n.args, "\x1f");
     if (!by_exe.count(key)) {
-      std::string err;
-      by_exe[key] = describe_executable(path, err, n.args);
-      exe_error[key] = err;
+      Diagnostics why;
+      by_exe[key] = opts.describe(*path, n.args, why);
+      exe_problems[key] = why.problems;
     }
     if (by_exe[key])
       ifaces[n.id] = *by_exe[key];
     else
-      d.error(n.mark_of("executable"), "node '" + n.id + "': " + exe_error[key]);
+      for (const auto& p : exe_problems[key])
+        d.error(n.mark_of("executable"), "node '" + n.id + "': " + p.message, p.hint);
   }
 
   // 2. outputs: types, agreement with the executable; add outputs only the executable declares
@@ -443,8 +433,8 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
       if (in.from_node.empty()) continue;
       const NodeSpec* up = g.find_node(in.from_node);
       if (!up) {
-        d.error(in.mark, "node '" + n.id + "' input '" + in.name + "' is wired to '" + in.from +
-                             "': " + unknown_node(g, in.from_node));
+        unknown_node(g, in.from_node,
+                     "node '" + n.id + "' input '" + in.name + "' is wired to '" + in.from + "': ", in.mark, d);
         continue;
       }
       const OutputSpec* out = up->find_output(in.from_output);
@@ -479,28 +469,7 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
             n.mark_of("id"),
             "node '" + n.id + "': required input '" + decl.name + "' (" + short_type(decl.type) + ") is not connected",
             "add 'inputs: {" + decl.name + ": NODE/OUTPUT}'");
-    if (n.params && n.params.IsMap()) {
-      for (auto p = n.params.begin(); p != n.params.end(); ++p) {
-        const std::string name = p->first.Scalar();
-        const Mark m{p->first.Mark().line + 1, p->first.Mark().column + 1};
-        const auto* pd = iface->find_param(name);
-        if (!pd) {
-          std::vector<std::string> names;
-          for (const auto& x : iface->params()) names.push_back(x.name);
-          const auto near = closest(name, names);
-          d.error(p->first.Mark().is_null() ? n.mark_of("params") : m,
-                  "node '" + n.id + "' has no parameter '" + name + "'",
-                  near.empty() ? (names.empty() ? std::string("it takes no parameters") : "parameters: " + join(names))
-                               : "did you mean '" + near + "'?");
-          continue;
-        }
-        try {
-          convert_param(p->second, *pd, n.id);
-        } catch (const std::invalid_argument& e) {
-          d.error(p->first.Mark().is_null() ? n.mark_of("params") : m, e.what());
-        }
-      }
-    }
+    resolve_params(n, *iface, d);
   }
 
   // 5. endpoints: valid and unique
@@ -508,8 +477,8 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
   for (const auto& n : g.nodes) {
     std::vector<std::string> outs;
     for (const auto& o : n.outputs) outs.push_back(o.name);
-    outs.push_back(kStatsOutput);
-    outs.push_back(kDiagOutput);
+    outs.push_back(runtime::kStatsOutput);
+    outs.push_back(runtime::kDiagOutput);
     for (const auto& o : outs) {
       Endpoint ep;
       try {
@@ -533,15 +502,82 @@ InterfaceMap validate_graph(GraphSpec& g, Diagnostics& d, const ValidateOptions&
   return ifaces;
 }
 
-// ---- endpoints --------------------------------------------------------------------------
+// ---- one node's configuration ---------------------------------------------------------------
 
-std::string run_dir() {
-  if (const char* d = std::getenv("FIRES_RUN_DIR"); d && *d) return d;
-  if (const char* d = std::getenv("XDG_RUNTIME_DIR"); d && *d) return std::string(d) + "/fires";
-  return "/tmp/fires-" + std::to_string(::getuid());
+runtime::NodeConfig node_config(const GraphSpec& graph, const std::string& id, const runtime::NodeInterface& iface,
+                                Diagnostics& d) {
+  runtime::NodeConfig cfg;
+  cfg.id = id;
+  GraphSpec g = graph;
+  if (g.ns.empty()) g.ns = g.name;
+  NodeSpec* spec = g.find_node(id);
+  if (!spec) {
+    d.error({}, "the graph '" + g.path + "' has no node '" + id + "'");
+    return cfg;
+  }
+  const std::size_t problems_before = d.problems.size();
+  // Outputs the executable declares but the graph leaves out (or leaves untyped) still exist.
+  for (auto& o : spec->outputs) {
+    const auto* decl = iface.find_output(o.name);
+    if (!decl) {
+      d.error(o.mark, "node '" + id + "': this executable has no output '" + o.name + "'");
+      continue;
+    }
+    if (o.type.empty()) o.type = decl->type;
+    if (o.type != decl->type)
+      d.error(o.mark, "node '" + id + "': output '" + o.name + "' is " + o.type + " in the graph but " + decl->type +
+                          " in this executable");
+  }
+  for (const auto& decl : iface.outputs())
+    if (!spec->find_output(decl.name)) {
+      OutputSpec o;
+      o.name = decl.name;
+      o.type = decl.type;
+      spec->outputs.push_back(o);
+    }
+  cfg.params = resolve_params(*spec, iface, d);
+  auto add_output = [&](const std::string& name, const std::string& type, int hwm) {
+    cfg.outputs.push_back({name, type, output_endpoint(g, id, name).bind, subscribers_of(g, id, name), hwm});
+  };
+  for (const auto& o : spec->outputs) add_output(o.name, o.type, o.hwm > 0 ? o.hwm : 1000);
+  add_output(runtime::kStatsOutput, std::string(msgs::type_name<msgs::Stats>()), 100);
+  add_output(runtime::kDiagOutput, std::string(msgs::type_name<msgs::Diagnostic>()), 1000);
+
+  for (const auto& in : spec->inputs) {
+    const auto* decl = iface.find_input(in.name);
+    if (!decl) {
+      d.error(in.mark, "node '" + id + "': this executable has no input '" + in.name + "'");
+      continue;
+    }
+    const auto* up = g.find_node(in.from_node);
+    if (!up) {
+      d.error(in.mark, "node '" + id + "' input '" + in.name + "': no node '" + in.from_node + "'");
+      continue;
+    }
+    const auto* up_out = up->find_output(in.from_output);
+    const std::string type = in.type.empty() ? (up_out && !up_out->type.empty() ? up_out->type : decl->type) : in.type;
+    if (type != decl->type) {
+      d.error(in.mark, "node '" + id + "' input '" + in.name + "' receives " + type + " but this executable expects " +
+                           decl->type);
+      continue;
+    }
+    cfg.inputs.push_back({in.name, in.from, in.from_node, output_endpoint(g, in.from_node, in.from_output).connect,
+                          type, in.policy, in.effective_depth(), in.input_timeout_s});
+  }
+  for (const auto& decl : iface.inputs())
+    if (decl.required && !spec->find_input(decl.name))
+      d.error(spec->mark, "node '" + id + "': required input '" + decl.name + "' is not wired in the graph");
+  cfg.heartbeat_interval_s = g.heartbeat_interval_s;
+  cfg.stats_interval_s = g.stats_interval_s;
+  cfg.end_streams_on_exit = spec->restart_policy != RestartPolicy::Always;
+  if (d.problems.size() > problems_before) {  // half a configuration is no configuration
+    cfg.outputs.clear();
+    cfg.inputs.clear();
+  }
+  return cfg;
 }
 
-std::string namespace_dir(const std::string& ns) { return run_dir() + "/" + ns; }
+// ---- endpoints --------------------------------------------------------------------------
 
 std::vector<std::string> subscribers_of(const GraphSpec& g, const std::string& node, const std::string& output) {
   std::vector<std::string> subs;
@@ -553,10 +589,10 @@ std::vector<std::string> subscribers_of(const GraphSpec& g, const std::string& n
 
 Endpoint output_endpoint(const GraphSpec& g, const std::string& node, const std::string& output) {
   const NodeSpec* n = g.find_node(node);
-  if (!n) throw std::invalid_argument("no node '" + node + "' in graph '" + g.name + "'");
+  if (!n) throw std::logic_error("no node '" + node + "' in graph '" + g.name + "'");
   const OutputSpec* o = n->find_output(output);
-  if (!o && output != kStatsOutput && output != kDiagOutput)
-    throw std::invalid_argument("node '" + node + "' has no output '" + output + "'");
+  if (!o && output != runtime::kStatsOutput && output != runtime::kDiagOutput)
+    throw std::logic_error("node '" + node + "' has no output '" + output + "'");
   const std::string addr = host_address(g, n->host);
   if (o && !o->endpoint.empty()) {
     Endpoint ep{o->endpoint, o->endpoint};
@@ -572,15 +608,13 @@ Endpoint output_endpoint(const GraphSpec& g, const std::string& node, const std:
   }
   if (tcp) {
     const int port = (o && o->port) ? o->port : g.tcp_base_port + global_output_index(g, node, output);
-    return {"tcp://" + host_bind(g, n->host) + ":" + std::to_string(port),
-            "tcp://" + addr + ":" + std::to_string(port)};
+    return runtime::tcp_endpoint(host_bind(g, n->host), addr, port);
   }
-  const std::string ep = "ipc://" + namespace_dir(g.ns.empty() ? g.name : g.ns) + "/" + node + "." + output;
-  return {ep, ep};
+  return runtime::ipc_output_endpoint(g.ns.empty() ? g.name : g.ns, node, output);
 }
 
 std::string control_endpoint(const GraphSpec& g, const std::string& host) {
-  return "ipc://" + namespace_dir(g.ns.empty() ? g.name : g.ns) + "/control." + (host.empty() ? "default" : host);
+  return runtime::control_endpoint(g.ns.empty() ? g.name : g.ns, host);
 }
 
 }  // namespace fires::graph_file

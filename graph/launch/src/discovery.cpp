@@ -11,6 +11,9 @@ namespace fs = std::filesystem;
 namespace fires::launch {
 
 using namespace graph_file;  // works on the graph model throughout
+using runtime::kDiagOutput;
+using runtime::kStatsOutput;
+using runtime::run_dir;
 
 std::vector<LiveGraph> live_graphs() {
   std::vector<LiveGraph> out;

@@ -21,6 +21,7 @@
 #include <zmq.hpp>
 
 #include "fires/graph_file/graph_file.hpp"
+#include "fires/launch/describe.hpp"
 #include "fires/launch/process.hpp"
 #include "fires/launch/recorder_node.hpp"
 #include "fires/msgs/messages.hpp"
@@ -67,7 +68,7 @@ class Launcher {
 
   int run() {
     const std::string host_label = opts_.host.empty() ? "default" : opts_.host;
-    ns_dir_ = graph_file::namespace_dir(g_.ns);
+    ns_dir_ = runtime::namespace_dir(g_.ns);
     std::error_code ec;
     fs::create_directories(ns_dir_, ec);
     if (ec) return fail(2, "cannot create the run directory " + ns_dir_ + ": " + ec.message());
@@ -478,17 +479,18 @@ int launch(const LaunchOptions& opts) {
   graph_file::Diagnostics diag;
   graph_file::GraphSpec g = graph_file::load_graph(opts.graph_path, diag);
   if (diag.ok()) {
+    graph_file::Diagnostics edits;
     for (const auto& s : opts.sets)
-      if (auto err = graph_file::apply_set(g, s); !err.empty()) {
-        std::cerr << "fires launch: " << err << "\n";
-        return 2;
-      }
+      if (!graph_file::apply_set(g, s, edits)) break;
     for (const auto& r : opts.replaces)
-      if (auto err = graph_file::apply_replace(g, r); !err.empty()) {
-        std::cerr << "fires launch: " << err << "\n";
-        return 2;
-      }
-    graph_file::validate_graph(g, diag);
+      if (edits.ok() && !graph_file::apply_replace(g, r, edits)) break;
+    if (!edits.ok()) {
+      std::cerr << "fires launch: " << edits.summary() << "\n";
+      return 2;
+    }
+    graph_file::ValidateOptions vo;
+    vo.describe = describe_executable;
+    graph_file::validate_graph(g, diag, vo);
   }
   if (!diag.ok()) {
     std::cerr << diag.format() << "fires launch: " << opts.graph_path << " has " << diag.problems.size()

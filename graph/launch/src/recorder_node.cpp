@@ -11,6 +11,8 @@ namespace fs = std::filesystem;
 namespace fires::launch {
 
 using namespace graph_file;  // works on the graph model throughout
+using runtime::kDiagOutput;
+using runtime::kStatsOutput;
 
 std::string add_recorder_node(GraphSpec& g, const RecorderNodeOptions& o) {
   if (o.output.empty()) return "--record needs a file name";

@@ -13,6 +13,8 @@
 
 #include "fires/msgs/schema.hpp"
 #include "fires/runtime/clock.hpp"
+#include "fires/runtime/control_link.hpp"
+#include "fires/runtime/endpoints.hpp"
 #include "fires/runtime/event_loop.hpp"
 #include "fires/runtime/log.hpp"
 #include "fires/runtime/stats.hpp"
@@ -68,7 +70,7 @@ std::uint64_t port_next_seq(const OutputPort& port) { return port.pub->next_seq(
 
 struct InputPort {
   std::string name;
-  graph_file::InputSpec spec;
+  InputConfig spec;
   std::string type;
   std::unique_ptr<runtime::TopicSubscriber> sub;
   std::function<void(const MessageInfo&)> handler;
@@ -83,8 +85,7 @@ struct InputPort {
 };
 
 struct Node::Impl {
-  graph_file::GraphSpec graph;
-  const graph_file::NodeSpec* spec = nullptr;
+  NodeConfig cfg;
   NodeInterface iface;
   Params params;
   NodeOptions opts;
@@ -98,7 +99,7 @@ struct Node::Impl {
   std::vector<std::unique_ptr<InputPort>> inputs;
   detail::OutputPort* stats_port = nullptr;
   detail::OutputPort* diag_port = nullptr;
-  std::unique_ptr<zmq::socket_t> control;
+  std::unique_ptr<ControlLink> control;
 
   EventLoop loop;
   std::atomic<int> requested_exit{-1};
@@ -147,97 +148,57 @@ struct Node::Impl {
 
 // ---- construction -------------------------------------------------------------------------
 
-Node::Node(const graph_file::GraphSpec& g, const std::string& id, const NodeInterface& iface, const NodeOptions& opts)
+Node::Node(const NodeConfig& cfg, const NodeInterface& iface, const NodeOptions& opts)
     : impl_(std::make_unique<Impl>()) {
   auto& s = *impl_;
-  s.graph = g;
+  s.cfg = cfg;
   s.iface = iface;
   s.opts = opts;
-  graph_file::NodeSpec* spec = s.graph.find_node(id);
-  if (!spec) throw std::invalid_argument("the graph '" + g.path + "' has no node '" + id + "'");
-  // Outputs the executable declares but the graph leaves out (or leaves untyped) still exist.
-  for (auto& o : spec->outputs) {
-    const auto* decl = iface.find_output(o.name);
-    if (!decl) throw std::invalid_argument("node '" + id + "': this executable has no output '" + o.name + "'");
-    if (o.type.empty()) o.type = decl->type;
-    if (o.type != decl->type)
-      throw std::invalid_argument("node '" + id + "': output '" + o.name + "' is " + o.type + " in the graph but " +
-                                  decl->type + " in this executable");
-  }
-  for (const auto& decl : iface.outputs())
-    if (!spec->find_output(decl.name)) {
-      graph_file::OutputSpec o;
-      o.name = decl.name;
-      o.type = decl.type;
-      spec->outputs.push_back(o);
-    }
-  s.spec = spec;
-  s.params = graph_file::resolve_params(*spec, iface);
+  s.params = cfg.params;
+  const std::string& id = cfg.id;
   s.logger = make_logger(id, opts.log_level);
-
-  if (s.graph.ns.empty()) s.graph.ns = s.graph.name;
-  std::error_code ec;
-  std::filesystem::create_directories(graph_file::namespace_dir(s.graph.ns), ec);
-
-  auto add_output = [&](const std::string& name, const std::string& type, int hwm, bool internal) {
+  for (const auto& o : cfg.outputs) {
+    const bool internal = o.name == kStatsOutput || o.name == kDiagOutput;
+    if (!internal && !iface.find_output(o.name))
+      throw std::invalid_argument("node '" + id + "': this executable has no output '" + o.name + "'");
     auto port = std::make_unique<detail::OutputPort>();
-    port->name = name;
-    port->type = type;
+    port->name = o.name;
+    port->type = o.type;
     port->internal = internal;
-    const auto ep = graph_file::output_endpoint(s.graph, id, name);
+    make_endpoint_dir(o.endpoint);
     try {
-      port->pub = std::make_unique<runtime::TopicPublisher>(id + "/" + name, ep.bind, type, id, s.instance,
-                                                            graph_file::subscribers_of(s.graph, id, name),
-                                                            hwm > 0 ? hwm : 1000);
+      port->pub = std::make_unique<runtime::TopicPublisher>(id + "/" + o.name, o.endpoint, o.type, id, s.instance,
+                                                            o.subscribers, o.hwm > 0 ? o.hwm : 1000);
     } catch (const zmq::error_t& e) {
-      throw std::runtime_error("node '" + id + "': cannot bind output '" + name + "' at " + ep.bind + ": " + e.what());
+      throw std::runtime_error("node '" + id + "': cannot bind output '" + o.name + "' at " + o.endpoint + ": " +
+                               e.what());
     }
+    if (o.name == kStatsOutput) s.stats_port = port.get();
+    if (o.name == kDiagOutput) s.diag_port = port.get();
     s.outputs.push_back(std::move(port));
-    return s.outputs.back().get();
-  };
-  for (const auto& o : spec->outputs) add_output(o.name, o.type, o.hwm, false);
-  s.stats_port = add_output(graph_file::kStatsOutput, std::string(msgs::type_name<msgs::Stats>()), 100, true);
-  s.diag_port = add_output(graph_file::kDiagOutput, std::string(msgs::type_name<msgs::Diagnostic>()), 1000, true);
-
-  for (const auto& in : spec->inputs) {
-    const auto* decl = iface.find_input(in.name);
-    if (!decl) throw std::invalid_argument("node '" + id + "': this executable has no input '" + in.name + "'");
-    const auto* up = s.graph.find_node(in.from_node);
-    if (!up) throw std::invalid_argument("node '" + id + "' input '" + in.name + "': no node '" + in.from_node + "'");
-    const auto* up_out = up->find_output(in.from_output);
-    std::string type = in.type.empty() ? (up_out && !up_out->type.empty() ? up_out->type : decl->type) : in.type;
-    if (type != decl->type)
-      throw std::invalid_argument("node '" + id + "' input '" + in.name + "' receives " + type +
-                                  " but this executable expects " + decl->type);
+  }
+  if (!s.stats_port || !s.diag_port)
+    throw std::invalid_argument("node '" + id + "': the configuration lacks the _stats or _diag output");
+  for (const auto& in : cfg.inputs) {
+    if (!iface.find_input(in.name))
+      throw std::invalid_argument("node '" + id + "': this executable has no input '" + in.name + "'");
     auto port = std::make_unique<InputPort>();
     port->name = in.name;
     port->spec = in;
-    port->type = type;
-    const auto ep = graph_file::output_endpoint(s.graph, in.from_node, in.from_output);
-    const int hwm = in.policy == graph_file::QueuePolicy::Queue ? in.effective_depth() : 1000;
-    port->sub = std::make_unique<runtime::TopicSubscriber>(in.from, ep.connect, type, id + "/" + in.name, hwm);
+    port->type = in.type;
+    const int hwm = in.policy == QueuePolicy::Queue ? in.depth : 1000;
+    port->sub = std::make_unique<runtime::TopicSubscriber>(in.topic, in.endpoint, in.type, id + "/" + in.name, hwm);
     s.inputs.push_back(std::move(port));
   }
-  for (const auto& decl : iface.inputs())
-    if (decl.required && !spec->find_input(decl.name))
-      throw std::invalid_argument("node '" + id + "': required input '" + decl.name + "' is not wired in the graph");
-
-  if (!opts.control_endpoint.empty()) {
-    s.control = std::make_unique<zmq::socket_t>(runtime::context(), zmq::socket_type::dealer);
-    s.control->set(zmq::sockopt::routing_id, id);
-    s.control->set(zmq::sockopt::linger, 200);
-    s.control->set(zmq::sockopt::sndhwm, 100);
-    s.control->connect(opts.control_endpoint);
-  }
+  if (!opts.control_endpoint.empty()) s.control = std::make_unique<ControlLink>(opts.control_endpoint, id);
   s.watch_sockets();
 }
 
 Node::~Node() = default;
 
-const std::string& Node::id() const { return impl_->spec->id; }
+const std::string& Node::id() const { return impl_->cfg.id; }
 const Params& Node::params() const { return impl_->params; }
 spdlog::logger& Node::log() { return *impl_->logger; }
-const graph_file::GraphSpec& Node::graph() const { return impl_->graph; }
 bool Node::started() const { return impl_->started; }
 bool Node::stopping() const { return impl_->stopping; }
 std::int64_t Node::graph_start_ns() const { return impl_->graph_start_ns; }
@@ -337,7 +298,7 @@ void Node::Impl::diagnostic(msgs::Severity severity, const std::string& code, co
 // ---- running ------------------------------------------------------------------------------
 
 void Node::Impl::watch_sockets() {
-  if (control) loop.watch_socket(*control, [this](short) { handle_control(); });
+  if (control) loop.watch_socket(control->socket(), [this](short) { handle_control(); });
   for (auto& o : outputs) loop.watch_socket(o->pub->socket(), [p = o.get()](short) { p->pub->handle_subscriptions(); });
   for (auto& in : inputs)
     loop.watch_socket(in->sub->socket(), [this, p = in.get()](short) {
@@ -349,7 +310,7 @@ std::string Node::Impl::readiness(bool* ready) const {
   std::string waiting;
   for (const auto& in : inputs)
     if (!in->sub->welcomed())
-      waiting += (waiting.empty() ? "" : "; ") + ("input '" + in->name + "' not connected to " + in->spec.from);
+      waiting += (waiting.empty() ? "" : "; ") + ("input '" + in->name + "' not connected to " + in->spec.topic);
   for (const auto& o : outputs)
     if (!o->internal && !o->pub->all_expected_attached()) {
       std::string m;
@@ -376,32 +337,14 @@ void Node::Impl::report_readiness() {
 }
 
 void Node::Impl::send_control(const char* kind, const std::uint8_t* data, std::size_t size) {
-  if (!control) return;
-  try {
-    if (data) {
-      control->send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::sndmore | zmq::send_flags::dontwait);
-      control->send(zmq::buffer(data, size), zmq::send_flags::dontwait);
-    } else {
-      control->send(zmq::buffer(kind, std::strlen(kind)), zmq::send_flags::dontwait);
-    }
-  } catch (const zmq::error_t&) {
-    // The launcher is gone or slow; heartbeats are best effort.
-  }
+  if (control) control->send(kind, data, size);
 }
 
 void Node::Impl::handle_control() {
-  for (;;) {
-    zmq::message_t m;
-    if (!control->recv(m, zmq::recv_flags::dontwait)) break;
-    const std::string kind(static_cast<const char*>(m.data()), m.size());
-    std::string arg;
-    while (m.more()) {
-      if (!control->recv(m, zmq::recv_flags::dontwait)) break;
-      arg.assign(static_cast<const char*>(m.data()), m.size());
-    }
-    if (kind == "start")
-      start(std::strtoll(arg.c_str(), nullptr, 10));
-    else if (kind == "stop")
+  for (const auto& c : control->receive()) {
+    if (c.kind == "start")
+      start(std::strtoll(c.arg.c_str(), nullptr, 10));
+    else if (c.kind == "stop")
       stop(0);
   }
 }
@@ -424,7 +367,7 @@ void Node::Impl::build_stats(flatbuffers::FlatBufferBuilder& b) {
     in->traffic.bytes = sub.bytes;
     in->traffic.snapshot(now);
     topics.push_back(msgs::CreateTopicStats(
-        b, b.CreateString(in->name), b.CreateString(in->spec.from), msgs::TopicDirection::Input,
+        b, b.CreateString(in->name), b.CreateString(in->spec.topic), msgs::TopicDirection::Input,
         b.CreateString(in->type), sub.messages, sub.bytes, sub.drops + in->replaced, sub.rejected, in->traffic.rate_hz,
         in->traffic.bandwidth_bps, in->latency.percentile(0.5), in->latency.percentile(0.99), in->latency.max(),
         in->processing.percentile(0.5), in->processing.percentile(0.99), sub.welcomed() ? 1u : 0u, 1u, sub.restarts,
@@ -433,7 +376,7 @@ void Node::Impl::build_stats(flatbuffers::FlatBufferBuilder& b) {
   bool ready = false;
   std::string state = stopping ? "stopping" : started ? "running" : readiness(&ready);
   if (!started && ready) state = "ready";
-  b.Finish(msgs::CreateStats(b, b.CreateString(spec->id), static_cast<int>(::getpid()), instance,
+  b.Finish(msgs::CreateStats(b, b.CreateString(cfg.id), static_cast<int>(::getpid()), instance,
                              ns_to_s(now - created_ns), b.CreateString(state), b.CreateVector(topics), graph_start_ns));
 }
 
@@ -455,14 +398,14 @@ void Node::Impl::check_input_timeouts() {
   if (!started) return;
   const auto now = now_ns();
   for (auto& in : inputs) {
-    if (in->spec.input_timeout_s <= 0 || in->timeout_reported || in->sub->ended()) continue;
+    if (in->spec.timeout_s <= 0 || in->timeout_reported || in->sub->ended()) continue;
     const auto since = std::max(in->last_rx_ns, start_ns);
     const double silent = ns_to_s(now - since);
-    if (silent < in->spec.input_timeout_s) continue;
+    if (silent < in->spec.timeout_s) continue;
     in->timeout_reported = true;
     diagnostic(
         msgs::Severity::Warning, "input_timeout",
-        "input '" + in->name + "': no message from " + in->spec.from + " for " + fmt::format("{:.2f}", silent) + " s",
+        "input '" + in->name + "': no message from " + in->spec.topic + " for " + fmt::format("{:.2f}", silent) + " s",
         in->name);
     if (timeout_cb) timeout_cb(in->name, silent);
   }
@@ -508,19 +451,19 @@ bool Node::Impl::handle_event(InputPort& in, runtime::Event& ev) {
   const auto now = now_ns();
   if (ev.upstream_restarted) {
     diagnostic(msgs::Severity::Warning, "upstream_restarted",
-               "input '" + in.name + "': upstream " + in.spec.from + " restarted", in.name);
-    if (restart_cb) restart_cb(in.name, in.spec.from_node);
+               "input '" + in.name + "': upstream " + in.spec.topic + " restarted", in.name);
+    if (restart_cb) restart_cb(in.name, in.spec.publisher);
   }
   if (ev.gap > 0 && limiter.allow("gap/" + in.name, now))
     diagnostic(msgs::Severity::Warning, "messages_lost",
-               "input '" + in.name + "': " + std::to_string(ev.gap) + " message(s) from " + in.spec.from +
+               "input '" + in.name + "': " + std::to_string(ev.gap) + " message(s) from " + in.spec.topic +
                    " lost (sequence gap; " + std::to_string(in.sub->drops) + " in total)",
                in.name);
   switch (ev.kind) {
     case runtime::EventKind::Data: return true;
-    case runtime::EventKind::Welcome: logger->debug("input '{}' connected to {}", in.name, in.spec.from); break;
+    case runtime::EventKind::Welcome: logger->debug("input '{}' connected to {}", in.name, in.spec.topic); break;
     case runtime::EventKind::EndOfStream: {
-      logger->info("input '{}': end of stream from {}", in.name, in.spec.from);
+      logger->info("input '{}': end of stream from {}", in.name, in.spec.topic);
       bool all = true;
       for (const auto& i : inputs) all &= i->sub->ended();
       if (all) {
@@ -546,10 +489,10 @@ bool Node::Impl::handle_event(InputPort& in, runtime::Event& ev) {
 }
 
 void Node::Impl::drain_input(InputPort& in) {
-  if (in.spec.policy == graph_file::QueuePolicy::KeepLast) {
+  if (in.spec.policy == QueuePolicy::KeepLast) {
     // Only data is replaced; a control event (end of stream...) first flushes what is kept, so
     // nothing kept is lost behind it.
-    const std::size_t depth = static_cast<std::size_t>(in.spec.effective_depth());
+    const std::size_t depth = static_cast<std::size_t>(in.spec.depth);
     auto flush = [&] {
       while (!in.pending.empty() && !stopping) {
         auto ev = std::move(in.pending.front());
@@ -590,7 +533,7 @@ void Node::Impl::finish() {
       exit_code = 1;
     }
   }
-  if (exit_code == 0 && spec->restart_policy != graph_file::RestartPolicy::Always)
+  if (exit_code == 0 && cfg.end_streams_on_exit)
     for (auto& o : outputs)
       if (!o->internal) o->pub->send_end_of_stream();
   heartbeat();  // so the launcher's summary counts every message
@@ -603,10 +546,10 @@ int Node::run() {
   // The first heartbeat goes out at once: from here on the launcher's health check applies
   // (before it, the node gets the startup timeout to load and connect).
   s.heartbeat();
-  every(s.graph.heartbeat_interval_s, [&s] { s.heartbeat(); });
-  every(s.graph.stats_interval_s, [&s] { s.publish_stats(); });
+  every(s.cfg.heartbeat_interval_s, [&s] { s.heartbeat(); });
+  every(s.cfg.stats_interval_s, [&s] { s.publish_stats(); });
   bool any_timeout = false;
-  for (const auto& in : s.inputs) any_timeout |= in->spec.input_timeout_s > 0;
+  for (const auto& in : s.inputs) any_timeout |= in->spec.timeout_s > 0;
   if (any_timeout) every(0.05, [&s] { s.check_input_timeouts(); });
   s.loop.on_wake([&s] {
     if (const int code = s.requested_exit.load(); code >= 0) s.stop(code);
@@ -616,7 +559,7 @@ int Node::run() {
     s.stop(0);
   });
 
-  s.logger->debug("node {} up (pid {}), {} input(s), {} output(s)", s.spec->id, ::getpid(), s.inputs.size(),
+  s.logger->debug("node {} up (pid {}), {} input(s), {} output(s)", s.cfg.id, ::getpid(), s.inputs.size(),
                   s.outputs.size() - 2);
   while (!s.stopping) {
     s.report_readiness();

@@ -11,10 +11,9 @@
 
 #include "fires/vision/calibration.hpp"
 #include "fires/vision/rig.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::vision;
 
 namespace {

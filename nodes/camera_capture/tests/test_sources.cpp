@@ -11,10 +11,9 @@
 #include "fires/vision/file_source.hpp"
 #include "fires/vision/v4l2_capture.hpp"
 #include "fires/vision/wiimote_device.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::vision;
 
 TEST_CASE("v4l2 conversions: GREY with padding, YUYV luma, MJPEG; malformed frames are errors") {

@@ -10,10 +10,9 @@
 
 #include "fires/vision/synthetic_camera.hpp"
 #include "fires/vision/wiimote.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::vision;
 
 namespace {

@@ -12,7 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fires/vision/stereo_calibration.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using namespace fires;
 using namespace fires::launch;

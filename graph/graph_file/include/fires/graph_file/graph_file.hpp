@@ -1,11 +1,15 @@
 // fires/graph_file/graph_file.hpp — the declarative graph (config/*.yaml): model, loader, checks,
-// endpoint resolution.
+// command-line edits, endpoints, and the configuration of one node (node_config).
 //
-// Loading never throws for bad input: every problem becomes a Problem with file:line:column and
-// a hint, so `fires validate` can report all of them at once. The graph format is documented in
-// docs/graph-format.md.
+// One error convention: every function that checks input reports each problem it finds into a
+// Diagnostics (message, hint, and file:line:column when the problem has a place in the file) and
+// returns what it could make of the rest; callers test Diagnostics::ok(). Nothing here throws for
+// bad input, so `fires validate` reports every problem at once. Lookups with a precondition
+// (output_endpoint on a node and output that exist) throw std::logic_error when it is broken.
+// The graph format is documented in docs/graph-format.md.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -13,7 +17,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "fires/runtime/endpoints.hpp"
 #include "fires/runtime/interface.hpp"
+#include "fires/runtime/node_config.hpp"
 
 namespace fires::graph_file {
 
@@ -28,7 +34,7 @@ struct Problem {
   std::string hint;
 };
 
-/// Problems found while loading or validating one file.
+/// Problems found while loading, validating or editing one graph.
 struct Diagnostics {
   std::string file;
   std::vector<Problem> problems;
@@ -39,9 +45,11 @@ struct Diagnostics {
   bool ok() const { return problems.empty(); }
   /// "file:line:col: error: message (hint: ...)" lines, sorted by position.
   std::string format() const;
+  /// The problems as one line, for a command-line error: "message (hint); message (hint)".
+  std::string summary() const;
 };
 
-enum class QueuePolicy { Queue, KeepLast };
+using runtime::QueuePolicy;
 enum class RestartPolicy { Never, OnFailure, Always };
 const char* to_string(QueuePolicy p);
 const char* to_string(RestartPolicy p);
@@ -132,10 +140,6 @@ struct GraphSpec {
   NodeSpec* find_node(const std::string& id);
 };
 
-/// Implicit outputs every node has: runtime statistics and diagnostics.
-inline constexpr const char* kStatsOutput = "_stats";
-inline constexpr const char* kDiagOutput = "_diag";
-
 /// Parses a graph file. Structural problems (syntax, unknown fields, wrong value types,
 /// duplicate ids, malformed wiring) go to `diag`; the returned spec holds what could be read.
 GraphSpec load_graph(const std::string& path, Diagnostics& diag);
@@ -145,29 +149,28 @@ GraphSpec parse_graph(const std::string& text, const std::string& path, Diagnost
 /// Serialises a graph (with params, namespace) to YAML that load_graph reads back.
 std::string to_yaml(const GraphSpec& g);
 
-/// Applies `--set node.param=value` (value parsed as YAML). Returns an error sentence or "".
-std::string apply_set(GraphSpec& g, const std::string& assignment);
+/// Applies `--set node.param=value` (value parsed as YAML). False, with the problem in `diag`,
+/// when the assignment is malformed or names no node.
+bool apply_set(GraphSpec& g, const std::string& assignment, Diagnostics& diag);
 /// Applies `--replace node=EXECUTABLE [ARGS...]`, or `--replace node=replay:FILE.db [ARGS...]`,
 /// which runs `fires replay FILE.db --node NODE ARGS...` in the node's place (it publishes the
 /// node's recorded outputs under the node's id; the node's params and inputs are dropped).
-/// Returns an error sentence or "".
-std::string apply_replace(GraphSpec& g, const std::string& assignment);
+/// False, with the problem in `diag`, when the assignment is malformed or names no node.
+bool apply_replace(GraphSpec& g, const std::string& assignment, Diagnostics& diag);
 
-/// Where executables are looked up: the directory of the running binary, then PATH.
-/// Returns the absolute path or "" when not found. Paths with a '/' are taken relative to
-/// the graph file's directory first, then the working directory.
-std::string resolve_executable(const std::string& exe, const std::string& graph_dir);
+/// Where executables are looked up: $FIRES_BIN_DIR, the directory of the running binary, then
+/// PATH. Paths with a '/' are taken relative to the graph file's directory first, then the
+/// working directory. The absolute path, or nullopt when there is no such executable.
+std::optional<std::string> resolve_executable(const std::string& exe, const std::string& graph_dir);
 
-/// Runs `EXE ARGS --describe` (5 s timeout) and parses it; `args` are the node's `args:`, which
-/// come before the runtime's own options when it runs too (a node whose interface depends on
-/// them, such as `fires replay FILE`, describes itself as it will run). Returns nullopt with
-/// `error` set when the executable fails or is not a FIRES node.
-std::optional<runtime::NodeInterface> describe_executable(const std::string& exe_path, std::string& error,
-                                                          const std::vector<std::string>& args = {});
+/// Asks an executable for its interface (`EXE ARGS --describe`): the interface, or nullopt with
+/// one problem in `diag` saying why not. launch::describe_executable runs the process.
+using Describer = std::function<std::optional<runtime::NodeInterface>(
+    const std::string& exe, const std::vector<std::string>& args, Diagnostics& diag)>;
 
 struct ValidateOptions {
-  /// Run executables with --describe to type-check ports and params.
-  bool describe = true;
+  /// Type-checks ports and params against each executable's interface; empty = skip those checks.
+  Describer describe;
 };
 
 /// Interfaces obtained while validating, by node id (used by the launcher and tools).
@@ -179,24 +182,24 @@ using InterfaceMap = std::map<std::string, runtime::NodeInterface>;
 /// absolute paths in `g`.
 InterfaceMap validate_graph(GraphSpec& g, Diagnostics& diag, const ValidateOptions& opts = {});
 
-/// Parameter values for a node: interface defaults overridden by the graph's params. Throws
-/// std::invalid_argument naming the parameter when a value has the wrong type or is unknown.
-runtime::Params resolve_params(const NodeSpec& node, const runtime::NodeInterface& iface);
+/// Parameter values for a node: interface defaults overridden by the graph's params. A value of
+/// the wrong type or an undeclared name is a problem in `diag` (the default stays).
+runtime::Params resolve_params(const NodeSpec& node, const runtime::NodeInterface& iface, Diagnostics& diag);
+
+/// Everything node `id` needs to run as `iface` in graph `g`: its params, the endpoints, types and
+/// queues of its inputs, its outputs (those only the executable declares too) and the implicit
+/// _stats and _diag. Problems (no such node, an output or input the executable lacks, types that
+/// disagree, a required input not wired, bad params) go to `diag`.
+runtime::NodeConfig node_config(const GraphSpec& g, const std::string& id, const runtime::NodeInterface& iface,
+                                Diagnostics& diag);
 
 // ---- endpoints --------------------------------------------------------------------------
 
-/// Root of runtime files: $FIRES_RUN_DIR, else $XDG_RUNTIME_DIR/fires, else /tmp/fires-UID.
-std::string run_dir();
-/// Directory of one running namespace.
-std::string namespace_dir(const std::string& ns);
+using runtime::Endpoint;
 
-struct Endpoint {
-  std::string bind;
-  std::string connect;
-};
-
-/// Endpoint of a node's output (also the implicit _stats/_diag outputs).
-/// Throws std::invalid_argument when the node or output does not exist.
+/// Endpoint of a node's output (also the implicit _stats/_diag outputs): the output's own
+/// `endpoint:`, else tcp when the graph says so or a subscriber is on another host, else ipc in the
+/// graph's namespace directory. Precondition: the node and output exist (else std::logic_error).
 Endpoint output_endpoint(const GraphSpec& g, const std::string& node, const std::string& output);
 /// Launcher control endpoint for one host ("" = the default host).
 std::string control_endpoint(const GraphSpec& g, const std::string& host);

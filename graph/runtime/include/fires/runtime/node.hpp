@@ -1,9 +1,10 @@
 // fires/runtime/node.hpp — the node runtime every FIRES process links.
 //
-// A node declares its interface (NodeInterface), then `graph_file::run_node` (fires/graph_file/run_node.hpp) loads its entry from the
-// graph, connects its inputs, binds its outputs and runs a single-threaded event loop: input
-// callbacks, timers, watched file descriptors, heartbeats and statistics all run on that one
-// thread, so a callback that hangs stops the heartbeats and the launcher's health check sees it.
+// A node declares its interface (NodeInterface), then `graph_file::run_node`
+// (fires/graph_file/run_node.hpp) loads its entry from the graph, connects its inputs, binds its
+// outputs and runs a single-threaded event loop: input callbacks, timers, watched file
+// descriptors, heartbeats and statistics all run on that one thread, so a callback that hangs
+// stops the heartbeats and the launcher's health check sees it.
 //
 //   int main(int argc, char** argv) {
 //     fires::runtime::NodeInterface iface("relay", "Forwards counters");
@@ -31,9 +32,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "fires/graph_file/graph_file.hpp"
 #include "fires/msgs/messages.hpp"
 #include "fires/runtime/interface.hpp"
+#include "fires/runtime/node_config.hpp"
 
 namespace fires::runtime {
 
@@ -133,10 +134,10 @@ struct NodeOptions {
 
 class Node {
  public:
-  /// Binds outputs and connects inputs of node `id` of graph `g`. Throws std::invalid_argument
-  /// for configuration errors (unknown id, bad params, types that disagree with the interface)
-  /// and zmq::error_t when an endpoint cannot be bound.
-  Node(const graph_file::GraphSpec& g, const std::string& id, const NodeInterface& iface, const NodeOptions& opts = {});
+  /// Binds the outputs and connects the inputs of `cfg` (graph_file::node_config makes it from a
+  /// graph file). Throws std::invalid_argument when `cfg` names a port `iface` does not declare or
+  /// lacks the implicit _stats/_diag outputs, std::runtime_error when an endpoint cannot be bound.
+  Node(const NodeConfig& cfg, const NodeInterface& iface, const NodeOptions& opts = {});
   ~Node();
   Node(const Node&) = delete;
   Node& operator=(const Node&) = delete;
@@ -148,7 +149,6 @@ class Node {
     return params().get<T>(name);
   }
   spdlog::logger& log();
-  const graph_file::GraphSpec& graph() const;
 
   /// Handle of a declared output. Throws std::logic_error for an undeclared name or wrong T.
   template <msgs::Message T>

@@ -13,10 +13,9 @@
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
 #include "fires/runtime/clock.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::runtime;
 namespace fs = std::filesystem;
 

@@ -1,17 +1,18 @@
-// The node runtime in one process: real ZeroMQ sockets between Node objects on threads.
+// The node runtime in one process: real ZeroMQ sockets between Node objects on threads. The
+// configurations come from graph text through graph_file::node_config, as in a real node.
 #include <doctest/doctest.h>
 
 #include <atomic>
 #include <thread>
 
+#include "fires/graph_file/graph_file.hpp"
 #include "fires/msgs/schema.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/node.hpp"
 #include "fires/runtime/wire.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::runtime;
 namespace m = fires::msgs;
 
@@ -23,6 +24,14 @@ graph_file::GraphSpec parse(const std::string& text) {
   REQUIRE_MESSAGE(d.ok(), d.format());
   g.ns = test::unique_namespace("rt");
   return g;
+}
+
+/// Node `id` of `g` as `iface` would run it.
+NodeConfig config(const graph_file::GraphSpec& g, const std::string& id, const NodeInterface& iface) {
+  graph_file::Diagnostics d;
+  auto cfg = graph_file::node_config(g, id, iface, d);
+  REQUIRE_MESSAGE(d.ok(), d.summary());
+  return cfg;
 }
 
 NodeInterface source_iface() {
@@ -59,8 +68,8 @@ struct SideTap {
 
 TEST_CASE("a source starts only when its subscriber is connected and nothing is lost") {
   auto g = parse(kPair);
-  Node src(g, "src", source_iface());
-  Node sink(g, "sink", sink_iface());
+  Node src(config(g, "src", source_iface()), source_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
   std::vector<std::uint64_t> got;
   auto out = src.output<m::Counter>("out");
   src.on_start([&] {
@@ -97,8 +106,8 @@ nodes:
     executable: x
     inputs: {in: {from: src/out, policy: keep_last, depth: 1}}
 )");
-  Node src(g, "src", source_iface());
-  Node sink(g, "sink", sink_iface());
+  Node src(config(g, "src", source_iface()), source_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
   auto out = src.output<m::Counter>("out");
   src.on_start([&] {
     for (std::uint64_t i = 0; i < 200; ++i) {
@@ -124,7 +133,7 @@ nodes:
 
 TEST_CASE("garbage on an input is dropped, counted, and logged at most once per second") {
   auto g = parse(kPair);
-  Node sink(g, "sink", sink_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
   // A hostile publisher in place of 'src'.
   zmq::socket_t evil(runtime::context(), zmq::socket_type::xpub);
   evil.bind(graph_file::output_endpoint(g, "src", "out").bind);
@@ -165,7 +174,7 @@ TEST_CASE("garbage on an input is dropped, counted, and logged at most once per 
 
 TEST_CASE("timers: periodic, one-shot, cancel") {
   auto g = parse(kPair);
-  Node src(g, "src", source_iface());
+  Node src(config(g, "src", source_iface()), source_iface());
   int ticks = 0, once = 0, cancelled = 0;
   src.every(0.01, [&] { ++ticks; });
   src.after(0.05, [&] { ++once; });
@@ -190,8 +199,8 @@ nodes:
     executable: x
     inputs: {in: {from: src/out, input_timeout: 100ms}}
 )");
-  Node src(g, "src", source_iface());
-  Node sink(g, "sink", sink_iface());
+  Node src(config(g, "src", source_iface()), source_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
   std::vector<std::string> timeouts;
   sink.on_input_timeout([&](const std::string& input, double silent) {
     timeouts.push_back(input);
@@ -204,94 +213,4 @@ nodes:
   tp.join();
   REQUIRE(timeouts.size() == 1);
   CHECK(timeouts[0] == "in");
-}
-
-TEST_CASE("parameters: defaults, graph values, and clear errors") {
-  NodeInterface i("p", "params");
-  i.param("rate", 1.5, "")
-      .param("n", 3, "")
-      .param("name", "x", "")
-      .param("on", false, "")
-      .param("v", std::vector<double>{1, 2}, "");
-  graph_file::Diagnostics d;
-  auto g = graph_file::parse_graph(R"(
-nodes:
-  - id: a
-    executable: x
-    params: {rate: 2, name: hello, v: [3, 4, 5]}
-  - id: b
-    executable: x
-    params: {rate: fast}
-  - id: c
-    executable: x
-    params: {nn: 1}
-)",
-                                   "p.yaml", d);
-  REQUIRE(d.ok());
-  const auto p = graph_file::resolve_params(*g.find_node("a"), i);
-  CHECK(p.get<double>("rate") == 2.0);
-  CHECK(p.get<int>("n") == 3);
-  CHECK(p.get<std::string>("name") == "hello");
-  CHECK(p.get<bool>("on") == false);
-  CHECK(p.get<std::vector<double>>("v").size() == 3);
-  CHECK_THROWS_WITH_AS(graph_file::resolve_params(*g.find_node("b"), i),
-                       "parameter 'rate' of node 'b' must be a number, got 'fast'", std::invalid_argument);
-  CHECK_THROWS_WITH_AS(graph_file::resolve_params(*g.find_node("c"), i),
-                       "node 'c' has no parameter 'nn' (did you mean 'n'?)", std::invalid_argument);
-  CHECK_THROWS_AS(p.get<int>("rate"), std::logic_error);
-}
-
-TEST_CASE("--set and --replace edit the graph or say why not") {
-  graph_file::Diagnostics d;
-  auto g = graph_file::parse_graph(kPair, "pair.yaml", d);
-  REQUIRE(d.ok());
-  CHECK(graph_file::apply_set(g, "src.rate_hz=20").empty());
-  CHECK(g.find_node("src")->params["rate_hz"].as<double>() == 20);
-  CHECK(graph_file::apply_set(g, "srcc.rate_hz=20").find("did you mean 'src'") != std::string::npos);
-  CHECK(graph_file::apply_set(g, "rate_hz").find("expected NODE.PARAM=VALUE") != std::string::npos);
-  CHECK(graph_file::apply_replace(g, "src=/bin/other --flag").empty());
-  CHECK(g.find_node("src")->executable == "/bin/other");
-  CHECK(g.find_node("src")->args == std::vector<std::string>{"--flag"});
-  // The serialised graph reads back the same.
-  graph_file::Diagnostics d2;
-  auto back = graph_file::parse_graph(graph_file::to_yaml(g), "back.yaml", d2);
-  REQUIRE_MESSAGE(d2.ok(), d2.format());
-  CHECK(back.find_node("src")->executable == "/bin/other");
-  CHECK(back.find_node("sink")->inputs.at(0).from == "src/out");
-}
-
-TEST_CASE("endpoints: ipc by default, tcp on loopback across hosts, explicit overrides") {
-  graph_file::Diagnostics d;
-  auto g = graph_file::parse_graph(R"(
-graph: hosts
-tcp_base_port: 47300
-hosts:
-  a: {address: 127.0.0.1}
-  b: {address: 10.1.2.3, bind: 0.0.0.0}
-nodes:
-  - id: src
-    host: a
-    executable: x
-    outputs: {out: Counter, side: {type: Counter, endpoint: "tcp://*:47999"}}
-  - id: sink
-    host: b
-    executable: x
-    inputs: {in: src/out}
-    outputs: {out: Counter}
-  - id: local
-    host: b
-    executable: x
-    inputs: {in: sink/out}
-)",
-                                   "h.yaml", d);
-  REQUIRE(d.ok());
-  auto e = graph_file::output_endpoint(g, "src", "out");
-  CHECK(e.bind == "tcp://127.0.0.1:47300");
-  CHECK(e.connect == "tcp://127.0.0.1:47300");
-  e = graph_file::output_endpoint(g, "src", "side");
-  CHECK(e.bind == "tcp://*:47999");
-  CHECK(e.connect == "tcp://127.0.0.1:47999");
-  e = graph_file::output_endpoint(g, "sink", "out");  // both ends on host b: ipc
-  CHECK(e.bind.starts_with("ipc://"));
-  CHECK(graph_file::subscribers_of(g, "src", "out") == std::vector<std::string>{"sink/in"});
 }

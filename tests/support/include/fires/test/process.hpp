@@ -1,5 +1,6 @@
-// Helpers for tests that start real processes: locating binaries and data, temp dirs, a
-// running process whose output is collected, process liveness.
+// fires/test/process.hpp — for tests that start real processes: a running child whose output is
+// collected, process liveness, the launcher's "started NODE (pid N)" lines; and the launch
+// library's process helpers (launch::run_capture, launch::Subprocess) these tests use.
 #pragma once
 
 #include <sys/types.h>
@@ -10,34 +11,9 @@
 #include <vector>
 
 #include "fires/launch/process.hpp"
+#include "fires/test/support.hpp"
 
 namespace fires::test {
-
-/// build/bin/NAME (from FIRES_BIN_DIR, set by CTest).
-std::string bin(const std::string& name);
-/// Path inside the source tree.
-std::string source(const std::string& rel);
-/// ../shared directory with the real meshes, or "" when absent.
-std::string shared_dir();
-
-/// A fresh directory removed at scope exit.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
-/// Gives this test process its own FIRES_RUN_DIR (so parallel tests never share endpoints)
-/// and returns a namespace name unique within it.
-std::string unique_namespace(const std::string& stem = "t");
-
-std::string read_file(const std::string& path);
-void write_file(const std::string& path, const std::string& text);
 
 /// A child process whose stdout+stderr are collected as it runs.
 class Running {

@@ -8,11 +8,10 @@
 #include "fires/msgs/schema.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/wire.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 namespace m = fires::msgs;
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::runtime;
 
 namespace {
