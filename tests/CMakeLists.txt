@@ -16,6 +16,15 @@ target_link_libraries(fires_test_main PUBLIC doctest::doctest fires_test_support
 
 fires_add_subdirectories(tests)
 
+# Repository checks (no build product needed): the include layering of docs/architecture.md §3 on
+# the tree, and the check itself on a temporary copy with deliberately broken includes.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME test_layering COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/check-layering.py
+                                    --root ${CMAKE_SOURCE_DIR})
+add_test(NAME test_check_layering COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tools/tests/test_check_layering.py
+                                          --root ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_layering test_check_layering PROPERTIES TIMEOUT 120 LABELS no-sanitize)
+
 # A node executable links neither SQLite nor the launcher; the check is shown to fail on `fires`,
 # which links both.
 if(TARGET fires-triangulator)

@@ -13,6 +13,9 @@ for a in "$@"; do
   esac
 done
 jobs=$(nproc)
+echo "== repository checks (format, layering) =="
+tools/check-format.sh
+tools/check-layering.py
 echo "== tests (Release build) =="
 ctest --test-dir build --output-on-failure -j"$jobs" "${args[@]}"
 if ((sanitize)); then
