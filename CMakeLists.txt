@@ -13,6 +13,7 @@ endif()
 
 option(FIRES_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FIRES_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(FIRES_BUILD_BENCHMARKS "Build tools/bench and tools/experiments (no test needs them)" ON)
 
 # Every binary lands in build/bin (docs/architecture.md §5).
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -31,6 +32,10 @@ if(FIRES_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (<regex>,
   # std::function) once sanitizer instrumentation is on; the Release build keeps the warning.
   add_compile_options(-Wno-maybe-uninitialized)
+  # -O1 -g1 after the build type's flags (the last level wins): half the compile time of -O2 -g
+  # (measured 46 s vs 94 s CPU on mesh_validation.cpp), and line tables are all a sanitizer
+  # report needs. This build exists to run the tests, so its compile time is CI time.
+  add_compile_options(-O1 -g1)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(FIRES_SANITIZE=1)
 endif()

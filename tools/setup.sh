@@ -8,10 +8,11 @@ cd "$(dirname "$0")/.."
 build_dir=build
 build_type=Release
 sanitize=OFF
+benchmarks=ON
 do_build=1
 for arg in "$@"; do
   case "$arg" in
-    --sanitize) sanitize=ON; build_dir=build-asan; build_type=RelWithDebInfo ;;
+    --sanitize) sanitize=ON; benchmarks=OFF; build_dir=build-asan; build_type=RelWithDebInfo ;;
     --build-dir=*) build_dir=${arg#*=} ;;
     --build-type=*) build_type=${arg#*=} ;;
     --no-build) do_build=0 ;;
@@ -50,7 +51,8 @@ generator=()
 if [[ ! -f "$build_dir/CMakeCache.txt" ]]; then
   command -v ninja >/dev/null && generator=(-G Ninja)
 fi
-cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="$build_type" -DFIRES_SANITIZE="$sanitize" >/dev/null
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="$build_type" -DFIRES_SANITIZE="$sanitize" \
+  -DFIRES_BUILD_BENCHMARKS="$benchmarks" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)" 2>&1 | grep -vE '^\[[0-9]+/[0-9]+\] ' || true
 # grep hides the per-file progress; the build's exit status is what counts.
 cmake --build "$build_dir" -j"$(nproc)" >/dev/null
