@@ -1,6 +1,7 @@
 // Every smoothing flow of §2.1 on a noisy sphere: the face-normal error drops and the volume
 // stays within the method's expected drift; SDF/NL-SDF keep the volume of closed meshes to
-// ≤ 1e-3 %. Also: every Laplacian where the thesis allows it, fixed boundaries, bad parameters.
+// ≤ 1e-3 %. Also: every Laplacian where the thesis allows it, fixed boundaries, bad parameters,
+// and NL-SDF's two similarity rules (guided, the default, and the thesis's eq. 2.30).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -291,8 +292,14 @@ TEST_CASE("bad parameters are refused and leave the mesh untouched") {
   unstable.tau = 1.0;  // far above 2/ρ(L)
   CHECK_THROWS_WITH_AS(mean_curvature_flow(m, unstable), doctest::Contains("stability"), std::invalid_argument);
   NlsdfOptions bad_sigma;
-  bad_sigma.sigma = 0;
+  bad_sigma.sigma = -1;  // 0 means the rule's default
   CHECK_THROWS_AS(nonlocal_surface_diffusion_flow(m, bad_sigma), std::invalid_argument);
+  NlsdfOptions guided_update;  // update_weights re-computes the thesis's weights only
+  guided_update.update_weights = true;
+  CHECK_THROWS_AS(nonlocal_surface_diffusion_flow(m, guided_update), std::invalid_argument);
+  NlsdfOptions bad_nlsdf_tau;
+  bad_nlsdf_tau.tau = -0.1;
+  CHECK_THROWS_AS(nonlocal_surface_diffusion_flow(m, bad_nlsdf_tau), std::invalid_argument);
   NlsdfOptions bad_lambda;
   bad_lambda.lambda = -1;
   CHECK_THROWS_AS(nonlocal_surface_diffusion_flow(m, bad_lambda), std::invalid_argument);
@@ -311,6 +318,104 @@ TEST_CASE("bad parameters are refused and leave the mesh untouched") {
   starved.solver = {SolverKind::JacobiCG, 1e-12, 1};
   CHECK_THROWS_AS(mean_curvature_flow(m, starved), SolverError);
   CHECK((vertex_positions(m) - vertex_positions(n.noisy)).cwiseAbs().maxCoeff() == 0.0);
+}
+
+TEST_CASE("NL-SDF's guided and thesis rules: both reachable, with the parameters nlsdf.hpp documents") {
+  CHECK(to_string(parse_nlsdf_similarity("guided")) == std::string("guided"));
+  CHECK(to_string(parse_nlsdf_similarity("thesis")) == std::string("thesis"));
+  CHECK_THROWS_AS(parse_nlsdf_similarity("curvature"), std::invalid_argument);
+  CHECK(default_sigma(NlsdfSimilarity::Guided) == doctest::Approx(2 * (1 - std::cos(12 * M_PI / 180))));
+  CHECK(default_sigma(NlsdfSimilarity::Thesis) == 0.6);
+  NlsdfOptions guided, thesis, sdf;
+  thesis.similarity = NlsdfSimilarity::Thesis;
+  sdf.nonlocal = false;
+  CHECK(guided.similarity == NlsdfSimilarity::Guided);  // the default
+  CHECK(default_laplacian(guided) == LaplacianWeights::Uniform);
+  CHECK(default_laplacian(thesis) == LaplacianWeights::Cotangent);
+  CHECK(default_laplacian(sdf) == LaplacianWeights::Cotangent);
+
+  const Noisy n = noisy_sphere();
+  TriMesh a = n.noisy, b = n.noisy;
+  const SmoothingReport ra = nonlocal_surface_diffusion_flow(a, guided);
+  const SmoothingReport rb = nonlocal_surface_diffusion_flow(b, thesis);
+  // Guided: τ = 0.15, conjugate gradients in both steps (no factorisation).
+  CHECK(ra.tau == 0.15);
+  CHECK(ra.tau_auto);
+  CHECK(ra.solver == SolverKind::JacobiCG);
+  bool step2_cg = false;
+  for (const auto& note : ra.notes) step2_cg |= note.find("step 2: Jacobi-preconditioned CG") != std::string::npos;
+  CHECK(step2_cg);
+  // Thesis: τ by eq. 1.45 on the cotangent Laplacian, sparse Cholesky.
+  const Laplacian cot = laplacian(n.noisy, {LaplacianWeights::Cotangent, LaplacianNormalization::Identity});
+  CHECK(rb.tau == doctest::Approx(geometric_time_step(n.noisy, cot)));
+  CHECK(rb.solver == (cholmod_available() ? SolverKind::Cholmod : SolverKind::SimplicialLDLT));
+  CHECK((vertex_positions(a) - vertex_positions(b)).cwiseAbs().maxCoeff() > 1e-4);  // two different rules
+  for (const TriMesh* m : {&a, &b}) {
+    CHECK(error_of(n, *m) < 0.35 * n.error0);
+    CHECK(std::abs(drift(n, *m)) <= 1e-3);
+  }
+}
+
+TEST_CASE("NL-SDF known answers on flat grids: guided = SDF on the uniform Laplacian, thesis = SDF") {
+  // A planar grid with in-plane jitter stays planar: every vertex normal is (0, 0, 1), the
+  // guide's included, and every normal component of H⃗ is 0, so both rules' W_ij ≡ 1: NL-SDF must
+  // be SDF with the rule's Laplacian and τ. The boundary is free here (a fixed rim is treated
+  // differently by the two rules, below); the guided rule's CG is checked against the Cholesky
+  // solves of the SDF path.
+  const TriMesh jittered = make_grid(24, 24, 1.0, 1.0, 0.2);
+  const Coordinates x0 = vertex_positions(jittered);
+  auto run = [](const TriMesh& mesh, NlsdfOptions o) {
+    TriMesh m = mesh;
+    o.step1_solver.tolerance = o.step2_solver.tolerance = 1e-10;
+    nonlocal_surface_diffusion_flow(m, o);
+    return vertex_positions(m);
+  };
+  NlsdfOptions guided, sdf_uniform, thesis, sdf;
+  guided.fix_boundary = sdf_uniform.fix_boundary = thesis.fix_boundary = sdf.fix_boundary = false;
+  sdf_uniform.nonlocal = sdf.nonlocal = false;
+  sdf_uniform.weights = LaplacianWeights::Uniform;
+  sdf_uniform.tau = thesis.tau = sdf.tau = 0.15;  // eq. 1.45 has no time scale on a flat cotangent mesh
+  thesis.similarity = NlsdfSimilarity::Thesis;
+  const Coordinates g = run(jittered, guided), su = run(jittered, sdf_uniform);
+  CHECK(g.col(2).cwiseAbs().maxCoeff() < 1e-12);  // still planar
+  CHECK((g - x0).cwiseAbs().maxCoeff() > 1e-3);   // the jitter and the free rim were smoothed
+  CHECK((g - su).cwiseAbs().maxCoeff() < 1e-7);
+  // The thesis's rule drops negative cotangent weights inside L_w (SDF keeps them): compared on a
+  // regular grid, whose right triangles have none.
+  TriMesh regular = make_grid(16, 16);
+  const Coordinates r0 = vertex_positions(regular);
+  const Coordinates t = run(regular, thesis), s = run(regular, sdf);
+  CHECK(t.col(2).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((t - r0).cwiseAbs().maxCoeff() > 1e-3);  // the free rim's one-sided δ moves it
+  CHECK((t - s).cwiseAbs().maxCoeff() < 1e-9);
+  // Fixed rim, regular grid: the uniform δ vanishes inside, and the guided rule lets no rim δ
+  // diffuse inwards (nlsdf_guided.hpp), so nothing moves at all.
+  nonlocal_surface_diffusion_flow(regular);
+  CHECK((vertex_positions(regular) - r0).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("NL-SDF guided weights keep a cube's edges sharper than the thesis's weights") {
+  // What the rule is for (nlsdf.hpp): eq. 2.30's curvature weights cannot stop the diffusion at
+  // sharp edges under noise, the guide's normals can.
+  const TriMesh clean = make_cube_grid(12);
+  TriMesh noisy = clean;
+  add_noise(noisy, {0.4, 0.4, 11});
+  const double e0 = face_normal_error(clean, noisy).mean_deg;
+  TriMesh g = noisy, t = noisy;
+  nonlocal_surface_diffusion_flow(g);
+  NlsdfOptions thesis;
+  thesis.similarity = NlsdfSimilarity::Thesis;
+  nonlocal_surface_diffusion_flow(t, thesis);
+  const double eg = face_normal_error(clean, g).mean_deg, et = face_normal_error(clean, t).mean_deg;
+  MESSAGE("noisy cube " << e0 << " deg; guided " << eg << " deg, thesis " << et << " deg");
+  CHECK(eg < 0.7 * et);
+  CHECK(std::abs(volume_change_percent(noisy, g)) <= 1e-3);
+  // The step-2 CG agrees with a factorised solve of the same normal equations.
+  TriMesh direct = noisy;
+  NlsdfOptions o;
+  o.step2_solver.kind = cholmod_available() ? SolverKind::Cholmod : SolverKind::SimplicialLDLT;
+  nonlocal_surface_diffusion_flow(direct, o);
+  CHECK((vertex_positions(direct) - vertex_positions(g)).cwiseAbs().maxCoeff() < 1e-5);
 }
 
 TEST_CASE("time-step rules (eqs. 1.44, 1.45)") {

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 
 #include "fires/geometry/mesh_io.hpp"
@@ -180,6 +181,58 @@ TEST_CASE("noise → smooth → compare, with the JSON fields scripts rely on") 
                 "--iterations", "5", "--tau", "0.1", "--sigma", "0.5", "--lambda", "1", "--solver", "ldlt"});
   CHECK(r.code == 0);
   CHECK(r.output.find("nlsdf: 5 iterations, tau 0.1") != std::string::npos);
+}
+
+TEST_CASE("smooth --weights: the guided rule by default, the thesis's eq. 2.30 by name, anything else refused") {
+  TempDir dir;
+  fires::geometry::write_mesh(fires::geometry::make_icosphere(4), dir / "clean.ply", {.binary = true});
+  REQUIRE(meshproc({"noise", dir / "clean.ply", dir / "noisy.ply", "--c1", "0.4", "--c2", "0.4", "--seed", "3"}).code ==
+          0);
+  auto error_of = [&](const std::string& file) {
+    const Result c = meshproc({"compare", dir / "clean.ply", file, "--json"});
+    REQUIRE(c.code == 0);
+    return last_json_line(c.output)["normal_error_deg_mean"].get<double>();
+  };
+  const double noisy_error = error_of(dir / "noisy.ply");
+
+  Result r = meshproc({"smooth", dir / "noisy.ply", dir / "default.off", "--method", "nlsdf", "--json"});
+  REQUIRE(r.code == 0);
+  auto j = last_json_line(r.output);
+  CHECK(j["weights"] == "guided");
+  CHECK(j["laplacian"] == "uniform");
+  CHECK(j["tau"].get<double>() == 0.15);
+  CHECK(j["sigma"].get<double>() == doctest::Approx(2 * (1 - std::cos(12 * M_PI / 180))));
+  CHECK(j["solver"] == "cg");
+  CHECK(std::abs(j["volume_change_pct"].get<double>()) <= 1e-3);
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "guided.off", "--method", "nlsdf", "--weights", "guided"});
+  REQUIRE(r.code == 0);
+  CHECK(fires::test::read_file(dir / "guided.off") == fires::test::read_file(dir / "default.off"));
+
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "thesis.off", "--method", "nlsdf", "--weights", "thesis", "--json"});
+  REQUIRE(r.code == 0);
+  j = last_json_line(r.output);
+  CHECK(j["weights"] == "thesis");
+  CHECK(j["laplacian"] == "cotan");
+  CHECK(j["sigma"].get<double>() == 0.6);
+  CHECK(j["tau_auto"].get<bool>());  // eq. 1.45
+  CHECK(j["tau"].get<double>() != 0.15);
+  CHECK(std::abs(j["volume_change_pct"].get<double>()) <= 1e-3);
+  CHECK(fires::test::read_file(dir / "thesis.off") != fires::test::read_file(dir / "default.off"));
+  for (const char* file : {"default.off", "thesis.off"}) CHECK(error_of(dir / file) < 0.5 * noisy_error);
+
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "t2.off", "--method", "nlsdf", "--weights", "thesis", "--sigma",
+                "0.3", "--update-weights", "--json"});
+  REQUIRE(r.code == 0);
+  CHECK(last_json_line(r.output)["sigma"].get<double>() == 0.3);
+
+  const std::size_t files = entries(dir.path());
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "bad.off", "--method", "nlsdf", "--weights", "curvature"});
+  CHECK(r.code == 2);
+  CHECK(r.output.find("--weights") != std::string::npos);
+  r = meshproc({"smooth", dir / "noisy.ply", dir / "bad.off", "--method", "nlsdf", "--update-weights"});
+  CHECK(r.code == 2);
+  CHECK(r.output.find("--weights thesis") != std::string::npos);
+  CHECK(entries(dir.path()) == files);  // no output written
 }
 
 TEST_CASE("curvature maps are PLY files with vertex quality and colour") {

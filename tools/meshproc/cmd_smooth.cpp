@@ -24,24 +24,33 @@ using namespace fires::geometry;
 int cmd_smooth(int argc, char** argv) {
   CLI::App app{
       "Smooth a mesh by one of the flows of §2.1. Without options the parameters come from the mesh (tau by eq. 1.45) "
-      "and the thesis (sigma 0.6, lambda 0.5)."};
+      "and the thesis (lambda 0.5), except NL-SDF's default rule (--weights guided: similarity from a Taubin-smoothed "
+      "guide's normals, the uniform Laplacian, tau 0.15); --weights thesis is eq. 2.30 with the thesis's defaults."};
   app.name("meshproc smooth");
-  std::string in, out, method, tau_text = "auto", laplacian_name = "cotan", normalization_name = "identity",
-                               solver_name = "auto";
+  std::string in, out, method, normalization_name = "identity", solver_name = "auto", weights_name = "guided";
   std::optional<int> iterations;
-  double sigma = 0.6, lambda = 0.5, threshold = 0;
+  std::optional<std::string> laplacian_name, tau_text;
+  std::optional<double> sigma;
+  double lambda = 0.5, threshold = 0;
   bool repair = false, as_json = false, binary = false, scalar = false, no_volume = false, free_boundary = false,
        update_laplacian = false, update_weights = false, isotropic = false;
   app.add_option("IN", in, "input mesh")->required();
   app.add_option("OUT", out, "output mesh")->required();
   app.add_option("--method", method, "mcf | mcf-explicit | blf | amcf | tvf | sdf | nlsdf")->required();
   app.add_option("--iterations", iterations, "time steps (default 10; tvf: 300 dual iterations)");
-  app.add_option("--tau", tau_text, "time step, or 'auto' (eq. 1.45; explicit MCF: eq. 1.44 and the stability limit)");
-  app.add_option("--sigma", sigma, "NL-SDF: sigma of the weights, eq. 2.30 (default 0.6)");
+  app.add_option("--tau", tau_text,
+                 "time step, or 'auto' (eq. 1.45; explicit MCF: eq. 1.44 and the stability limit); default auto, "
+                 "nlsdf with guided weights 0.15");
+  app.add_option(
+      "--weights", weights_name,
+      "NL-SDF: similarity weights, guided (default: normals of a Taubin-smoothed guide) | thesis (eq. 2.30)");
+  app.add_option("--sigma", sigma,
+                 "NL-SDF: sigma of the weights (default: guided 0.0437 = 2(1 - cos 12 deg), thesis 0.6)");
   app.add_option("--lambda", lambda, "SDF/NL-SDF: fidelity of step 2 (default 0.5)");
   app.add_option("--threshold", threshold,
                  "AMCF: curvature threshold v in units of 1/mean edge length (default: from the mesh)");
-  app.add_option("--laplacian", laplacian_name, "cotan | uniform | scaled | meanvalue (default cotan)");
+  app.add_option("--laplacian", laplacian_name,
+                 "cotan | uniform | scaled | meanvalue (default cotan; nlsdf with guided weights: uniform)");
   app.add_option("--normalization", normalization_name, "identity (D = I, default) | unit (rows sum to 1) | geometric");
   app.add_option("--solver", solver_name, "auto | ldlt | cholmod | pcg | cg | bicgstab | lu");
   app.add_flag("--scalar", scalar, "SDF/NL-SDF: diffuse the scalar mean curvature (normal-only noise)");
@@ -60,21 +69,34 @@ int cmd_smooth(int argc, char** argv) {
       std::end(methods)) {
     throw UsageError("unknown --method '" + method + "' (use mcf, mcf-explicit, blf, amcf, tvf, sdf or nlsdf).");
   }
-  double tau = 0;
-  if (tau_text != "auto") {
+  double tau = 0;  // 0: 'auto'
+  if (tau_text && *tau_text != "auto") {
     char* end = nullptr;
-    tau = std::strtod(tau_text.c_str(), &end);
-    if (end == tau_text.c_str() || *end != '\0' || !(tau > 0) || !std::isfinite(tau))
+    tau = std::strtod(tau_text->c_str(), &end);
+    if (end == tau_text->c_str() || *end != '\0' || !(tau > 0) || !std::isfinite(tau))
       throw UsageError("--tau must be a positive number or 'auto'.");
   }
   if (iterations && *iterations < 1) throw UsageError("--iterations must be at least 1.");
-  if (!(sigma > 0)) throw UsageError("--sigma must be positive.");
+  if (sigma && !(*sigma > 0 && std::isfinite(*sigma))) throw UsageError("--sigma must be a positive number.");
+  NlsdfSimilarity similarity;
+  try {
+    similarity = parse_nlsdf_similarity(weights_name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("--weights: " + std::string(e.what()) + ".");
+  }
+  if (update_weights && similarity != NlsdfSimilarity::Thesis)
+    throw UsageError("--update-weights re-computes the thesis's curvature weights: add --weights thesis.");
+  const double sigma_used = sigma.value_or(default_sigma(similarity));
   if (!(lambda >= 0)) throw UsageError("--lambda must be non-negative.");
   if (!(threshold >= 0)) throw UsageError("--threshold must be non-negative.");
   LaplacianWeights weights;
   SolverKind solver;
   try {
-    weights = parse_laplacian_weights(laplacian_name);
+    // Without --laplacian: cotangent, except NL-SDF's guided rule, which uses the uniform one.
+    NlsdfOptions defaults;
+    defaults.nonlocal = method == "nlsdf";
+    defaults.similarity = similarity;
+    weights = laplacian_name ? parse_laplacian_weights(*laplacian_name) : default_laplacian(defaults);
     solver = parse_solver_kind(solver_name);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string(e.what()) + ".");
@@ -149,8 +171,9 @@ int cmd_smooth(int argc, char** argv) {
   } else {
     NlsdfOptions o;
     o.iterations = iterations.value_or(10);
-    o.tau = tau;
-    o.sigma = sigma;
+    if (tau_text) o.tau = tau;  // unset: the rule's default (guided 0.15, otherwise eq. 1.45)
+    o.similarity = similarity;
+    o.sigma = sigma_used;
     o.lambda = lambda;
     o.nonlocal = method == "nlsdf";
     o.scalar = scalar;
@@ -185,7 +208,8 @@ int cmd_smooth(int argc, char** argv) {
             {"total_seconds", clock.seconds()},
             {"volume_change_pct", closed ? json(dv) : json(nullptr)},
             {"notes", rep.notes}});
-  if (method == "sdf" || method == "nlsdf") j.update({{"sigma", sigma}, {"lambda", lambda}});
+  if (method == "sdf") j.update({{"lambda", lambda}});
+  if (method == "nlsdf") j.update({{"weights", to_string(similarity)}, {"sigma", sigma_used}, {"lambda", lambda}});
   std::ostringstream h;
   h << method << ": " << rep.iterations << " iterations, tau " << rep.tau << (rep.tau_auto ? " (auto)" : "") << ", "
     << rep.seconds << " s";
