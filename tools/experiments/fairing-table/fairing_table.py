@@ -8,7 +8,9 @@ noise-free mesh: volume change (the thesis's ΔV: against the noise-free volume,
 against the noisy input the flow started from), mean face-normal error, mean and max
 vertex-to-surface distance, and time (the flow alone and the whole meshproc process).
 Table 2.2 gives no BLF parameters; BLF uses the SDF row's tau and n_MAX.
-A second block runs every method with meshproc's defaults (tau by eq. 1.45).
+A second block runs every method with meshproc's defaults (tau by eq. 1.45). NL-SDF runs with
+--weights thesis in both blocks (eq. 2.30, cotangent Laplacian): the table stays the thesis's;
+meshproc's default NL-SDF rule (--weights guided) is measured by tools/bench/smoothing.
 
 Usage: fairing_table.py [--meshes DIR] [--meshproc PATH] [--out DIR] [--seed N] [--only NAME]
 Prints the table (Markdown) and writes it, with every JSON record, to OUT (default
@@ -97,6 +99,8 @@ def main():
                     args += ["--sigma", str(sigma)]
                 if method in ("sdf", "nlsdf"):
                     args += ["--lambda", "0.5"]
+                if method == "nlsdf":
+                    args += ["--weights", "thesis"]  # eq. 2.30, not meshproc's default (guided) rule
                 sys.stderr.write("fairing_table.py: %s %s (%s)\n" % (name, method, block))
                 s, wall = run(a.meshproc, args)
                 cmp_, _ = run(a.meshproc, ["compare", clean, out])
