@@ -20,7 +20,10 @@ std::optional<runtime::NodeInterface> describe_executable(const std::string& exe
   std::vector<std::string> argv{exe};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.push_back("--describe");
-  const std::string shown = "'" + join(argv) + "'";
+  // Built by append: GCC 12 warns (-Wrestrict, a false positive) on "'" + std::string&&.
+  std::string shown = "'";
+  shown += join(argv);
+  shown += '\'';
   const auto r = run_capture(argv, 5.0);
   if (r.timed_out) {
     diag.error({}, shown + " did not answer within 5 s");
