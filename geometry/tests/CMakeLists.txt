@@ -4,3 +4,6 @@ fires_doctest(test_geometry_operators SOURCES test_operators.cpp LIBS fires_geom
 fires_doctest(test_geometry_smoothing SOURCES test_smoothing.cpp LIBS fires_geometry TIMEOUT 300)
 fires_doctest(test_geometry_solvers SOURCES test_solvers.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_sizing SOURCES test_remesh_sizing.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_regularization SOURCES test_remesh_regularization.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_adaptive SOURCES test_remesh_adaptive.cpp LIBS fires_geometry TIMEOUT 300)

@@ -1,0 +1,325 @@
+// Adaptive remeshing (§2.2.2, STEP 0 + AR) end to end: a sphere keeps a uniform density; on a
+// torus the edge length follows max|κ| by the ratio the target rule predicts; fandisk's sharp
+// edges and corners survive within 1e-6 of the diagonal; a grid built to make split and collapse
+// cycle terminates and settles; no pass ever leaves a flipped or zero-area face; the size
+// options; uniform, AR and LF; bad arguments.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <vector>
+
+#include "fires/geometry/mesh_measures.hpp"
+#include "fires/geometry/mesh_validation.hpp"
+#include "fires/geometry/noise.hpp"
+#include "fires/geometry/primitives.hpp"
+#include "fires/geometry/remesh/features.hpp"
+#include "fires/geometry/remesh/remesh.hpp"
+#include "fires/geometry/remesh/remesh_metrics.hpp"
+#include "fires/geometry/remesh/sizing.hpp"
+#include "fires/geometry/simplify/triangle_bvh.hpp"
+#include "test_support.hpp"
+
+using namespace fires::geometry;
+
+namespace {
+
+struct EdgeStats {
+  double mean = 0, cv = 0;  // coefficient of variation
+};
+EdgeStats edge_stats(const TriMesh& m) {
+  double s = 0, s2 = 0;
+  for (const auto e : m.edges()) {
+    const double l = m.calc_edge_length(e);
+    s += l, s2 += l * l;
+  }
+  const double n = static_cast<double>(m.n_edges());
+  EdgeStats r;
+  r.mean = s / n;
+  r.cv = std::sqrt(std::max(0.0, s2 / n - r.mean * r.mean)) / r.mean;
+  return r;
+}
+
+// Faces with no area, or turned against the surface's outward direction `out` at their centroid.
+template <class Outward>
+std::size_t bad_faces(const TriMesh& mesh, Outward out) {
+  std::size_t bad = 0;
+  for (const auto f : mesh.faces()) {
+    Vec3 p[3];
+    int k = 0;
+    for (const auto v : mesh.fv_range(f)) p[k++] = mesh.point(v);
+    const Vec3 n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+    const double scale = std::max({(p[1] - p[0]).sqrnorm(), (p[2] - p[1]).sqrnorm(), (p[0] - p[2]).sqrnorm()});
+    if (!(n.norm() > 1e-10 * scale) || !(OpenMesh::dot(n, out((p[0] + p[1] + p[2]) / 3.0)) > 0)) ++bad;
+  }
+  return bad;
+}
+
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.sqrnorm();
+  const double u = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * d)).norm();
+}
+
+// Distance from p to the nearest segment of a set.
+double to_segments(const Vec3& p, const std::vector<std::pair<Vec3, Vec3>>& s) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : s) best = std::min(best, segment_distance(p, a, b));
+  return best;
+}
+
+std::vector<std::pair<Vec3, Vec3>> feature_segments(const TriMesh& m, const MeshFeatures& f) {
+  std::vector<std::pair<Vec3, Vec3>> out;
+  for (const auto e : m.edges())
+    if (f.edge[e.idx()]) {
+      const auto h = m.halfedge_handle(e, 0);
+      out.push_back({m.point(m.from_vertex_handle(h)), m.point(m.to_vertex_handle(h))});
+    }
+  return out;
+}
+
+PolygonSoup to_soup(const TriMesh& m) {
+  PolygonSoup s;
+  for (const auto v : m.vertices()) s.points.push_back(m.point(v));
+  for (const auto f : m.faces()) {
+    std::vector<int> face;
+    for (const auto v : m.fv_range(f)) face.push_back(v.idx());
+    s.faces.push_back(face);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("a sphere remeshed adaptively keeps a uniform density at the length the error rule gives") {
+  TriMesh mesh = make_icosphere(5, 1.0);  // 10242 vertices, edge ≈ 0.035
+  RemeshOptions o;
+  o.error = 2e-3;  // l(κ = 1) = sqrt(6ε − 3ε²) ≈ 0.11
+  const RemeshReport rep = remesh(mesh, o);
+  const double l = edge_length_for_error(1.0, o.error);
+  const EdgeStats s = edge_stats(mesh);
+  CHECK(s.mean == doctest::Approx(l).epsilon(0.15));
+  CHECK(s.cv < 0.2);
+  CHECK(static_cast<double>(mesh.n_vertices()) == doctest::Approx(rep.predicted_vertices).epsilon(0.25));
+  // Uniform density: the mean edge length per octant varies by less than 5%.
+  double sum[8] = {0}, n[8] = {0};
+  for (const auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const Vec3 c = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
+    const int k = (c[0] > 0) + 2 * (c[1] > 0) + 4 * (c[2] > 0);
+    sum[k] += mesh.calc_edge_length(e), n[k] += 1;
+  }
+  double lo = 1e9, hi = 0;
+  for (int k = 0; k < 8; ++k) lo = std::min(lo, sum[k] / n[k]), hi = std::max(hi, sum[k] / n[k]);
+  CHECK(hi / lo < 1.05);
+  const MeshQuality q = mesh_quality(mesh);
+  CHECK(q.min_angle_deg > 25.0);
+  CHECK(q.valence6_pct > 70.0);
+  for (const auto v : mesh.vertices()) CHECK(mesh.point(v).norm() == doctest::Approx(1.0).epsilon(1e-3));
+}
+
+TEST_CASE("on a torus the edge length follows max|κ|: shorter on the inner equator, by the predicted ratio") {
+  const double R = 1.0, r = 0.6;  // max|κ|: 1/(R − r) = 2.5 inside, 1/r = 1.67 outside
+  TriMesh mesh = make_torus(R, r, 160, 96);
+  RemeshOptions o;
+  o.error = 1.5e-3;
+  remesh(mesh, o);
+  double inner = 0, outer = 0;
+  int ni = 0, no = 0;
+  for (const auto e : mesh.edges()) {
+    const auto h = mesh.halfedge_handle(e, 0);
+    const Vec3 c = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
+    const double rho = std::hypot(c[0], c[1]);
+    if (rho < R - r + 0.03) inner += mesh.calc_edge_length(e), ++ni;
+    if (rho > R + r - 0.03) outer += mesh.calc_edge_length(e), ++no;
+  }
+  REQUIRE(ni > 20);
+  REQUIRE(no > 20);
+  const double predicted = edge_length_for_error(1.0 / (R - r), o.error) / edge_length_for_error(1.0 / r, o.error);
+  const double measured = (inner / ni) / (outer / no);
+  MESSAGE("inner/outer edge length " << measured << ", predicted " << predicted);
+  // The split/collapse band [4/5, 4/3] of the target leaves some slack: within 10%.
+  CHECK(measured == doctest::Approx(predicted).epsilon(0.1));
+  CHECK(measured < 0.93);
+}
+
+TEST_CASE("fandisk: sharp edges and corners survive within 1e-6 of the diagonal of the input's feature polylines") {
+  const std::string shared = fires::test::shared_dir();
+  if (shared.empty()) {
+    MESSAGE("skipped: ../shared/meshes not found");
+    return;
+  }
+  const TriMesh input = load_trimesh(shared + "/meshes/fandisk.off").mesh;
+  TriMesh mesh = input;
+  const RemeshReport rep = remesh(mesh);
+  CHECK(mesh.n_vertices() < input.n_vertices());
+  const double tol = 1e-6 * bounding_box_diagonal(input);
+  const MeshFeatures fin = detect_features(input);
+  CHECK(rep.sharp_edges == fin.sharp_edges);
+  // The dihedral angle at a kept crease moves by a degree or two when the faces around it
+  // change, so the output's features are read with 4 degrees of slack on either side: its
+  // edges sharper than 48 degrees must lie on the input's polylines, and the input's polylines
+  // must be covered by its edges sharper than 40 degrees.
+  const MeshFeatures sharp_out = detect_features(mesh, {.angle_deg = 48}),
+                     soft_out = detect_features(mesh, {.angle_deg = 40});
+  const auto in_segments = feature_segments(input, fin), out_segments = feature_segments(mesh, sharp_out),
+             cover = feature_segments(mesh, soft_out);
+  REQUIRE(!out_segments.empty());
+  // Output feature vertices and edges (at five points each) lie on the input polylines...
+  double worst_out = 0;
+  for (const auto& [a, b] : out_segments)
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
+      worst_out = std::max(worst_out, to_segments(a + t * (b - a), in_segments));
+  // ... and the input polylines are covered by the output's (no feature lost).
+  double worst_in = 0;
+  for (const auto& [a, b] : in_segments)
+    for (double t : {0.0, 0.5, 1.0}) worst_in = std::max(worst_in, to_segments(a + t * (b - a), cover));
+  CHECK(worst_out <= tol);
+  CHECK(worst_in <= tol);
+  // Every corner is still a vertex, at exactly its place.
+  const TriangleBVH tree(mesh);
+  std::size_t corners = 0;
+  for (const auto v : input.vertices()) {
+    if (fin.role[v.idx()] != FeatureRole::Corner) continue;
+    ++corners;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto w : mesh.vertices()) best = std::min(best, (mesh.point(w) - input.point(v)).norm());
+    CHECK(best == 0.0);
+  }
+  CHECK(corners == 25);
+  const MeshQuality q = mesh_quality(mesh);
+  CHECK(q.narrow_sectors == 1);
+  CHECK(q.min_angle_outside_sectors_deg > 20.0);
+}
+
+TEST_CASE("termination: a grid made to cycle split and collapse stops, and stops cycling") {
+  // Edges of 1.4 and 0.7 times the target: every long edge is split into halves shorter than
+  // 4/5 of the target, and collapsing a short edge would make one longer than 4/3 — without the
+  // collapse guard, split and collapse would undo each other on every edge, every iteration.
+  auto grid = [] { return make_grid(15, 29, 14 * 1.4, 28 * 0.7); };
+  TriMesh mesh = grid();
+  const std::size_t edges = mesh.n_edges();
+  RemeshOptions o;
+  o.method = RemeshMethod::Uniform;
+  o.edge_length = 1.0;
+  o.iterations = 30;
+  const RemeshReport rep = remesh(mesh, o);
+  CHECK(rep.iterations <= 30);
+  REQUIRE(rep.history.size() >= 5);
+  const auto& first = rep.history.front();
+  CHECK(first.splits > edges / 4);  // the long edges
+  // Afterwards only a few edges still change (near the fixed boundary, as the relaxation moves
+  // vertices across the thresholds), never a cycle of the whole grid: the last five iterations
+  // touch fewer than 3% of the edges each.
+  for (std::size_t k = rep.history.size() - 5; k < rep.history.size(); ++k) {
+    CAPTURE(k);
+    CHECK(rep.history[k].splits + rep.history[k].collapses < 3 * edges / 100);
+  }
+  const EdgeStats s = edge_stats(mesh);
+  CHECK(s.mean == doctest::Approx(1.0).epsilon(0.2));
+  // A mesh that is already what the rules want converges: the test of §2.2.2 stops the loop.
+  TriMesh sphere = make_icosphere(3, 1.0);
+  RemeshOptions so;
+  so.method = RemeshMethod::Uniform;
+  so.edge_length = edge_lengths(sphere).mean;
+  so.iterations = 30;
+  so.tolerance = 1e-2;
+  const RemeshReport rs = remesh(sphere, so);
+  CHECK(rs.converged);
+  CHECK(rs.stop == "converged");
+  CHECK(rs.iterations < 30);
+  // The cap alone ends a run that has not converged.
+  TriMesh capped = grid();
+  o.iterations = 2;
+  o.tolerance = 0;
+  const RemeshReport r2 = remesh(capped, o);
+  CHECK(r2.iterations == 2);
+  CHECK(r2.stop == "iteration cap");
+}
+
+TEST_CASE("no pass ever leaves a flipped or zero-area face") {
+  // Noise of a fifth of an edge: every face of a sound remesh faces outwards.
+  TriMesh bumpy = make_icosphere(4, 1.0);
+  add_noise(bumpy, {0.2, 0.2, 2});
+  auto radial = [](const Vec3& c) { return c; };
+  auto tube = [](const Vec3& c) {  // torus (R = 1): away from the tube's centre line
+    const double rho = std::hypot(c[0], c[1]);
+    return c - Vec3(c[0] / rho, c[1] / rho, 0.0);
+  };
+  auto up = [](const Vec3&) { return Vec3(0, 0, 1); };
+  struct Case {
+    const char* name;
+    TriMesh mesh;
+    RemeshMethod method;
+    std::function<Vec3(const Vec3&)> out;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"bumpy sphere, adaptive", bumpy, RemeshMethod::Adaptive, radial});
+  cases.push_back({"bumpy sphere, uniform", bumpy, RemeshMethod::Uniform, radial});
+  cases.push_back({"bumpy sphere, ar", bumpy, RemeshMethod::AR, radial});
+  cases.push_back({"bumpy sphere, lf", bumpy, RemeshMethod::LF, radial});
+  cases.push_back({"torus, adaptive", make_torus(1.0, 0.3, 60, 24), RemeshMethod::Adaptive, tube});
+  cases.push_back({"jittered grid, adaptive", make_grid(25, 25, 1.0, 1.0, 0.3), RemeshMethod::Adaptive, up});
+  for (auto& c : cases) {
+    CAPTURE(std::string(c.name));
+    REQUIRE(bad_faces(c.mesh, c.out) == 0);
+    std::size_t passes = 0, bad = 0;
+    RemeshOptions o;
+    o.method = c.method;
+    o.iterations = 6;
+    o.observer = [&](const std::string&, const TriMesh& m) {
+      ++passes;
+      bad += bad_faces(m, c.out);
+    };
+    remesh(c.mesh, o);
+    CHECK(passes > 0);
+    CHECK(bad == 0);
+    CHECK(bad_faces(c.mesh, c.out) == 0);
+    CHECK(validate(to_soup(c.mesh)).ok());
+  }
+}
+
+TEST_CASE("size options: --vertices and --edge-length steer the count; uniform uses the constant length") {
+  const TriMesh input = make_torus(1.0, 0.4, 120, 48);
+  {
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.vertices = 3000;
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.predicted_vertices == doctest::Approx(3000).epsilon(0.02));
+    CHECK(static_cast<double>(mesh.n_vertices()) == doctest::Approx(3000).epsilon(0.3));
+  }
+  {
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = RemeshMethod::Uniform;
+    o.edge_length = 0.1;
+    remesh(mesh, o);
+    CHECK(edge_stats(mesh).mean == doctest::Approx(0.1).epsilon(0.15));
+    CHECK(edge_stats(mesh).cv < 0.2);
+  }
+  {
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = RemeshMethod::AR;
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(mesh.n_vertices() == input.n_vertices());
+    CHECK(mesh.n_faces() == input.n_faces());
+    CHECK(rep.iterations == 20);
+  }
+  TriMesh mesh = input;
+  RemeshOptions two_sizes;
+  two_sizes.edge_length = 0.1;
+  two_sizes.vertices = 100;
+  CHECK_THROWS_AS(remesh(mesh, two_sizes), std::invalid_argument);
+  RemeshOptions negative;
+  negative.iterations = -1;
+  CHECK_THROWS_AS(remesh(mesh, negative), std::invalid_argument);
+  TriMesh empty;
+  CHECK_THROWS_AS(remesh(empty), std::invalid_argument);
+  CHECK(parse_remesh_method("lf") == RemeshMethod::LF);
+  CHECK_THROWS_AS(parse_remesh_method("isotropic"), std::invalid_argument);
+}

@@ -1,0 +1,154 @@
+// Feature detection and the curvature-driven target length of STEP 0 (§2.2.2): the error rule
+// l(κ, ε) = sqrt(6ε/κ − 3ε²), its value on a sphere and a torus, the gradation limit, the
+// vertex-count prediction; cube and fandisk features (edges, corners, narrow sectors), and scan
+// noise that must not count as a feature.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "fires/geometry/mesh_measures.hpp"
+#include "fires/geometry/mesh_validation.hpp"
+#include "fires/geometry/noise.hpp"
+#include "fires/geometry/primitives.hpp"
+#include "fires/geometry/remesh/features.hpp"
+#include "fires/geometry/remesh/sizing.hpp"
+#include "test_support.hpp"
+
+using namespace fires::geometry;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+TEST_CASE("the error rule: an equilateral triangle of side l(κ, ε) on a sphere of radius 1/κ deviates by ε") {
+  const double r = 2.0, eps = 0.01;
+  const double l = edge_length_for_error(1.0 / r, eps);
+  // Circumradius of the triangle l/√3; its centre lies r − sqrt(r² − l²/3) below the sphere.
+  CHECK(r - std::sqrt(r * r - l * l / 3.0) == doctest::Approx(eps).epsilon(1e-12));
+  CHECK(std::isinf(edge_length_for_error(0.0, eps)));
+  CHECK(edge_length_for_error(1e9, eps) == 0.0);
+}
+
+TEST_CASE("sizing on a sphere is uniform and predicts the vertex count of an isotropic mesh") {
+  const TriMesh sphere = make_icosphere(4, 1.0);  // 2562 vertices
+  const MeshFeatures f = detect_features(sphere);
+  CHECK(f.feature_edges() == 0);
+  const Eigen::VectorXd kappa = sizing_curvature(sphere, f);
+  CHECK(kappa.minCoeff() == doctest::Approx(1.0).epsilon(0.03));
+  CHECK(kappa.maxCoeff() == doctest::Approx(1.0).epsilon(0.03));
+  SizingOptions o;
+  o.error = 1e-3;
+  o.min_length = 1e-4;
+  o.max_length = 1.0;
+  const Eigen::VectorXd l = curvature_sizing(sphere, f, kappa, o);
+  const double expected = edge_length_for_error(1.0, o.error);
+  CHECK(l.minCoeff() == doctest::Approx(expected).epsilon(0.02));
+  CHECK(l.maxCoeff() == doctest::Approx(expected).epsilon(0.02));
+  // 4π / (√3/4 l²) / 2 vertices on the unit sphere (within the 2% of the polyhedral area).
+  const double count = 2.0 * 4.0 * kPi / (std::sqrt(3.0) * expected * expected);
+  CHECK(predicted_vertex_count(sphere, l) == doctest::Approx(count).epsilon(0.03));
+  // The clamps.
+  o.max_length = 0.5 * expected;
+  CHECK(curvature_sizing(sphere, f, kappa, o).maxCoeff() == doctest::Approx(o.max_length));
+  o.max_length = 1.0;
+  o.min_length = 2.0 * expected;
+  CHECK(curvature_sizing(sphere, f, kappa, o).minCoeff() == doctest::Approx(o.min_length));
+}
+
+TEST_CASE("sizing on a torus follows max|κ|: the inner equator gets the shorter target, by the rule's ratio") {
+  const double R = 1.0, r = 0.6;  // inner max|κ| = 1/(R − r) = 2.5 > 1/r = 1.67 on the outer equator
+  const TriMesh torus = make_torus(R, r, 160, 96);
+  const MeshFeatures f = detect_features(torus);
+  const Eigen::VectorXd kappa = sizing_curvature(torus, f);
+  SizingOptions o;
+  o.error = 1e-3;
+  o.min_length = 1e-4;
+  o.max_length = 1.0;
+  o.gradation = 10.0;  // no gradation limit in the way of the comparison
+  const Eigen::VectorXd l = curvature_sizing(torus, f, kappa, o);
+  double inner = 0, outer = 0;
+  int ni = 0, no = 0;
+  for (const auto v : torus.vertices()) {
+    const Vec3 p = torus.point(v);
+    const double rho = std::hypot(p[0], p[1]);
+    if (rho < R - r + 1e-3) inner += l[v.idx()], ++ni;
+    if (rho > R + r - 1e-3) outer += l[v.idx()], ++no;
+  }
+  REQUIRE(ni > 0);
+  REQUIRE(no > 0);
+  const double predicted = edge_length_for_error(1.0 / (R - r), o.error) / edge_length_for_error(1.0 / r, o.error);
+  CHECK(predicted == doctest::Approx(0.8165).epsilon(0.01));
+  CHECK((inner / ni) / (outer / no) == doctest::Approx(predicted).epsilon(0.05));
+}
+
+TEST_CASE("the gradation bounds how fast the target grows with distance") {
+  TriMesh grid = make_grid(41, 41, 4.0, 4.0);
+  const MeshFeatures f = detect_features(grid);  // the boundary is a feature; its corners too
+  CHECK(f.boundary_edges == 160);
+  CHECK(f.corners == 4);
+  Eigen::VectorXd kappa = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(grid.n_vertices()));
+  kappa[20 * 41 + 20] = 1e4;  // one sharp spike in the middle
+  SizingOptions o;
+  o.error = 1e-3;
+  o.min_length = 0.01;
+  o.max_length = 1.0;
+  o.gradation = 0.25;
+  const Eigen::VectorXd l = curvature_sizing(grid, f, kappa, o);
+  CHECK(l[20 * 41 + 20] == doctest::Approx(0.01));
+  for (const auto e : grid.edges()) {
+    const auto h = grid.halfedge_handle(e, 0);
+    const int a = grid.from_vertex_handle(h).idx(), b = grid.to_vertex_handle(h).idx();
+    CHECK(std::abs(l[a] - l[b]) <= o.gradation * grid.calc_edge_length(e) + 1e-12);
+  }
+  CHECK_THROWS_AS(curvature_sizing(grid, f, kappa, {.error = 0, .min_length = 1, .max_length = 2}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(curvature_sizing(grid, f, kappa, {.error = 1, .min_length = 2, .max_length = 1}),
+                  std::invalid_argument);
+}
+
+TEST_CASE("cube features: 12 sharp edges as polylines between 8 corners; the corners' sectors are 90 degrees") {
+  const TriMesh cube = make_cube_grid(4);
+  const MeshFeatures f = detect_features(cube);
+  CHECK(f.sharp_edges == 12 * 4);
+  CHECK(f.corners == 8);
+  CHECK(f.polylines.size() == 12);
+  CHECK(narrow_feature_sectors(cube, f, 89.0 * kPi / 180.0).empty());
+  CHECK(narrow_feature_sectors(cube, f, 91.0 * kPi / 180.0).size() == 8 * 3);
+  // With the feature angle above 90 degrees there is nothing left.
+  CHECK(detect_features(cube, {.angle_deg = 95}).feature_edges() == 0);
+  CHECK_THROWS_AS(detect_features(cube, {.angle_deg = 0}), std::invalid_argument);
+}
+
+TEST_CASE("scan noise is not a feature: isolated sharp edges are dropped") {
+  TriMesh sphere = make_icosphere(4, 1.0);
+  add_noise(sphere, {1.0, 0.5, 3});  // strong noise: some edges pass 44 degrees here and there
+  const std::vector<double> dihedral = dihedral_angles(sphere);
+  std::size_t above = 0;
+  for (double d : dihedral) above += d > 44.0 * kPi / 180.0;
+  CHECK(above > 0);
+  const MeshFeatures f = detect_features(sphere);
+  CHECK(f.sharp_edges < above);
+}
+
+TEST_CASE("fandisk: one connected set of sharp edges, 25 corners and the 19.4 degree sector") {
+  const std::string shared = fires::test::shared_dir();
+  if (shared.empty()) {
+    MESSAGE("skipped: ../shared/meshes not found");
+    return;
+  }
+  const TriMesh fandisk = load_trimesh(shared + "/meshes/fandisk.off").mesh;
+  const MeshFeatures f = detect_features(fandisk);
+  CHECK(f.sharp_edges == 707);
+  CHECK(f.corners == 25);
+  const auto sectors = narrow_feature_sectors(fandisk, f, 25.0 * kPi / 180.0);
+  REQUIRE(sectors.size() == 1);
+  CHECK(sectors[0].angle * 180.0 / kPi == doctest::Approx(19.38).epsilon(0.005));
+  // Pinning with a zero tolerance keeps every vertex where a polyline bends at all.
+  std::size_t on_curves = 0;
+  for (const auto r : f.role) on_curves += r != FeatureRole::Free;
+  CHECK(f.pinned + f.corners <= on_curves);
+  CHECK(f.pinned + f.corners > on_curves / 2);
+  // A coarse tolerance keeps only the bends.
+  const MeshFeatures coarse = detect_features(fandisk, {.tolerance = 0.01 * bounding_box_diagonal(fandisk)});
+  CHECK(coarse.pinned < f.pinned / 3);
+}
