@@ -1,4 +1,4 @@
-// meshproc — mesh inspection, noise, smoothing (§2.1), comparison and curvature maps.
+// meshproc — mesh inspection, noise, smoothing (§2.1), remeshing (§2.2), comparison and curvature maps.
 //
 //   meshproc info IN [--repair] [--json]
 //   meshproc repair IN OUT [--binary] [--json]
@@ -7,6 +7,9 @@
 //            [--tau T|auto] [--sigma S] [--lambda L] [--laplacian cotan|uniform|scaled|meanvalue]
 //            [--normalization identity|unit|geometric] [--solver auto|ldlt|cholmod|pcg|cg|bicgstab|lu]
 //            [--scalar] [--no-volume-constraint] [--free-boundary] [--repair] [--binary] [--json]
+//   meshproc remesh IN OUT [--method adaptive|uniform|ar|lf] [--iterations N]
+//            [--edge-length L | --vertices N | --error E] [--feature-angle DEG] [--repair] [--binary] [--json]
+//   meshproc quality MESH [--reference REF] [--feature-angle DEG] [--repair] [--json]
 //   meshproc compare REF TEST [--repair] [--json]
 //   meshproc curvature IN OUT.ply --kind mean|gauss|area [--method laplacian|divgrad] [--repair] [--json]
 //
