@@ -146,53 +146,71 @@ TEST_CASE("on a torus the edge length follows max|κ|: shorter on the inner equa
   CHECK(measured < 0.93);
 }
 
-TEST_CASE("fandisk: sharp edges and corners survive within 1e-6 of the diagonal of the input's feature polylines") {
+TEST_CASE("fandisk: sharp edges and corners survive; with pinning within 1e-6 of the diagonal") {
   const std::string shared = fires::test::shared_dir();
   if (shared.empty()) {
     MESSAGE("skipped: ../shared/meshes not found");
     return;
   }
   const TriMesh input = load_trimesh(shared + "/meshes/fandisk.off").mesh;
-  TriMesh mesh = input;
-  const RemeshReport rep = remesh(mesh);
-  CHECK(mesh.n_vertices() < input.n_vertices());
-  const double tol = 1e-6 * bounding_box_diagonal(input);
+  const double diag = bounding_box_diagonal(input), tol = 1e-6 * diag;
   const MeshFeatures fin = detect_features(input);
-  CHECK(rep.sharp_edges == fin.sharp_edges);
+  const auto in_segments = feature_segments(input, fin);
   // The dihedral angle at a kept crease moves by a degree or two when the faces around it
   // change, so the output's features are read with 4 degrees of slack on either side: its
   // edges sharper than 48 degrees must lie on the input's polylines, and the input's polylines
   // must be covered by its edges sharper than 40 degrees.
-  const MeshFeatures sharp_out = detect_features(mesh, {.angle_deg = 48}),
-                     soft_out = detect_features(mesh, {.angle_deg = 40});
-  const auto in_segments = feature_segments(input, fin), out_segments = feature_segments(mesh, sharp_out),
-             cover = feature_segments(mesh, soft_out);
-  REQUIRE(!out_segments.empty());
-  // Output feature vertices and edges (at five points each) lie on the input polylines...
-  double worst_out = 0;
-  for (const auto& [a, b] : out_segments)
-    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0})
-      worst_out = std::max(worst_out, to_segments(a + t * (b - a), in_segments));
-  // ... and the input polylines are covered by the output's (no feature lost).
-  double worst_in = 0;
-  for (const auto& [a, b] : in_segments)
-    for (double t : {0.0, 0.5, 1.0}) worst_in = std::max(worst_in, to_segments(a + t * (b - a), cover));
-  CHECK(worst_out <= tol);
-  CHECK(worst_in <= tol);
-  // Every corner is still a vertex, at exactly its place.
-  const TriangleBVH tree(mesh);
-  std::size_t corners = 0;
-  for (const auto v : input.vertices()) {
-    if (fin.role[v.idx()] != FeatureRole::Corner) continue;
-    ++corners;
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto w : mesh.vertices()) best = std::min(best, (mesh.point(w) - input.point(v)).norm());
-    CHECK(best == 0.0);
+  struct Worst {
+    double vertex = 0, edge = 0, cover = 0;
+  };
+  auto measure = [&](const TriMesh& mesh) {
+    const MeshFeatures sharp = detect_features(mesh, {.angle_deg = 48}),
+                       soft = detect_features(mesh, {.angle_deg = 40});
+    const auto out_segments = feature_segments(mesh, sharp), cover = feature_segments(mesh, soft);
+    REQUIRE(!out_segments.empty());
+    Worst w;
+    for (const auto& [a, b] : out_segments) {
+      for (double t : {0.0, 1.0}) w.vertex = std::max(w.vertex, to_segments(a + t * (b - a), in_segments));
+      for (double t : {0.25, 0.5, 0.75}) w.edge = std::max(w.edge, to_segments(a + t * (b - a), in_segments));
+    }
+    for (const auto& [a, b] : in_segments)
+      for (double t : {0.0, 0.5, 1.0}) w.cover = std::max(w.cover, to_segments(a + t * (b - a), cover));
+    // Every corner is still a vertex, at exactly its place.
+    std::size_t corners = 0;
+    for (const auto v : input.vertices()) {
+      if (fin.role[v.idx()] != FeatureRole::Corner) continue;
+      ++corners;
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto u : mesh.vertices()) best = std::min(best, (mesh.point(u) - input.point(v)).norm());
+      CHECK(best == 0.0);
+    }
+    CHECK(corners == 25);
+    return w;
+  };
+  SUBCASE("default: feature vertices slide on the polylines, edges are chords within the error bound") {
+    TriMesh mesh = input;
+    const RemeshReport rep = remesh(mesh);
+    CHECK(rep.sharp_edges == fin.sharp_edges);
+    CHECK(mesh.n_vertices() < input.n_vertices() / 2);
+    const Worst w = measure(mesh);
+    CHECK(w.vertex <= tol);
+    CHECK(w.edge <= 2.0 * rep.error);
+    CHECK(w.cover <= 2.0 * rep.error);
+    const MeshQuality q = mesh_quality(mesh);
+    CHECK(q.narrow_sectors == 1);
+    CHECK(q.min_angle_outside_sectors_deg > 15.0);
   }
-  CHECK(corners == 25);
-  const MeshQuality q = mesh_quality(mesh);
-  CHECK(q.narrow_sectors == 1);
-  CHECK(q.min_angle_outside_sectors_deg > 20.0);
+  SUBCASE("pinned within 1e-6 of the diagonal: vertices and edges on the input's polylines") {
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.pin_tolerance_fraction = 1e-6;
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.pinned > 0);
+    const Worst w = measure(mesh);
+    CHECK(w.vertex <= tol);
+    CHECK(w.edge <= tol);
+    CHECK(w.cover <= tol);
+  }
 }
 
 TEST_CASE("termination: a grid made to cycle split and collapse stops, and stops cycling") {

@@ -143,12 +143,14 @@ TEST_CASE("fandisk: one connected set of sharp edges, 25 corners and the 19.4 de
   const auto sectors = narrow_feature_sectors(fandisk, f, 25.0 * kPi / 180.0);
   REQUIRE(sectors.size() == 1);
   CHECK(sectors[0].angle * 180.0 / kPi == doctest::Approx(19.38).epsilon(0.005));
-  // Pinning with a zero tolerance keeps every vertex where a polyline bends at all.
+  // By default nothing but the corners is fixed; a zero tolerance pins every vertex where a
+  // polyline bends at all, a coarse one only the strong bends.
+  CHECK(f.pinned == 0);
   std::size_t on_curves = 0;
   for (const auto r : f.role) on_curves += r != FeatureRole::Free;
-  CHECK(f.pinned + f.corners <= on_curves);
-  CHECK(f.pinned + f.corners > on_curves / 2);
-  // A coarse tolerance keeps only the bends.
+  const MeshFeatures all = detect_features(fandisk, {.tolerance = 0.0});
+  CHECK(all.pinned + all.corners <= on_curves);
+  CHECK(all.pinned + all.corners > on_curves / 2);
   const MeshFeatures coarse = detect_features(fandisk, {.tolerance = 0.01 * bounding_box_diagonal(fandisk)});
-  CHECK(coarse.pinned < f.pinned / 3);
+  CHECK(coarse.pinned < all.pinned / 3);
 }

@@ -108,6 +108,7 @@ TEST_CASE("remesh: bad usage exits 2 with a sentence and writes nothing; --help 
            std::vector<std::string>{"remesh", in, out, "--method", "ar", "--error", "0.01"},
            std::vector<std::string>{"remesh", in, out, "--feature-angle", "200"},
            std::vector<std::string>{"remesh", in, out, "--lambda1", "2"},
+           std::vector<std::string>{"remesh", in, out, "--feature-tolerance", "-0.1"},
            std::vector<std::string>{"remesh", in, out, "--diffusivity", "linear"},
            std::vector<std::string>{"remesh", in, out, "--steps", "0"},
            std::vector<std::string>{"remesh", in, dir / "o.xyz"},

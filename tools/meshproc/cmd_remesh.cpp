@@ -27,7 +27,7 @@ int cmd_remesh(int argc, char** argv) {
   app.name("meshproc remesh");
   std::string in, out, method_name = "adaptive", diffusivity_name = "rational";
   std::optional<int> iterations, steps;
-  std::optional<double> edge_length, error, lambda1;
+  std::optional<double> edge_length, error, lambda1, feature_tolerance;
   std::optional<long long> vertices;
   double feature_angle = 44.0;
   bool repair = false, as_json = false, binary = false, no_quality = false;
@@ -45,6 +45,11 @@ int cmd_remesh(int argc, char** argv) {
   el->excludes(nv)->excludes(er);
   nv->excludes(er);
   app.add_option("--feature-angle", feature_angle, "dihedral angle above which an edge is sharp, degrees (default 44)");
+  app.add_option(
+      "--feature-tolerance", feature_tolerance,
+      "also keep the output's feature edges within this fraction of the bounding-box diagonal of the input's "
+      "feature polylines, by pinning the polyline vertices that needs (default: feature vertices slide on "
+      "the polylines, feature edges are chords within the approximation bound)");
   app.add_option("--steps", steps, "n_MAX, explicit regularization steps per iteration (default 10)");
   app.add_option("--lambda1", lambda1, "AR: weight of the area gap in eq. 2.44, lambda2 = 1 - lambda1 (default 0.5)");
   app.add_option("--diffusivity", diffusivity_name, "AR: eq. 2.41 as 'printed' or 'rational' (default rational)");
@@ -71,6 +76,8 @@ int cmd_remesh(int argc, char** argv) {
     throw UsageError("--edge-length, --vertices and --error apply to --method adaptive and uniform only.");
   if (!(feature_angle > 0 && feature_angle < 180)) throw UsageError("--feature-angle must lie between 0 and 180.");
   if (lambda1 && !(*lambda1 >= 0 && *lambda1 <= 1)) throw UsageError("--lambda1 must lie in [0, 1].");
+  if (feature_tolerance && !(*feature_tolerance >= 0 && *feature_tolerance < 1))
+    throw UsageError("--feature-tolerance must lie in [0, 1).");
   if (diffusivity_name != "printed" && diffusivity_name != "rational")
     throw UsageError("--diffusivity must be 'printed' or 'rational'.");
   require_output_path(out);
@@ -82,6 +89,7 @@ int cmd_remesh(int argc, char** argv) {
   if (lambda1) o.regularization.lambda1 = *lambda1, o.regularization.lambda2 = 1.0 - *lambda1;
   o.regularization.diffusivity = diffusivity_name == "printed" ? Diffusivity::Printed : Diffusivity::Rational;
   o.feature_angle_deg = feature_angle;
+  if (feature_tolerance) o.pin_tolerance_fraction = *feature_tolerance;
   o.quality_pass = !no_quality;
 
   json j = {{"file", in}, {"output", out}, {"method", method_name}};

@@ -59,8 +59,7 @@ std::vector<double> dihedral_angles(const TriMesh& mesh) {
 MeshFeatures detect_features(const TriMesh& mesh, const FeatureOptions& o) {
   if (!(o.angle_deg > 0 && o.angle_deg < 180))
     throw std::invalid_argument("feature angle must be between 0 and 180 degrees");
-  if (!(o.tolerance >= 0) || !std::isfinite(o.tolerance))
-    throw std::invalid_argument("feature tolerance must be a non-negative number");
+  if (!std::isfinite(o.tolerance)) throw std::invalid_argument("the feature tolerance must be a finite number");
   if (o.min_edges < 1) throw std::invalid_argument("the smallest feature must have at least one edge");
   const double threshold = o.angle_deg * kPi / 180.0;
   MeshFeatures f;
@@ -167,6 +166,7 @@ MeshFeatures detect_features(const TriMesh& mesh, const FeatureOptions& o) {
   // Pin the Douglas–Peucker vertices of every polyline (a loop is split at its start and at the
   // vertex farthest from it, both pinned).
   for (const auto& chain : f.polylines) {
+    if (o.tolerance < 0) break;
     std::vector<Vec3> p;
     p.reserve(chain.size());
     for (int i : chain) p.push_back(mesh.point(TriMesh::VertexHandle(i)));

@@ -323,7 +323,7 @@ RegularizationReport regularize(TriMesh& mesh, const RegularizationOptions& o, c
         // total time n_MAX·τ at 1/(2 max|L_ii|) — half way to the weighted centroid — prevents
         // it (guard, not printed).
         const double lmax = (-L.diagonal()).maxCoeff();
-        if (lmax > 0) tau = std::min(tau, 0.5 / (lmax * o.steps));
+        if (o.limit_step && lmax > 0) tau = std::min(tau, 0.5 / (lmax * o.steps));
       }
       Coordinates Xn = X + tau * D;
       // A sliding vertex never passes its feature neighbours: keep it inside the segment.

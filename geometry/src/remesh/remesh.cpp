@@ -80,6 +80,9 @@ class Remesher {
   void choose_sizing();
   Hit closest_in_patch(int patch, const Vec3& p, int hint) const;
   Hit closest_anywhere(const Vec3& p) const;
+  /// Closest point of polyline `chain` to p, searching outwards from segment `seg` while the
+  /// distance falls (the whole polyline when seg < 0); returns the point and sets seg.
+  Vec3 closest_on_chain(int chain, const Vec3& p, int& seg) const;
   int vertex_patch(VH v) const;
 
   bool too_long(VH a, VH b) const {
@@ -123,18 +126,32 @@ class Remesher {
   OpenMesh::VPropHandleT<double> target_;
   OpenMesh::VPropHandleT<std::uint8_t> role_;
   OpenMesh::VPropHandleT<int> hint_;
+  OpenMesh::VPropHandleT<int> chain_, seg_;  // a sliding vertex's polyline and segment hint
   OpenMesh::EPropHandleT<std::uint8_t> feature_;
+  OpenMesh::EPropHandleT<int> echain_;  // a feature edge's polyline
   OpenMesh::FPropHandleT<int> patch_;
+  // The input's feature polylines as point lists (a closed loop repeats its first point).
+  std::vector<std::vector<Vec3>> chains_;
+  std::vector<char> chain_closed_;
 };
 
 void Remesher::prepare() {
   diagonal_ = bounding_box_diagonal(ref_);
   FeatureOptions fo;
   fo.angle_deg = o_.feature_angle_deg;
-  // A quarter of the tolerance: sliding vertices sit within it of the chords, the chords within
-  // it of the polylines.
-  fo.tolerance = 0.25 * o_.feature_tolerance_fraction * diagonal_;
+  // Half the tolerance: sliding vertices stay on the polylines, but an output edge is a chord
+  // between two arbitrary polyline points, which Douglas–Peucker's bound (for the chords between
+  // kept vertices) covers only approximately.
+  fo.tolerance = o_.pin_tolerance_fraction >= 0 ? 0.5 * o_.pin_tolerance_fraction * diagonal_ : -1.0;
   feat_ = detect_features(ref_, fo);
+  chains_.clear();
+  chain_closed_.clear();
+  for (const auto& chain : feat_.polylines) {
+    std::vector<Vec3> pts;
+    for (int i : chain) pts.push_back(ref_.point(VH(i)));
+    chains_.push_back(std::move(pts));
+    chain_closed_.push_back(chain.front() == chain.back());
+  }
   // Patches: faces connected across non-feature edges.
   ref_patch_.assign(ref_.n_faces(), -1);
   int patches = 0;
@@ -291,6 +308,46 @@ int Remesher::vertex_patch(VH v) const {
   return 0;
 }
 
+Vec3 Remesher::closest_on_chain(int chain, const Vec3& p, int& seg) const {
+  const auto& c = chains_[chain];
+  const int n = static_cast<int>(c.size()) - 1;  // segments
+  auto at = [&](int k, double& d) {
+    const Vec3 a = c[k], ab = c[k + 1] - c[k];
+    const double l2 = ab.sqrnorm();
+    const double u = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, ab) / l2, 0.0, 1.0) : 0.0;
+    const Vec3 q = a + u * ab;
+    d = (q - p).sqrnorm();
+    return q;
+  };
+  double best_d = std::numeric_limits<double>::infinity();
+  Vec3 best = p;
+  if (seg < 0 || seg >= n) {
+    for (int k = 0; k < n; ++k) {
+      double d;
+      const Vec3 q = at(k, d);
+      if (d < best_d) best_d = d, best = q, seg = k;
+    }
+    return best;
+  }
+  best = at(seg, best_d);
+  const bool closed = chain_closed_[chain];
+  for (const int dir : {1, -1}) {
+    int k = seg;
+    for (int step = 0; step < n; ++step) {
+      k += dir;
+      if (k < 0 || k >= n) {
+        if (!closed) break;
+        k = (k + n) % n;
+      }
+      double d;
+      const Vec3 q = at(k, d);
+      if (d > best_d) break;
+      best_d = d, best = q, seg = k;
+    }
+  }
+  return best;
+}
+
 std::size_t Remesher::split_long_edges() {
   std::size_t total = 0;
   for (int sweep = 0; sweep < 8; ++sweep) {
@@ -322,13 +379,27 @@ std::size_t Remesher::split_long_edges() {
         hit = closest_anywhere(mid);
         hint = hit.triangle;
       }
-      const VH v = m_.split(e, mid);
+      const int chain = feat ? m_.property(echain_, e) : -1;
+      int seg = -1;
+      Vec3 at = mid;
+      if (chain >= 0) {
+        // On the polyline, not on the chord: start from a sliding end's segment.
+        seg = role(a) == FeatureRole::Slide && m_.property(chain_, a) == chain   ? m_.property(seg_, a)
+              : role(b) == FeatureRole::Slide && m_.property(chain_, b) == chain ? m_.property(seg_, b)
+                                                                                 : -1;
+        at = closest_on_chain(chain, mid, seg);
+      }
+      const VH v = m_.split(e, at);
       m_.property(role_, v) = static_cast<std::uint8_t>(feat ? FeatureRole::Slide : FeatureRole::Free);
       m_.property(target_, v) = hit.triangle >= 0 ? hit.sizing : std::min(ta, tb);
       m_.property(hint_, v) = hint;
+      m_.property(chain_, v) = chain;
+      m_.property(seg_, v) = seg;
       for (const auto h : m_.voh_range(v)) {
         const VH w = m_.to_vertex_handle(h);
-        m_.property(feature_, m_.edge_handle(h)) = static_cast<std::uint8_t>(feat && (w == a || w == b));
+        const bool half = feat && (w == a || w == b);
+        m_.property(feature_, m_.edge_handle(h)) = static_cast<std::uint8_t>(half);
+        m_.property(echain_, m_.edge_handle(h)) = half ? chain : -1;
       }
       for (const auto f : m_.vf_range(v)) {
         bool has_c = false;
@@ -402,19 +473,25 @@ void Remesher::collapse(HH h, const Hit& at) {
   struct Wing {
     VH w;
     bool feat;
+    int chain;
   };
   Wing wings[2];
   int nw = 0;
   for (const HH g : {h, m_.opposite_halfedge_handle(h)}) {
     if (m_.is_boundary(g)) continue;
     const VH w = m_.to_vertex_handle(m_.next_halfedge_handle(g));
-    const HH a = m_.find_halfedge(from, w), b = m_.find_halfedge(to, w);
-    wings[nw++] = {w, (a.is_valid() && feature(m_.edge_handle(a))) || (b.is_valid() && feature(m_.edge_handle(b)))};
+    Wing wing{w, false, -1};
+    for (const HH x : {m_.find_halfedge(from, w), m_.find_halfedge(to, w)})
+      if (x.is_valid() && feature(m_.edge_handle(x)))
+        wing.feat = true, wing.chain = m_.property(echain_, m_.edge_handle(x));
+    wings[nw++] = wing;
   }
   m_.collapse(h);
   for (int k = 0; k < nw; ++k) {
     const HH g = m_.find_halfedge(to, wings[k].w);
-    if (g.is_valid()) m_.property(feature_, m_.edge_handle(g)) = wings[k].feat;
+    if (!g.is_valid()) continue;
+    m_.property(feature_, m_.edge_handle(g)) = wings[k].feat;
+    m_.property(echain_, m_.edge_handle(g)) = wings[k].chain;
   }
   m_.set_point(to, at.point);
   m_.property(target_, to) = at.sizing;
@@ -494,6 +571,14 @@ std::size_t Remesher::flip_edges() {
 
 void Remesher::project_free_vertices(TriMesh& mesh) {
   for (const auto v : mesh.vertices()) {
+    if (role(v) == FeatureRole::Slide) {
+      const int chain = mesh.property(chain_, v);
+      if (chain < 0) continue;
+      int seg = mesh.property(seg_, v);
+      mesh.set_point(v, closest_on_chain(chain, mesh.point(v), seg));
+      mesh.property(seg_, v) = seg;
+      continue;
+    }
     if (role(v) != FeatureRole::Free) continue;
     const Hit hit = closest_in_patch(vpatch_[v.idx()], mesh.point(v), mesh.property(hint_, v));
     if (hit.triangle < 0) continue;
@@ -503,7 +588,7 @@ void Remesher::project_free_vertices(TriMesh& mesh) {
   }
 }
 
-// Free vertices got their targets at the last projection; sliding ones move along chords.
+// Free vertices got their targets at the last projection; sliding ones need the surface's.
 void Remesher::update_targets() {
   for (const auto v : m_.vertices()) {
     if (role(v) != FeatureRole::Slide) continue;
@@ -728,12 +813,31 @@ RemeshReport Remesher::run() {
   m_.add_property(hint_);
   m_.add_property(feature_);
   m_.add_property(patch_);
+  m_.add_property(chain_);
+  m_.add_property(seg_);
+  m_.add_property(echain_);
   for (const auto v : m_.vertices()) {
     m_.property(target_, v) = ref_sizing_.size() ? ref_sizing_[v.idx()] : 0.0;
     m_.property(role_, v) = static_cast<std::uint8_t>(feat_.role[v.idx()]);
     m_.property(hint_, v) = -1;
   }
-  for (const auto e : m_.edges()) m_.property(feature_, e) = feat_.edge[e.idx()];
+  for (const auto e : m_.edges()) {
+    m_.property(feature_, e) = feat_.edge[e.idx()];
+    m_.property(echain_, e) = -1;
+  }
+  for (const auto v : m_.vertices()) m_.property(chain_, v) = m_.property(seg_, v) = -1;
+  for (std::size_t c = 0; c < feat_.polylines.size(); ++c) {
+    const auto& chain = feat_.polylines[c];
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      const HH h = m_.find_halfedge(VH(chain[k]), VH(chain[k + 1]));
+      if (h.is_valid()) m_.property(echain_, m_.edge_handle(h)) = static_cast<int>(c);
+      for (const int i : {chain[k], chain[k + 1]})
+        if (feat_.role[i] == FeatureRole::Slide) {
+          m_.property(chain_, VH(i)) = static_cast<int>(c);
+          m_.property(seg_, VH(i)) = static_cast<int>(k);
+        }
+    }
+  }
   for (const auto f : m_.faces()) {
     m_.property(patch_, f) = ref_patch_[f.idx()];
     for (const auto v : m_.fv_range(f)) m_.property(hint_, v) = f.idx();
@@ -800,6 +904,9 @@ RemeshReport Remesher::run() {
   m_.remove_property(hint_);
   m_.remove_property(feature_);
   m_.remove_property(patch_);
+  m_.remove_property(chain_);
+  m_.remove_property(seg_);
+  m_.remove_property(echain_);
   m_.garbage_collection();
   m_.update_normals();
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

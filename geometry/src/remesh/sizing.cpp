@@ -111,6 +111,27 @@ Eigen::VectorXd curvature_sizing(const TriMesh& mesh, const MeshFeatures& f, con
       if (count) l[kept[k]] = std::clamp(std::min(l[kept[k]], sum / count), o.min_length, o.max_length);
     }
   }
+  // Bands: a face whose three vertices lie on feature curves while one of its edges does not
+  // spans a strip between two curves (or a wedge at a corner); its triangles can only be well
+  // shaped if the edges along the curves are about as long as the strip is wide.
+  for (const auto fh : mesh.faces()) {
+    bool all_on = true, spans = false;
+    Vec3 p[3];
+    int idx[3], k = 0;
+    for (const auto v : mesh.fv_range(fh)) {
+      all_on = all_on && f.role[v.idx()] != FeatureRole::Free;
+      idx[k] = v.idx();
+      p[k++] = mesh.point(v);
+    }
+    if (!all_on) continue;
+    for (const auto h : mesh.fh_range(fh)) spans = spans || !f.edge[mesh.edge_handle(h).idx()];
+    if (!spans) continue;
+    const double twice_area = OpenMesh::cross(p[1] - p[0], p[2] - p[0]).norm();
+    const double longest = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+    if (!(longest > 0)) continue;
+    const double width = twice_area / longest;  // the smallest altitude
+    for (int c = 0; c < 3; ++c) l[idx[c]] = std::clamp(std::min(l[idx[c]], 1.2 * width), o.min_length, o.max_length);
+  }
   // Gradation: Dijkstra from the smallest targets, l_j ≤ l_i + γ |X_i − X_j|.
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;

@@ -9,11 +9,11 @@
 // and the points where a polyline turns by more than the feature angle are corners. Corners are
 // never moved or removed by the remesher, so they are never rounded.
 //
-// The remesher keeps the output's feature curves on the input's polylines within a tolerance:
-// each polyline between two corners is simplified by Douglas–Peucker with that tolerance and the
-// kept vertices are pinned (kept and never moved). Every other feature vertex may slide along
-// the straight chord between its pinned neighbours, so the output's feature vertices and edges
-// stay within the tolerance of the input's polylines.
+// The remesher keeps every output feature vertex on the input's polylines: corners stay where
+// they are, the other feature vertices slide along their polyline (projected back onto it) and
+// may be removed along it. Optionally (a non-negative `tolerance`) the vertices that a
+// Douglas–Peucker simplification of each polyline keeps are pinned too (kept and never moved),
+// so that the output's feature edges also stay within the tolerance of the input's polylines.
 #pragma once
 
 #include <cstdint>
@@ -27,7 +27,7 @@ namespace fires::geometry {
 enum class FeatureRole : std::uint8_t {
   Free = 0,    ///< not on a feature: moves in its tangent plane
   Slide = 1,   ///< on a feature polyline: moves along it, may be removed along it
-  Pinned = 2,  ///< a polyline vertex kept by the Douglas–Peucker simplification: fixed
+  Pinned = 2,  ///< a polyline vertex kept by the optional Douglas–Peucker simplification: fixed
   Corner = 3,  ///< polyline end, branch or sharp turn: fixed
 };
 
@@ -35,8 +35,8 @@ struct FeatureOptions {
   double angle_deg = 44.0;  ///< dihedral angle above which an edge is a feature, degrees (0, 180)
   int min_edges = 10;       ///< smallest connected set of sharp edges that is a feature
   /// Douglas–Peucker tolerance for pinning polyline vertices, absolute (mesh units); 0 pins every
-  /// vertex where a polyline bends at all.
-  double tolerance = 0.0;
+  /// vertex where a polyline bends at all; negative pins none (only the corners are fixed).
+  double tolerance = -1.0;
 };
 
 struct MeshFeatures {
@@ -55,7 +55,7 @@ struct MeshFeatures {
 std::vector<double> dihedral_angles(const TriMesh& mesh);
 
 /// Detects the feature edges, corners and pinned vertices. Throws std::invalid_argument for a
-/// feature angle outside (0, 180) or a negative tolerance. Works on meshes with deleted
+/// feature angle outside (0, 180) or a non-finite tolerance. Works on meshes with deleted
 /// elements too (deleted elements are ignored).
 MeshFeatures detect_features(const TriMesh& mesh, const FeatureOptions& options = {});
 

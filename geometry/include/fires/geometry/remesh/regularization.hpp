@@ -23,9 +23,9 @@
 //
 // Guards (documented choices): negative cotangent weights are dropped (w_ij = max(0, cot α +
 // cot β)); a row whose weights all vanish uses uniform weights; τ of eq. 2.48 is capped so that
-// n_MAX·τ ≤ 1/(2 max|L_ii|) (on a nearly regular mesh the printed rule lets the n_MAX steps with
-// the iteration's frozen weights overshoot, and the areas oscillate from iteration to
-// iteration); STEP 1's τ is capped at 100/max|L_wH,ii|. After every explicit step, the
+// n_MAX·τ ≤ 1/(2 max|L_ii|) unless `limit_step` is off (on a nearly regular mesh the printed rule
+// lets the n_MAX steps with the iteration's frozen weights overshoot, and the areas oscillate
+// from iteration to iteration); STEP 1's τ is capped at 100/max|L_wH,ii|. After every explicit step, the
 // vertices of any face whose normal turned by more than 90° or whose area fell below 1e-12 of its
 // previous value are put back, so no step ever flips or collapses a face.
 //
@@ -71,7 +71,10 @@ struct RegularizationOptions {
   /// deciding the scale (docs/thesis-readings.md "Remeshing").
   double curvature_quantile = 1.0;
   double step_fraction = 0.1;  ///< eq. 2.48: largest move per step / Ē
-  double area_step = 10.0;     ///< STEP 1 time step factor: τ = area_step · Ā / max|L_wH A|
+  /// Cap τ so that n_MAX·τ ≤ 1/(2 max|L_ii|) (see the guards above); false: eq. 2.48 alone, as
+  /// printed (Table 2.3).
+  bool limit_step = true;
+  double area_step = 10.0;  ///< STEP 1 time step factor: τ = area_step · Ā / max|L_wH A|
   /// Stop when |Var(A)_i − Var(A)_{i−1}| / Var(A)_0 < tolerance (the §2.2.2 test, made relative
   /// so it does not depend on the mesh's scale); 0 runs every iteration (Table 2.3).
   double tolerance = 0.0;

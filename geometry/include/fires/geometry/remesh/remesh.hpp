@@ -8,7 +8,8 @@
 //             vertices re-projected onto the input surface after every step.
 // Every moved vertex is re-projected onto the input surface (onto the part of it between the
 // same feature curves), so the shape does not drift; sharp features (features.hpp) are kept:
-// corners and pinned polyline vertices never move, feature vertices slide along their chords.
+// corners (and pinned polyline vertices, optionally) never move, the other feature vertices
+// slide along the input's polylines and stay on them.
 //
 // STEP 0, one pass per iteration (targets l_i per vertex, l_e = min(l_a, l_b) per edge):
 //   1. split every edge longer than 4/3 l_e at its midpoint;
@@ -62,7 +63,11 @@ struct RemeshOptions {
   double max_length_factor = 50.0;  ///< l_max = factor · ε
   double gradation = 0.3;           ///< sizing.hpp
   double feature_angle_deg = 44.0;  ///< dihedral angle of a sharp edge (features.hpp)
-  double feature_tolerance_fraction = 1e-6;  ///< pinning tolerance / diagonal (features.hpp)
+  /// Negative (default): only the corners of the feature polylines are fixed, the other feature
+  /// vertices slide along the input's polylines. ≥ 0: also pin the polyline vertices a
+  /// Douglas–Peucker simplification at this fraction of the diagonal keeps (features.hpp), so
+  /// that the output's feature edges stay within it of the input's polylines too.
+  double pin_tolerance_fraction = -1.0;
   /// AR/LF parameters (`method` and `iterations` are set by the remesher). In the STEP 0 loop AR
   /// uses the umbrella weights (ArWeights::Uniform): with the cotangent weights of eq. 1.18 its
   /// tangential part vanishes wherever the sigmoid weights are equal, and the triangles it leaves

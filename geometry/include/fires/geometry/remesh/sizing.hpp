@@ -12,6 +12,9 @@
 //     non-feature neighbours; a pinned vertex or a corner also gets l ≤ the mean length of its
 //     polyline chords to the neighbouring pinned vertices, so the triangles next to a finely
 //     pinned feature are not slivers;
+//   - a face whose three vertices lie on feature curves but which has a non-feature edge spans a
+//     strip between two curves (or a wedge at a corner): its vertices get l ≤ 1.2 × its
+//     smallest altitude (the strip's width), so the strip's triangles are not needles;
 //   - finally the gradation |l_i − l_j| ≤ γ ‖X_i − X_j‖ (shortest-path pass from the small
 //     targets) so that the density changes smoothly and triangles stay well shaped.
 #pragma once
