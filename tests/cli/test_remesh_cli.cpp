@@ -66,9 +66,8 @@ TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output f
   const std::string shared = fires::test::shared_dir();
   if (!shared.empty()) {
     cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
-    cases.push_back({shared + "/meshes/bunny.obj", "unused vertices"});
   } else {
-    MESSAGE("cube_40k-nonmanifold.obj and bunny.obj skipped: ../shared/meshes not found");
+    MESSAGE("cube_40k-nonmanifold.obj skipped: ../shared/meshes not found");
   }
   for (const auto& [input, why] : cases) {
     CAPTURE(input);
@@ -85,6 +84,17 @@ TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output f
       CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);  // one line
       CHECK(entries(out_dir.path()) == 0);                             // no output, no temp file
     }
+  }
+  // A scan is not a defect: bunny's unused vertices are dropped with a notice, no flag needed.
+  if (!shared.empty()) {
+    const Result r = meshproc({"remesh", shared + "/meshes/bunny.obj", out_dir / "bunny.off", "--method", "lf",
+                               "--iterations", "1", "--json"});
+    CAPTURE(r.output);
+    REQUIRE(r.code == 0);
+    CHECK(r.output.find("dropped 1113 unused vertices") != std::string::npos);
+    CHECK(last_json_line(r.output)["dropped_unused_vertices"] == 1113);
+    CHECK(fires::geometry::load_trimesh(out_dir / "bunny.off").mesh.n_vertices() == 35947 - 1113);
+    fs::remove(out_dir / "bunny.off");
   }
   // --repair fixes what it can and says so.
   const Result r = meshproc({"remesh", in_dir / "nan.obj", out_dir / "fixed.off", "--repair", "--method", "uniform"});
