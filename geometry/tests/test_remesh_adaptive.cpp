@@ -20,7 +20,7 @@
 #include "fires/geometry/remesh/remesh_metrics.hpp"
 #include "fires/geometry/remesh/sizing.hpp"
 #include "fires/geometry/simplify/triangle_bvh.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

@@ -12,7 +12,7 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/geometry/remesh/features.hpp"
 #include "fires/geometry/remesh/sizing.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

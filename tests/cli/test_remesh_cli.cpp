@@ -11,7 +11,7 @@
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
 using fires::test::Running;
