@@ -4,3 +4,4 @@ fires_doctest(test_geometry_operators SOURCES test_operators.cpp LIBS fires_geom
 fires_doctest(test_geometry_smoothing SOURCES test_smoothing.cpp LIBS fires_geometry TIMEOUT 300)
 fires_doctest(test_geometry_solvers SOURCES test_solvers.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_iss_polyline_mesh SOURCES test_iss_polyline_mesh.cpp LIBS fires_geometry TIMEOUT 60)
