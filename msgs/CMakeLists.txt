@@ -47,3 +47,4 @@ add_library(fires_msgs
 add_dependencies(fires_msgs fires_msgs_generated)
 target_include_directories(fires_msgs PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(fires_msgs PUBLIC flatbuffers::flatbuffers_shared)
+add_subdirectory(mesh_codec)
