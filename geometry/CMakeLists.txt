@@ -5,6 +5,8 @@ if(geometry_sources)
   add_library(fires_geometry STATIC ${geometry_sources})
   target_include_directories(fires_geometry PUBLIC include)
   target_link_libraries(fires_geometry PUBLIC OpenMeshCore OpenMeshTools Eigen3::Eigen)
+  # ISS session files are JSON.
+  target_link_libraries(fires_geometry PRIVATE nlohmann_json::nlohmann_json)
   # SuiteSparse CHOLMOD (Debian libsuitesparse-dev ships no CMake package): optional, used by
   # the sparse Cholesky solver when present (solvers.hpp: cholmod_available()).
   find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)

@@ -5,3 +5,5 @@ fires_doctest(test_geometry_smoothing SOURCES test_smoothing.cpp LIBS fires_geom
 fires_doctest(test_geometry_solvers SOURCES test_solvers.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_iss_polyline_mesh SOURCES test_iss_polyline_mesh.cpp LIBS fires_geometry TIMEOUT 60)
+fires_doctest(test_iss_insert SOURCES test_iss_insert.cpp LIBS fires_geometry TIMEOUT 60)
+fires_doctest(test_iss_tools SOURCES test_iss_tools.cpp LIBS fires_geometry TIMEOUT 120)
