@@ -7,3 +7,5 @@ fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geome
 fires_doctest(test_iss_polyline_mesh SOURCES test_iss_polyline_mesh.cpp LIBS fires_geometry TIMEOUT 60)
 fires_doctest(test_iss_insert SOURCES test_iss_insert.cpp LIBS fires_geometry TIMEOUT 60)
 fires_doctest(test_iss_tools SOURCES test_iss_tools.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_iss_align SOURCES test_iss_align.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_iss_session SOURCES test_iss_session.cpp LIBS fires_geometry TIMEOUT 120)

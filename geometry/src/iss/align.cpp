@@ -44,18 +44,90 @@ Frame pca(const Points& pts) {
   return f;
 }
 
-// Distances from points to a set of polylines: brute force with per-polyline boxes.
+// Distances from points to the reference curve's polylines (brute force: a curve has a few
+// hundred points).
 struct Reference {
   std::vector<Points> polylines;
-  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q) const {
+  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q, Eigen::Vector3d* tangent = nullptr) const {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& pl : polylines) {
       const auto c = closest_on_polyline(pl, p);
-      if (c.distance < best) best = c.distance, *q = c.point;
+      if (c.distance < best) {
+        best = c.distance;
+        *q = c.point;
+        if (tangent) {
+          const std::size_t i = std::min(c.segment, pl.size() - 2);
+          *tangent = (pl[i + 1] - pl[i]).normalized();
+        }
+      }
     }
     return best;
   }
 };
+
+// One ICP run from M (reference -> objective): closest points on the reference, then a
+// Gauss-Newton step on the residuals across the reference curve (point-to-line, which does not
+// stall when the curves slide along each other), accepted only when the score falls (halving
+// the step up to 6 times). Returns the final mean squared distance on `obj`.
+double icp(const Reference& ref, const Points& obj, Eigen::Isometry3d& M, int max_iterations, double rel_tol,
+           int* iterations) {
+  auto msd = [&](const Eigen::Isometry3d& T) {
+    const Eigen::Isometry3d inv = T.inverse();
+    double sum = 0.0;
+    Eigen::Vector3d q;
+    for (const auto& o : obj) {
+      const double d = ref.closest(inv * o, &q);
+      sum += d * d;
+    }
+    return sum / static_cast<double>(obj.size());
+  };
+  double current = msd(M);
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    const Eigen::Isometry3d inv = M.inverse();
+    Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
+    for (const auto& o : obj) {
+      const Eigen::Vector3d p = inv * o;
+      Eigen::Vector3d q = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::UnitX();
+      ref.closest(p, &q, &t);
+      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - t * t.transpose();
+      Eigen::Matrix<double, 3, 6> J;
+      Eigen::Matrix3d skew;
+      skew << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+      J.leftCols<3>() = -P * skew;  // d(ω × p)/dω = −[p]×
+      J.rightCols<3>() = P;
+      const Eigen::Vector3d r = P * (p - q);
+      JtJ += J.transpose() * J;
+      Jtr += J.transpose() * r;
+    }
+    JtJ += 1e-12 * JtJ.trace() * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 1> x = -JtJ.ldlt().solve(Jtr);
+    if (!x.allFinite()) break;
+    bool accepted = false;
+    double step = 1.0, next = current;
+    Eigen::Isometry3d candidate = M;
+    for (int h = 0; h < 7 && !accepted; ++h, step *= 0.5) {
+      const Eigen::Vector3d w = step * x.head<3>();
+      Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+      if (w.norm() > 0) delta.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+      delta.translation() = step * x.tail<3>();
+      candidate = (delta * inv).inverse();
+      next = msd(candidate);
+      accepted = next < current;
+    }
+    if (!accepted) break;
+    const double gain = current - next;
+    M = candidate;
+    current = next;
+    if (gain <= rel_tol * current) {
+      ++it;
+      break;
+    }
+  }
+  if (iterations) *iterations = it;
+  return current;
+}
 
 // Mean squared distance of `obj` from M·ref, and the closest points (in the reference frame).
 double score(const Reference& ref, const Points& obj, const Eigen::Isometry3d& M, Points* closest) {
@@ -153,32 +225,25 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
         starts.push_back(M);
       }
   }
-  // ICP from every start.
+  // ICP from every start, then the best one to convergence.
   double best = std::numeric_limits<double>::infinity();
+  Eigen::Isometry3d best_motion = r.pca_motion;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     Eigen::Isometry3d M = starts[k];
-    Points closest;
-    double prev = score(ref, icp_obj, M, &closest);
-    int it = 0;
-    for (; it < opt.max_icp_iterations; ++it) {
-      const Eigen::Isometry3d next = kabsch(closest, icp_obj);
-      Points c2;
-      const double s = score(ref, icp_obj, next, &c2);
-      if (!(s <= prev)) break;
-      M = next;
-      closest.swap(c2);
-      const bool done = prev - s <= opt.icp_relative_tolerance * std::max(prev, 1e-30);
-      prev = s;
-      if (done) break;
-    }
-    const double full = score(ref, obj, M, nullptr);
-    if (full < best) {
-      best = full;
-      r.motion = M;
+    int its = 0;
+    const double s = icp(ref, icp_obj, M, opt.max_icp_iterations, 1e-6, &its);
+    if (s < best) {
+      best = s;
+      best_motion = M;
       r.icp_start = static_cast<int>(k);
-      r.icp_iterations = it;
+      r.icp_iterations = its;
     }
   }
+  int more = 0;
+  icp(ref, icp_obj, best_motion, 10 * opt.max_icp_iterations, opt.icp_relative_tolerance, &more);
+  r.icp_iterations += more;
+  r.motion = best_motion;
+  best = score(ref, obj, best_motion, nullptr);
   // ICP never ends worse than PCA (each start only improves on the sampled points; guard the
   // full-sample score too).
   if (best > best_pca) {

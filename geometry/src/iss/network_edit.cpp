@@ -129,8 +129,19 @@ std::vector<Crossing> find_crossings(const PolylineMesh& mesh, const Points& c, 
         ++j;
         continue;
       }
+      // A run, bridging gaps of up to 2 ε_int of arc (noise makes the distance flicker around ε_int
+      // at the edges of a shallow crossing).
       std::size_t k = j;
-      while (k + 1 < n && near[k + 1]) ++k;
+      while (true) {
+        while (k + 1 < n && near[k + 1]) ++k;
+        std::size_t g = k + 1;
+        while (g < n && !near[g] && arc[g] - arc[k] <= 2 * eps) ++g;
+        if (g < n && near[g] && arc[g] - arc[k] <= 2 * eps) {
+          k = g;
+          continue;
+        }
+        break;
+      }
       // Best pair within the run: segment-segment distances of the curve's segments around the
       // run against the polyline's segments.
       Run r{e, j, k, {}};
@@ -172,7 +183,7 @@ std::vector<Crossing> find_crossings(const PolylineMesh& mesh, const Points& c, 
   for (std::size_t i = 0; i < runs.size();) {
     std::size_t j = i;
     std::size_t last = runs[i].last;
-    while (j + 1 < runs.size() && runs[j + 1].first <= last + 1) {
+    while (j + 1 < runs.size() && (runs[j + 1].first <= last + 1 || arc[runs[j + 1].first] - arc[last] <= eps)) {
       ++j;
       last = std::max(last, runs[j].last);
     }

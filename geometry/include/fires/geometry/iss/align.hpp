@@ -10,7 +10,9 @@
 //   2. Each candidate's score is the mean squared distance of the C_obj points from the
 //      polyline C′_ref = M C_ref (closest points: the two curves are sampled differently); the
 //      least is the PCA result (the thesis stops here).
-//   3. ICP (point to closest point of C′_ref, Kabsch) refines every remaining candidate; when
+//   3. ICP refines every remaining candidate: closest points of C′_ref, then a Gauss–Newton step
+//      on the residuals across the reference curve (point-to-line ICP, which does not stall when
+//      the curves slide along each other), a step kept only when the score falls; when
 //      PCA is degenerate (two eigenvalues within 20 % of each other, e.g. a nearly round curve)
 //      the candidates rotated about the distinct axis in 30° steps are refined too. The least
 //      final score wins; ICP never ends worse than its start, so never worse than PCA.
@@ -51,8 +53,9 @@ struct AlignResult {
 };
 
 struct AlignOptions {
-  int max_icp_iterations = 60;
-  /// ICP stops when the RMS changes by less than this fraction.
+  /// ICP iterations per start; the best start then runs up to 10 times as many.
+  int max_icp_iterations = 30;
+  /// The best start's ICP stops when the mean squared distance falls by less than this fraction.
   double icp_relative_tolerance = 1e-10;
   /// At most this many objective points enter each ICP iteration (evenly strided).
   std::size_t max_icp_points = 240;
