@@ -9,3 +9,4 @@ fires_doctest(test_iss_insert SOURCES test_iss_insert.cpp LIBS fires_geometry TI
 fires_doctest(test_iss_tools SOURCES test_iss_tools.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_iss_align SOURCES test_iss_align.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_iss_session SOURCES test_iss_session.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_iss_property SOURCES test_iss_property.cpp LIBS fires_geometry TIMEOUT 600)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "network_edit.hpp"
 
@@ -44,24 +45,31 @@ Frame pca(const Points& pts) {
   return f;
 }
 
-// Distances from points to the reference curve's polylines (brute force: a curve has a few
-// hundred points).
+// Closest points of the reference curve's polylines, through a grid (cells of 1/40 of the curve's
+// extent): most ICP queries are near the curve; a far one widens the search.
 struct Reference {
   std::vector<Points> polylines;
-  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q, Eigen::Vector3d* tangent = nullptr) const {
-    double best = std::numeric_limits<double>::infinity();
+  std::unique_ptr<detail::SegmentGrid> grid;
+  double cell = 0.0;
+  void index() {
+    Eigen::Vector3d lo = polylines.front().front(), hi = lo;
+    std::vector<const Points*> ptrs;
     for (const auto& pl : polylines) {
-      const auto c = closest_on_polyline(pl, p);
-      if (c.distance < best) {
-        best = c.distance;
-        *q = c.point;
-        if (tangent) {
-          const std::size_t i = std::min(c.segment, pl.size() - 2);
-          *tangent = (pl[i + 1] - pl[i]).normalized();
-        }
-      }
+      ptrs.push_back(&pl);
+      for (const auto& q : pl) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
     }
-    return best;
+    cell = std::max(0.002, (hi - lo).maxCoeff() / 40.0);
+    grid = std::make_unique<detail::SegmentGrid>(ptrs, cell);
+  }
+  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q, Eigen::Vector3d* tangent = nullptr) const {
+    auto hit = grid->nearest(p, 2 * cell);  // 125 cells
+    if (!std::isfinite(hit.distance)) hit = grid->nearest(p, std::numeric_limits<double>::infinity());
+    *q = hit.point;
+    if (tangent) {
+      const Points& pl = polylines[hit.polyline];
+      *tangent = (pl[hit.segment + 1] - pl[hit.segment]).normalized();
+    }
+    return hit.distance;
   }
 };
 
@@ -179,6 +187,7 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
     ref.polylines.push_back(p);
     ref_points.insert(ref_points.end(), p.begin() + (ref_points.empty() ? 0 : 1), p.end());
   }
+  ref.index();
   // Objective points for ICP iterations (evenly strided).
   Points icp_obj;
   const std::size_t stride = std::max<std::size_t>(1, (obj.size() + opt.max_icp_points - 1) / opt.max_icp_points);
@@ -213,8 +222,13 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
   const bool deg12 = close(fr.eigenvalues(0), fr.eigenvalues(1)) || close(fo.eigenvalues(0), fo.eigenvalues(1));
   const bool deg23 = close(fr.eigenvalues(1), fr.eigenvalues(2)) || close(fo.eigenvalues(1), fo.eigenvalues(2));
   r.degenerate = deg12 || deg23;
+  Points coarse;
+  const std::size_t cstride = std::max<std::size_t>(1, (icp_obj.size() + 59) / 60);
+  for (std::size_t i = 0; i < icp_obj.size(); i += cstride) coarse.push_back(icp_obj[i]);
   if (r.degenerate) {
+    // Rotations about the distinct axis in 30° steps; the four that fit best join the starts.
     const int axis = deg12 ? 2 : 0;
+    std::vector<std::pair<double, Eigen::Isometry3d>> rotated;
     for (int k = 0; k < 4; ++k)
       for (int step = 1; step < 12; ++step) {
         Eigen::Isometry3d M = starts[static_cast<std::size_t>(k)];
@@ -222,16 +236,19 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
         const Eigen::Matrix3d Rz = Eigen::AngleAxisd(step * M_PI / 6.0, ax).toRotationMatrix();
         M.linear() = Rz * M.linear();
         M.translation() = fo.centroid - M.linear() * fr.centroid;
-        starts.push_back(M);
+        rotated.push_back({score(ref, coarse, M, nullptr), M});
       }
+    std::sort(rotated.begin(), rotated.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < 4 && k < rotated.size(); ++k) starts.push_back(rotated[k].second);
   }
-  // ICP from every start, then the best one to convergence.
+  // ICP from every start (a few iterations on a coarse sample of C_obj: enough to tell the
+  // basins apart), then the best one to convergence on the full sample.
   double best = std::numeric_limits<double>::infinity();
   Eigen::Isometry3d best_motion = r.pca_motion;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     Eigen::Isometry3d M = starts[k];
     int its = 0;
-    const double s = icp(ref, icp_obj, M, opt.max_icp_iterations, 1e-6, &its);
+    const double s = icp(ref, coarse, M, opt.max_icp_iterations, 1e-4, &its);
     if (s < best) {
       best = s;
       best_motion = M;
@@ -240,7 +257,7 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
     }
   }
   int more = 0;
-  icp(ref, icp_obj, best_motion, 10 * opt.max_icp_iterations, opt.icp_relative_tolerance, &more);
+  icp(ref, icp_obj, best_motion, 30 * opt.max_icp_iterations, opt.icp_relative_tolerance, &more);
   r.icp_iterations += more;
   r.motion = best_motion;
   best = score(ref, obj, best_motion, nullptr);

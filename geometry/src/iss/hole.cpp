@@ -175,7 +175,7 @@ HoleResult hole_across(const PolylineMesh& mesh, const detail::PreparedCurve& c,
   PolylineMesh& m = r.mesh;
   r.hole_curve = m.new_curve(CurveInfo{sharp ? 1.0f : 0.0f, CurveKind::kDrawn});
   detail::InsertCounts counts;
-  detail::insert_prepared(m, c, r.hole_curve, tol, snap, false, false, counts);
+  detail::insert_prepared(m, c, r.hole_curve, tol, snap, false, false, counts, 2);
   r.crossings = counts.crossings;
   // Faces inside the hole curve: every edge not on the hole curve projects inside it.
   Points loop = c.points;
@@ -203,6 +203,11 @@ HoleResult hole_across(const PolylineMesh& mesh, const detail::PreparedCurve& c,
                          "the hole curve must run inside the surface all round (part of it runs outside "
                          "the faces or does not separate the hole from the rest).");
   detail::remove_unused(m, rules::kHole, "this hole");
+  for (FaceIndex f = 0; f < m.n_faces(); ++f)
+    if (m.face(f).edges.size() < 3)
+      throw IssRejection(rules::kRule1,
+                         "rule 1: the hole curve crosses a polyline twice outside the hole and would "
+                         "leave a two-sided face; draw the hole across different polylines.");
   detail::dissolve_split_points(m);
   return r;
 }
@@ -220,8 +225,9 @@ HoleResult create_hole(const PolylineMesh& mesh, const CurveInput& hole, const I
                        "the hole curve is " + mm(c.length) + " long, shorter than " + mm(6 * tol.intersect) + ".");
   // Zero or more crossings?
   bool touches = false;
+  const detail::SegmentGrid grid(mesh, 2 * tol.intersect);
   for (const auto& p : c.points)
-    if (detail::distance_to_network(mesh, p) <= tol.intersect) {
+    if (grid.nearest(p, tol.intersect).distance <= tol.intersect) {
       touches = true;
       break;
     }

@@ -26,10 +26,13 @@ void start_far_from_network(const PolylineMesh& mesh, PreparedCurve& c, const Is
   const std::size_t n = c.points.size();
   std::size_t best = 0;
   double best_d = -1.0;
-  const std::size_t step = std::max<std::size_t>(1, n / 200);
-  for (std::size_t i = 0; i < n; i += step) {
-    const double d = distance_to_network(mesh, c.points[i]);
+  // The farthest point, distances capped at 4 ε_int (any point beyond 2 ε_int will do).
+  const double cap = 4 * tol.intersect;
+  const SegmentGrid grid(mesh, 2 * tol.intersect);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = std::min(cap, grid.nearest(c.points[i], cap).distance);
     if (d > best_d) best_d = d, best = i;
+    if (d >= cap) break;
   }
   if (best_d <= tol.intersect)
     throw IssRejection(rules::kRunsAlong,
@@ -40,6 +43,20 @@ void start_far_from_network(const PolylineMesh& mesh, PreparedCurve& c, const Is
   for (auto& k : c.corners) k = (k + n - best) % n;
   std::sort(c.corners.begin(), c.corners.end());
 }
+
+}  // namespace
+
+// The face's boundary points and `pts` have overlapping boxes (inflated by `pad`).
+bool boxes_overlap(const PolylineMesh& mesh, FaceIndex f, const Points& pts, double pad) {
+  Eigen::Vector3d lo = pts.front(), hi = lo;
+  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  Eigen::Vector3d flo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), fhi = -flo;
+  for (const auto& fe : mesh.face(f).edges)
+    for (const auto& p : mesh.edge_polyline(fe.edge).points) flo = flo.cwiseMin(p), fhi = fhi.cwiseMax(p);
+  return (lo.array() - pad <= fhi.array()).all() && (flo.array() <= hi.array() + pad).all();
+}
+
+namespace {
 
 // Faces adjacent to a vertex.
 std::set<FaceIndex> faces_at(const PolylineMesh& mesh, VertexIndex v) {
@@ -68,7 +85,8 @@ bool on_boundary(const PolylineMesh& mesh, VertexIndex v) {
 }
 
 // Tries to split the face the piece runs inside. True when done.
-bool try_split(PolylineMesh& mesh, const Piece& p, CurveId id, const IssTolerances& tol, InsertCounts& out) {
+bool try_split(PolylineMesh& mesh, const Piece& p, CurveId id, const IssTolerances& tol, InsertCounts& out,
+               std::size_t min_face_edges) {
   const auto cands = faces_with(mesh, p.va, p.vb);
   FaceIndex best = kNoIndex;
   double best_depth = -1e300;
@@ -78,7 +96,7 @@ bool try_split(PolylineMesh& mesh, const Piece& p, CurveId id, const IssToleranc
   }
   if (best == kNoIndex) return false;
   const auto edges = add_piece(mesh, p.va, p.vb, p.samples, p.corners, id, tol);
-  split_face(mesh, best, p.va, p.vb, edges);
+  split_face(mesh, best, p.va, p.vb, edges, min_face_edges);
   ++out.face_splits;
   return true;
 }
@@ -114,7 +132,7 @@ bool try_split(PolylineMesh& mesh, const Piece& p, CurveId id, const IssToleranc
 }  // namespace
 
 void insert_prepared(PolylineMesh& work, const PreparedCurve& curve_in, CurveId id, const IssTolerances& tol, bool snap,
-                     bool allow_closure, bool allow_new_surface, InsertCounts& out) {
+                     bool allow_closure, bool allow_new_surface, InsertCounts& out, std::size_t min_face_edges) {
   PreparedCurve c = curve_in;
   const double eps = tol.intersect;
   if (work.n_edges() == 0) {
@@ -132,9 +150,10 @@ void insert_prepared(PolylineMesh& work, const PreparedCurve& curve_in, CurveId 
   const std::size_t n = c.points.size();
   if (c.closed) {
     if (crossings.empty()) {
+      Points loop = c.points;
+      loop.push_back(c.points.front());
       for (FaceIndex f = 0; f < work.n_faces(); ++f) {
-        Points loop = c.points;
-        loop.push_back(c.points.front());
+        if (!boxes_overlap(work, f, loop, tol.intersect)) continue;
         if (classify_piece(work, f, loop, tol).inside)
           throw IssRejection(rules::kClosedNoCrossing,
                              "the closed curve lies inside face " + std::to_string(f) +
@@ -192,10 +211,10 @@ void insert_prepared(PolylineMesh& work, const PreparedCurve& curve_in, CurveId 
   }
   std::vector<std::size_t> deferred;
   for (std::size_t k = 0; k < pieces.size(); ++k)
-    if (!try_split(work, pieces[k], id, tol, out)) deferred.push_back(k);
+    if (!try_split(work, pieces[k], id, tol, out, min_face_edges)) deferred.push_back(k);
   for (auto k : deferred) {
     const Piece& p = pieces[k];
-    if (try_split(work, p, id, tol, out)) continue;
+    if (try_split(work, p, id, tol, out, min_face_edges)) continue;
     if (allow_closure && on_boundary(work, p.va) && on_boundary(work, p.vb) && runs_outside(work, p, tol)) {
       // The piece's edges exist only if the closure succeeds; close_across needs them.
       PolylineMesh attempt = work;

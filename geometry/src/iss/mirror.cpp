@@ -71,8 +71,9 @@ MirrorResult mirror(const PolylineMesh& mesh, const CurveInput& input, const Iss
     detail::PreparedCurve probe = closed;
     // A closed curve away from the network and from every face starts a new surface.
     bool far = true;
+    const detail::SegmentGrid grid(m, 2 * tol.intersect);
     for (const auto& p : probe.points)
-      if (detail::distance_to_network(m, p) <= tol.intersect) {
+      if (grid.nearest(p, tol.intersect).distance <= tol.intersect) {
         far = false;
         break;
       }
@@ -80,7 +81,8 @@ MirrorResult mirror(const PolylineMesh& mesh, const CurveInput& input, const Iss
       Points loop = closed.points;
       loop.push_back(loop.front());
       bool inside = false;
-      for (FaceIndex f = 0; f < m.n_faces() && !inside; ++f) inside = detail::classify_piece(m, f, loop, tol).inside;
+      for (FaceIndex f = 0; f < m.n_faces() && !inside; ++f)
+        inside = detail::boxes_overlap(m, f, loop, tol.intersect) && detail::classify_piece(m, f, loop, tol).inside;
       new_surface = !inside;
     }
   }
@@ -139,6 +141,8 @@ MirrorResult mirror(const PolylineMesh& mesh, const CurveInput& input, const Iss
     }
     std::reverse(back.begin(), back.end());
     face.insert(face.end(), back.begin(), back.end());
+    if (vector_area(mc.points).norm() < 0.02 * closed.length * closed.length / (4 * M_PI))
+      throw IssRejection(rules::kMirror, "the mirrored curve encloses almost no area: the half curve hugs its axis.");
     m.add_face(std::move(face));
     ins.boundary = true;
     ins.dissolved = detail::dissolve_split_points(m);

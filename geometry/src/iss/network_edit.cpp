@@ -88,6 +88,99 @@ struct IndexedPolyline {
 
 }  // namespace
 
+namespace {
+std::int64_t cell_of(double x, double cell) { return static_cast<std::int64_t>(std::floor(x / cell)); }
+std::uint64_t cell_key(std::int64_t x, std::int64_t y, std::int64_t z) {
+  // 21 bits per axis (cells of 16 mm cover ±16 km).
+  auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v + (1 << 20)) & 0x1fffff; };
+  return (u(x) << 42) | (u(y) << 21) | u(z);
+}
+}  // namespace
+
+SegmentGrid::SegmentGrid(const std::vector<const Points*>& polylines, double cell) : polylines_(polylines) {
+  build(cell);
+}
+
+SegmentGrid::SegmentGrid(const PolylineMesh& mesh, double cell) {
+  for (const auto& e : mesh.edges()) polylines_.push_back(&mesh.polyline(e.polyline).points);
+  build(cell);
+}
+
+void SegmentGrid::build(double cell) {
+  cell_ = cell;
+  for (std::uint32_t k = 0; k < polylines_.size(); ++k) {
+    const Points& p = *polylines_[k];
+    for (std::uint32_t i = 0; i + 1 < p.size(); ++i) {
+      const auto id = static_cast<std::uint32_t>(segments_.size());
+      segments_.push_back({k, i});
+      const Eigen::Vector3d lo = p[i].cwiseMin(p[i + 1]), hi = p[i].cwiseMax(p[i + 1]);
+      for (auto x = cell_of(lo.x(), cell); x <= cell_of(hi.x(), cell); ++x)
+        for (auto y = cell_of(lo.y(), cell); y <= cell_of(hi.y(), cell); ++y)
+          for (auto z = cell_of(lo.z(), cell); z <= cell_of(hi.z(), cell); ++z) cells_[cell_key(x, y, z)].push_back(id);
+    }
+  }
+  for (std::size_t b = 0; b * 16 < segments_.size(); ++b) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t id = b * 16; id < std::min<std::size_t>(segments_.size(), (b + 1) * 16); ++id) {
+      const auto [k, i] = segments_[id];
+      const Points& p = *polylines_[k];
+      lo = lo.cwiseMin(p[i]).cwiseMin(p[i + 1]);
+      hi = hi.cwiseMax(p[i]).cwiseMax(p[i + 1]);
+    }
+    blocks_.push_back({lo, hi});
+  }
+}
+
+SegmentGrid::Hit SegmentGrid::nearest(const Eigen::Vector3d& q, double max_distance) const {
+  Hit best;
+  if (!(max_distance <= 16 * cell_)) {  // a far reach (or unbounded): blocks nearest first
+    std::vector<std::pair<double, std::size_t>> order;
+    order.reserve(blocks_.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const Eigen::Vector3d d = (blocks_[b].first - q).cwiseMax(q - blocks_[b].second).cwiseMax(0.0);
+      order.push_back({d.norm(), b});
+    }
+    std::sort(order.begin(), order.end());
+    for (const auto& [lower, b] : order) {
+      if (lower >= best.distance) break;
+      const std::size_t end = std::min<std::size_t>(segments_.size(), (b + 1) * 16);
+      for (std::size_t id = b * 16; id < end; ++id) {
+        const auto [k, i] = segments_[id];
+        const Points& p = *polylines_[k];
+        const Eigen::Vector3d d = p[i + 1] - p[i];
+        const double l2 = d.squaredNorm();
+        const double t = l2 > 0 ? std::clamp((q - p[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
+        const Eigen::Vector3d c = p[i] + t * d;
+        const double dist = (c - q).norm();
+        if (dist < best.distance) best = {dist, k, i, t, c};
+      }
+    }
+    if (!(best.distance <= max_distance)) best = Hit{};
+    return best;
+  }
+  const auto x0 = cell_of(q.x() - max_distance, cell_), x1 = cell_of(q.x() + max_distance, cell_);
+  const auto y0 = cell_of(q.y() - max_distance, cell_), y1 = cell_of(q.y() + max_distance, cell_);
+  const auto z0 = cell_of(q.z() - max_distance, cell_), z1 = cell_of(q.z() + max_distance, cell_);
+  for (auto x = x0; x <= x1; ++x)
+    for (auto y = y0; y <= y1; ++y)
+      for (auto z = z0; z <= z1; ++z) {
+        const auto it = cells_.find(cell_key(x, y, z));
+        if (it == cells_.end()) continue;
+        for (auto id : it->second) {
+          const auto [k, i] = segments_[id];
+          const Points& p = *polylines_[k];
+          const Eigen::Vector3d d = p[i + 1] - p[i];
+          const double l2 = d.squaredNorm();
+          const double t = l2 > 0 ? std::clamp((q - p[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
+          const Eigen::Vector3d c = p[i] + t * d;
+          const double dist = (c - q).norm();
+          if (dist < best.distance) best = {dist, k, i, t, c};
+        }
+      }
+  if (best.distance > max_distance) best = Hit{};
+  return best;
+}
+
 double distance_to_network(const PolylineMesh& mesh, const Eigen::Vector3d& p, EdgeIndex* edge) {
   double best = std::numeric_limits<double>::infinity();
   for (EdgeIndex e = 0; e < mesh.n_edges(); ++e) {
@@ -357,9 +450,10 @@ PieceInFace classify_piece(const PolylineMesh& mesh, FaceIndex f, const Points& 
   const double L = arc.back(), eps = tol.intersect;
   std::vector<double> depths;
   double max_height = 0.0;
+  const std::size_t stride = std::max<std::size_t>(1, piece.size() / 48);  // depth statistics need few samples
   for (std::size_t i = 0; i < piece.size(); ++i) {
     max_height = std::max(max_height, std::abs(fp.plane.height(piece[i])));
-    if (arc[i] >= eps && arc[i] <= L - eps)
+    if (i % stride == 0 && arc[i] >= eps && arc[i] <= L - eps)
       depths.push_back(signed_distance_to_polygon(fp.polygon, fp.plane.project(piece[i])));
   }
   if (depths.empty())
@@ -429,7 +523,7 @@ std::string rule1_text(const PolylineMesh& mesh, const std::vector<FaceEdge>& sm
 }  // namespace
 
 FaceIndex split_face(PolylineMesh& mesh, FaceIndex f, VertexIndex va, VertexIndex vb,
-                     const std::vector<FaceEdge>& piece) {
+                     const std::vector<FaceEdge>& piece, std::size_t min_face_edges) {
   const auto es = mesh.face(f).edges;
   const auto vs = mesh.face_vertices(f);
   const std::size_t n = es.size();
@@ -439,8 +533,9 @@ FaceIndex split_face(PolylineMesh& mesh, FaceIndex f, VertexIndex va, VertexInde
   std::vector<FaceEdge> a_to_b, b_to_a;
   for (std::size_t i = ia; i != ib; i = (i + 1) % n) a_to_b.push_back(es[i]);
   for (std::size_t i = ib; i != ia; i = (i + 1) % n) b_to_a.push_back(es[i]);
-  if (a_to_b.size() + piece.size() < 3) throw IssRejection(rules::kRule1, rule1_text(mesh, a_to_b));
-  if (b_to_a.size() + piece.size() < 3) throw IssRejection(rules::kRule1, rule1_text(mesh, b_to_a));
+  if (a_to_b.empty() || b_to_a.empty()) throw IssRejection(rules::kRule1, rule1_text(mesh, {}));
+  if (a_to_b.size() + piece.size() < min_face_edges) throw IssRejection(rules::kRule1, rule1_text(mesh, a_to_b));
+  if (b_to_a.size() + piece.size() < min_face_edges) throw IssRejection(rules::kRule1, rule1_text(mesh, b_to_a));
   std::vector<FaceEdge> l1 = a_to_b, l2 = b_to_a;
   const auto back = reversed_piece(piece);
   l1.insert(l1.end(), back.begin(), back.end());
@@ -534,6 +629,13 @@ std::size_t dissolve_split_points(PolylineMesh& mesh) {
 
 FaceIndex add_boundary(PolylineMesh& mesh, const Points& loop, CurveId id, const IssTolerances& tol) {
   const std::size_t n = loop.size();
+  // A closed curve that doubles back on itself spans no surface.
+  const double L = polyline_length(loop) + (loop.back() - loop.front()).norm();
+  const double area = vector_area(loop).norm();
+  if (area < 0.02 * L * L / (4 * M_PI))
+    throw IssRejection(rules::kBadCurve, "the closed curve encloses almost no area (" + mm(std::sqrt(area)) +
+                                             " square side for " + mm(L) +
+                                             " of length): it doubles back on itself and bounds no surface.");
   std::vector<std::size_t> corners = find_corners(loop, true, tol.corner_arm, tol.corner_angle);
   std::set<std::size_t> corner_set(corners.begin(), corners.end());
   std::vector<std::size_t> splits = corners;

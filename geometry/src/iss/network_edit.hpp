@@ -5,7 +5,10 @@
 // own working copy of the mesh and throw IssRejection.
 #pragma once
 
+#include <cstdint>
+#include <limits>
 #include <optional>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,32 @@ struct Crossing {
   double distance = 0.0;                            ///< |new point − old point|
   std::size_t first = 0, last = 0;                  ///< curve points of the contact run
   CurveId curve = 0;                                ///< curve id of the crossed polyline / vertex
+};
+
+/// A uniform grid over the segments of a set of polylines, for nearest-point queries bounded by
+/// a search radius (the tools ask "is anything within ε_int" for hundreds of points).
+class SegmentGrid {
+ public:
+  SegmentGrid(const std::vector<const Points*>& polylines, double cell);
+  /// Over every edge polyline of a mesh.
+  SegmentGrid(const PolylineMesh& mesh, double cell);
+  struct Hit {
+    double distance = std::numeric_limits<double>::infinity();
+    std::size_t polyline = 0, segment = 0;
+    double t = 0.0;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  };
+  /// The nearest segment point if it lies within `max_distance` (else distance = infinity).
+  Hit nearest(const Eigen::Vector3d& p, double max_distance) const;
+  bool empty() const { return segments_.empty(); }
+
+ private:
+  void build(double cell);
+  std::vector<const Points*> polylines_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> segments_;  // (polyline, segment)
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells_;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> blocks_;  // boxes of 16 consecutive segments
+  double cell_ = 1.0;
 };
 
 /// Distance from p to the nearest polyline of the network (infinity for an empty network).
@@ -77,13 +106,16 @@ struct PieceInFace {
 /// `piece`: the drawn points from va to vb including both ends.
 PieceInFace classify_piece(const PolylineMesh& mesh, FaceIndex f, const Points& piece, const IssTolerances& tol);
 
+/// The face's boundary points and `pts` have overlapping boxes (inflated by `pad`).
+bool boxes_overlap(const PolylineMesh& mesh, FaceIndex f, const Points& pts, double pad);
+
 /// Faces whose vertex list contains both va and vb.
 std::vector<FaceIndex> faces_with(const PolylineMesh& mesh, VertexIndex va, VertexIndex vb);
 
 /// Splits face f by the directed piece va→vb (rule 1 when a side would have fewer than three
 /// edges). Returns the new face.
 FaceIndex split_face(PolylineMesh& mesh, FaceIndex f, VertexIndex va, VertexIndex vb,
-                     const std::vector<FaceEdge>& piece);
+                     const std::vector<FaceEdge>& piece, std::size_t min_face_edges = 3);
 
 /// Closing a surface across a border: va and vb on one boundary loop, the piece va→vb outside
 /// every face. Creates the face(s) on the other side of the border (docs/iss.md "Closing a
@@ -129,8 +161,10 @@ struct InsertCounts {
   std::size_t crossings = 0, face_splits = 0, closure_faces = 0, dissolved = 0;
   bool boundary = false;
 };
+/// `min_face_edges`: the fewest sides a split may leave (rule 1); a hole's curve may cut off
+/// two-sided faces inside it, which the hole removes.
 void insert_prepared(PolylineMesh& work, const PreparedCurve& curve, CurveId id, const IssTolerances& tol, bool snap,
-                     bool allow_closure, bool allow_new_surface, InsertCounts& out);
+                     bool allow_closure, bool allow_new_surface, InsertCounts& out, std::size_t min_face_edges = 3);
 
 /// Removes every edge without faces, then vertices without edges; throws kDelete (via `rule`)
 /// when a vertex is left with one edge (a dangling curve).

@@ -22,8 +22,9 @@ struct Contact {
 std::vector<Contact> contacts(const Points& spine, const Points& profile, double eps) {
   Points closed = profile;
   closed.push_back(profile.front());
+  const detail::SegmentGrid grid({&closed}, 2 * eps);
   std::vector<char> near(spine.size(), 0);
-  for (std::size_t j = 0; j < spine.size(); ++j) near[j] = closest_on_polyline(closed, spine[j]).distance <= eps;
+  for (std::size_t j = 0; j < spine.size(); ++j) near[j] = grid.nearest(spine[j], eps).distance <= eps;
   std::vector<Contact> out;
   for (std::size_t j = 0; j < spine.size();) {
     if (!near[j]) {
@@ -91,9 +92,10 @@ SkinResult skin(const PolylineMesh& mesh, const SkinInput& in, const IssToleranc
   }
   // Away from the existing network.
   if (mesh.n_edges() > 0) {
+    const detail::SegmentGrid grid(mesh, 2 * eps);
     auto touching = [&](const Points& pts, const std::string& what) {
-      for (std::size_t i = 0; i < pts.size(); i += 4)
-        if (detail::distance_to_network(mesh, pts[i]) <= eps)
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (grid.nearest(pts[i], eps).distance <= eps)
           throw IssRejection(rules::kSkin, what +
                                                " touches the existing network; a skinned surface is a new surface "
                                                "(join it with glue).");

@@ -14,8 +14,9 @@
 //      on the residuals across the reference curve (point-to-line ICP, which does not stall when
 //      the curves slide along each other), a step kept only when the score falls; when
 //      PCA is degenerate (two eigenvalues within 20 % of each other, e.g. a nearly round curve)
-//      the candidates rotated about the distinct axis in 30° steps are refined too. The least
-//      final score wins; ICP never ends worse than its start, so never worse than PCA.
+//      the candidates rotated about the distinct axis in 30° steps are scored and the best four
+//      refined too. The least final score wins; ICP never ends worse than its start, so never
+//      worse than PCA.
 // Rejected (kAlign) when the final RMS distance exceeds tol.align_max_rms (not the same curve),
 // the objective curve has too few points, or the reference curve is unknown (kNothingSelected).
 #pragma once
@@ -53,8 +54,9 @@ struct AlignResult {
 };
 
 struct AlignOptions {
-  /// ICP iterations per start; the best start then runs up to 10 times as many.
-  int max_icp_iterations = 30;
+  /// ICP iterations per start (each start stops earlier when an iteration gains less than
+  /// 1e-4 of the score); the best start then runs up to 30 times as many.
+  int max_icp_iterations = 10;
   /// The best start's ICP stops when the mean squared distance falls by less than this fraction.
   double icp_relative_tolerance = 1e-10;
   /// At most this many objective points enter each ICP iteration (evenly strided).
