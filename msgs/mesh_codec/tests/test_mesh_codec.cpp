@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "fires/geometry/iss/session.hpp"
 #include "fires/mesh_codec/polyline_mesh_codec.hpp"
 
 using namespace fires;
@@ -121,4 +122,40 @@ TEST_CASE("malformed messages are one clear error each") {
     m.faces[0]->curves.push_back(77);
     expect_error(m, "names polyline 77");
   }
+}
+
+TEST_CASE("sketched networks round-trip exactly: the sphere of three circles, a holed and glued handle") {
+  using namespace fires::geometry::iss;
+  auto circle = [](Vector3d c, double r, Vector3d a, Vector3d b) {
+    std::vector<Vector3d> p;
+    for (int i = 0; i <= 400; ++i) {
+      const double t = 2 * M_PI * (i % 400) / 400.0 + 0.3;
+      p.push_back(c + r * (std::cos(t) * a + std::sin(t) * b));
+    }
+    return p;
+  };
+  IssSession s;
+  const Vector3d o(0, 0, 0.6), X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
+  for (const auto& p : {circle(o, 0.1, X, Y), circle(o, 0.1, X, Z), circle(o, 0.1, Y, Z)})
+    REQUIRE(s.apply(InsertOp{CurveInput(p), std::nullopt}).applied);
+  REQUIRE(s.apply(SharpnessOp{o + Vector3d(0.1, 0, 0), 1.0}).applied);
+  REQUIRE(s.network().n_faces() == 8);
+  CHECK(through_bytes(s.network(), 3) == s.network());
+  // A hole with generated radials in a square.
+  IssSession h;
+  std::vector<Vector3d> sq;
+  for (const auto& c :
+       {Vector3d(0, 0, 0), Vector3d(0.2, 0, 0), Vector3d(0.2, 0.2, 0), Vector3d(0, 0.2, 0), Vector3d(0, 0, 0)})
+    sq.push_back(c);
+  std::vector<Vector3d> dense;
+  for (std::size_t i = 0; i + 1 < sq.size(); ++i)
+    for (int k = 0; k < 100; ++k) dense.push_back(sq[i] + (sq[i + 1] - sq[i]) * (k / 100.0));
+  dense.push_back(sq.back());
+  REQUIRE(h.apply(InsertOp{CurveInput(dense), std::nullopt}).applied);
+  REQUIRE(h.apply(HoleOp{CurveInput(circle({0.1, 0.1, 0}, 0.03, X, Y)), std::nullopt}).applied);
+  const auto back = through_bytes(h.network(), 9);
+  CHECK(back == h.network());
+  std::size_t generated = 0;
+  for (const auto& [id, info] : back.curves()) generated += info.kind == CurveKind::kGenerated ? 1 : 0;
+  CHECK(generated == 4);
 }
