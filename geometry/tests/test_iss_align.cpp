@@ -111,6 +111,7 @@ TEST_CASE("100 seeded rigid motions with 0.5 mm noise: PCA candidates, reflectio
     const Eigen::Isometry3d truth = random_motion(rng);
     const Points obj = redraw(ref_ordered, truth, noise, rng);
     const AlignResult r = align_network(sc.mesh, sc.reference, obj, tol);
+    require_valid(r.mesh);
     wins[static_cast<std::size_t>(r.pca_sign_case)]++;
     CHECK(r.reflections_rejected == 4);
     CHECK(r.motion.linear().determinant() == doctest::Approx(1.0).epsilon(1e-12));

@@ -82,12 +82,14 @@ TEST_CASE("undo of any sequence returns the initial session byte-identical; redo
   for (std::size_t k = n; k > 0; --k) {
     const auto out = s.apply(UndoOp{});
     REQUIRE(out.applied);
+    require_valid(s.network());
     CHECK(s.to_json() == states[k - 1]);
   }
   CHECK(s.to_json() == states.front());
   CHECK_FALSE(s.apply(UndoOp{}).applied);
   for (std::size_t k = 1; k <= n; ++k) {
     REQUIRE(s.apply(RedoOp{}).applied);
+    require_valid(s.network());
     CHECK(s.to_json() == states[k]);
   }
   CHECK_FALSE(s.apply(RedoOp{}).applied);
