@@ -220,6 +220,17 @@ TEST_CASE("every message family round-trips and rejects damage") {
     kv->value = "2";
     c.args.push_back(std::move(kv));
     check_family<m::Command>(c);
+    m::CommandT pick;
+    pick.kind = m::CommandKind::SelectNear;
+    pick.name = "select_near";
+    pick.point = std::make_unique<m::Vec3>(0.1, -0.2, 0.75);
+    pick.radius = 0.01;
+    pick.command_id = 7;
+    check_family<m::Command>(pick);
+    m::CommandT tool;
+    tool.kind = m::CommandKind::SelectTool;
+    tool.tool = m::Tool::Navigate;
+    check_family<m::Command>(tool);
   }
   SUBCASE("Diagnostic") {
     m::DiagnosticT d;
