@@ -119,10 +119,17 @@ Outcome Editor::apply(const iss::Operation& op, const std::string& what) {
 
 Outcome Editor::on_curve(const Curve& c, std::int64_t now_ns) {
   const Tool t = (c.tool == Tool::None || c.tool == Tool::Draw) ? tool_ : c.tool;
-  if (t != tool_) {  // the stroke carries a tool the pen selected: it becomes the current one
-    clear_collection();
-    tool_ = t;
-  }
+  if (t == tool_) return on_curve_with(c, t, now_ns);
+  // The stroke carries a tool the pen selected: it becomes the current one.
+  const std::string dropped = collecting();
+  clear_collection();
+  tool_ = t;
+  Outcome out = on_curve_with(c, t, now_ns);
+  if (!dropped.empty()) out.diagnostics.insert(out.diagnostics.begin(), warn("cancelled", "dropped " + dropped));
+  return out;
+}
+
+Outcome Editor::on_curve_with(const Curve& c, Tool t, std::int64_t now_ns) {
   const bool tap = length(c.points) < p_.tap_length;
   if (c.points.empty()) return {false, {warn("ignored", "an empty curve arrived; draw it again")}};
   const iss::CurveInput in(c.points, c.sharp);

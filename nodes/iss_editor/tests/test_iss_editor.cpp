@@ -191,6 +191,11 @@ TEST_CASE(
   ed.on_curve(c1, 0);
   CHECK(codes(ed.on_pen_cancel(0)) == "cancelled;");
   CHECK(ed.session().network().stats().components == 2);
+  // A curve stamped with another tool by the pen switches to it and drops the collection.
+  ed.on_curve(c1, 0);
+  CHECK(codes(ed.on_curve(tap({0, 0.06, 0}, Tool::Delete), 0)) == "cancelled;applied;");
+  CHECK(ed.tool() == Tool::Delete);
+  CHECK(ed.session().network().stats().components == 1);  // the lower disk is gone
 }
 
 TEST_CASE("skin state machine: closed profiles, then two open spines -> a tube at the second spine") {

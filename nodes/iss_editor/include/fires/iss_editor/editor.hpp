@@ -141,6 +141,7 @@ class Editor {
   };
   void clear_collection();
   Outcome apply(const geometry::iss::Operation& op, const std::string& what);
+  Outcome on_curve_with(const Curve& c, Tool t, std::int64_t now_ns);
   Outcome collect(const Curve& c, Tool t, bool tap, std::int64_t now_ns);
   Outcome pick(const Eigen::Vector3d& point, double radius, std::int64_t now_ns);
   Outcome try_complete(bool confirmed);
