@@ -11,7 +11,8 @@
 #include <filesystem>
 #include <sstream>
 
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 namespace fs = std::filesystem;
 using fires::test::Running;

@@ -7,7 +7,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using nlohmann::json;
