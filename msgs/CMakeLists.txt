@@ -49,3 +49,4 @@ target_include_directories(fires_msgs PUBLIC include ${CMAKE_BINARY_DIR}/generat
 target_link_libraries(fires_msgs PUBLIC flatbuffers::flatbuffers_shared)
 
 fires_doctest(test_msgs_codec SOURCES tests/test_codec.cpp LIBS fires_msgs)
+add_subdirectory(mesh_codec)

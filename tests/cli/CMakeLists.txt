@@ -5,3 +5,6 @@ fires_doctest(test_simplify_cli SOURCES test_simplify_cli.cpp LIBS fires_geometr
 add_dependencies(test_simplify_cli simplify simplify-check)
 fires_doctest(test_remesh_cli SOURCES test_remesh_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(test_remesh_cli meshproc)
+# fires-iss: scripted sketching sessions and session files (issue 14).
+fires_doctest(test_iss_cli SOURCES test_iss_cli.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
+add_dependencies(test_iss_cli fires-iss)
