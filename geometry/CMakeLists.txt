@@ -17,6 +17,13 @@ if(geometry_sources)
   else()
     message(STATUS "fires_geometry: CHOLMOD not found, sparse Cholesky uses Eigen SimplicialLDLT")
   endif()
+  # OpenSubdiv 3.5 (Debian libosd-dev) for Catmull-Clark with creases: its CMake package names a
+  # static libosdCPU.a that Debian does not ship, so find_package(OpenSubdiv) fails; link the
+  # shared library directly. Required: the reconstruction's subdivision needs it.
+  find_path(OPENSUBDIV_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+  find_library(OPENSUBDIV_CPU_LIBRARY osdCPU REQUIRED)
+  target_include_directories(fires_geometry SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+  target_link_libraries(fires_geometry PRIVATE ${OPENSUBDIV_CPU_LIBRARY})
 else()
   add_library(fires_geometry INTERFACE)
   target_include_directories(fires_geometry INTERFACE include)

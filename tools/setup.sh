@@ -26,7 +26,7 @@ packages=(
   libopenmesh-dev libbluetooth-dev libv4l-dev flatbuffers-compiler libflatbuffers-dev
   libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth libxwiimote-dev
-  clang libclang-rt-14-dev procps
+  clang libclang-rt-14-dev procps libosd-dev
 )
 missing=()
 for p in "${packages[@]}"; do
