@@ -6,3 +6,4 @@ fires_doctest(test_geometry_solvers SOURCES test_solvers.cpp LIBS fires_geometry
 fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geometry TIMEOUT 120)
 # Surface reconstruction (issue 15): subdivision, V1, V2, the validation table.
 fires_doctest(test_recon_subdivision SOURCES test_recon_subdivision.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_recon_v2 SOURCES test_recon_v2.cpp LIBS fires_geometry TIMEOUT 120)

@@ -1,0 +1,186 @@
+#include "fires/geometry/reconstruction/surface_diffusion.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "fires/geometry/reconstruction/quad_laplacian.hpp"
+#include "fires/geometry/reconstruction/sharpness.hpp"
+
+namespace fires::geometry {
+
+namespace {
+
+void check_options(const SurfaceDiffusionOptions& o) {
+  if (!(o.sigma > 0)) throw std::invalid_argument("surface diffusion: sigma must be positive");
+  if (!(o.tau > 0)) throw std::invalid_argument("surface diffusion: tau must be positive");
+  if (!o.hard_constraints && !(o.lambda > 0))
+    throw std::invalid_argument("surface diffusion: lambda must be positive (or use hard constraints)");
+  if (o.n_max < 0) throw std::invalid_argument("surface diffusion: n_max must be >= 0");
+  if (o.outer_iterations < 0) throw std::invalid_argument("surface diffusion: outer_iterations must be >= 0");
+  if (!(o.stop_displacement >= 0)) throw std::invalid_argument("surface diffusion: stop_displacement must be >= 0");
+}
+
+// L_w^s: L̄'s pattern, off-diagonal weights max(w_ij, 0)·K_ij, rows summing to zero; rows and columns
+// of boundary vertices empty (structurally kept, so the pattern never changes).
+SparseMatrix weighted_laplacian(const SparseMatrix& lbar, const std::vector<double>& S,
+                                const std::vector<char>& boundary, double sigma) {
+  SparseMatrix lw = lbar;
+  const double inv_s2 = 1.0 / (sigma * sigma);
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(lw.rows());
+  for (int c = 0; c < lw.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(lw, c); it; ++it) {
+      const int r = static_cast<int>(it.row());
+      if (r == c) continue;
+      double w = std::max(it.value(), 0.0);
+      if (boundary[r] || boundary[c]) w = 0;
+      w *= std::exp(-std::abs(S[r] - S[c]) * inv_s2);
+      it.valueRef() = w;
+      diag[c] += w;
+    }
+  for (int c = 0; c < lw.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator it(lw, c); it; ++it)
+      if (it.row() == c) it.valueRef() = -diag[c];
+  return lw;
+}
+
+}  // namespace
+
+SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
+                                         const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  check_options(options);
+  const int n = mesh.num_vertices();
+  if (constrained.size() != targets.size())
+    throw std::invalid_argument("surface diffusion: constrained vertices and targets differ in number");
+  if (constrained.empty()) throw std::invalid_argument("surface diffusion: no constrained vertex (nothing to fit)");
+  for (int c : constrained)
+    if (c < 0 || c >= n) throw std::invalid_argument("surface diffusion: a constrained vertex does not exist");
+  QuadLaplacian lap(mesh);  // validates the face sizes
+  const std::vector<double> S = vertex_sharpness(mesh);
+
+  // Work on a copy scaled to unit bounding-box diagonal (the units of λ, σ, τ).
+  Coordinates X = to_coordinates(mesh.points);
+  Coordinates target = to_coordinates(targets);
+  Eigen::RowVector3d lo = X.colwise().minCoeff(), hi = X.colwise().maxCoeff();
+  lo = lo.cwiseMin(target.colwise().minCoeff());
+  hi = hi.cwiseMax(target.colwise().maxCoeff());
+  const double diagonal = (hi - lo).norm();
+  const Eigen::RowVector3d centre = 0.5 * (lo + hi);
+  const double scale = options.scale_to_unit_diagonal && diagonal > 0 ? 1.0 / diagonal : 1.0;
+  X = ((X.rowwise() - centre) * scale).eval();
+  target = ((target.rowwise() - centre) * scale).eval();
+
+  std::vector<char> is_constrained(n, 0);
+  for (int c : constrained) is_constrained[c] = 1;
+  // Selection S (|X̄₀| × n) as a diagonal mask plus the target rows scattered to vertex order.
+  Eigen::VectorXd mask = Eigen::VectorXd::Zero(n);
+  Coordinates target_full = Coordinates::Zero(n, 3);
+  for (std::size_t k = 0; k < constrained.size(); ++k) {
+    mask[constrained[k]] += 1;  // a vertex listed twice weighs twice (its targets average)
+    target_full.row(constrained[k]) += target.row(k);
+  }
+  for (int i = 0; i < n; ++i)
+    if (mask[i] > 0) target_full.row(i) /= mask[i];
+  std::vector<int> free_index(n, -1), free_vertices;
+  if (options.hard_constraints) {
+    for (int i = 0; i < n; ++i)
+      if (!is_constrained[i]) free_index[i] = static_cast<int>(free_vertices.size()), free_vertices.push_back(i);
+    for (int i = 0; i < n; ++i)
+      if (is_constrained[i]) X.row(i) = target_full.row(i);
+  }
+
+  SolverOptions solver_options;
+  solver_options.kind = options.solver;
+  LinearSolver step_one(solver_options), step_two(solver_options);
+  SurfaceDiffusionReport report;
+  const std::vector<char>& boundary = lap.boundary();
+
+  for (int k = 0; k < options.outer_iterations; ++k) {
+    lap.assemble(X);
+    const SparseMatrix& lbar = lap.Lbar();
+    Eigen::VectorXd H = lap.mean_curvature(X);
+    for (int i = 0; i < n; ++i)
+      if (boundary[i]) H[i] = 0;
+
+    // STEP 1: n_MAX implicit diffusion steps of the scalar mean curvature.
+    if (options.n_max > 0) {
+      const SparseMatrix& lsym = lbar;
+      const SparseMatrix lw = weighted_laplacian(lsym, S, boundary, options.sigma);
+      Eigen::VectorXd dinv(n);
+      if (options.step_one_scaling == StepOneScaling::Geometric) {
+        dinv = 2 * lap.areas();
+      } else {
+        for (int i = 0; i < n; ++i) dinv[i] = -lsym.coeff(i, i);
+        const double mean = dinv.cwiseAbs().mean();
+        for (int i = 0; i < n; ++i) dinv[i] = std::max(dinv[i], 1e-6 * (mean > 0 ? mean : 1.0));
+      }
+      SparseMatrix M1 = -options.tau * lw;
+      for (int i = 0; i < n; ++i) M1.coeffRef(i, i) += dinv[i];
+      step_one.compute_same_pattern(M1, true);
+      for (int s = 0; s < options.n_max; ++s) H = step_one.solve_factorised(Eigen::MatrixXd(dinv.cwiseProduct(H)));
+    }
+
+    // STEP 2: least-squares fit of L̄ X = b (b = −2A H N) and the positional constraints.
+    // b = −2A H N in the normal direction; the tangential part of L̄X is kept as it is (no
+    // tangential force), so vertices do not drift along the surface between iterations.
+    const Coordinates lx = lbar * X;
+    Coordinates b(n, 3);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::RowVector3d N = lap.normals().row(i);
+      const Eigen::RowVector3d tangential = lx.row(i) - lx.row(i).dot(N) * N;
+      b.row(i) = -2 * lap.areas()[i] * H[i] * N + tangential;
+    }
+    // Rows of the curvature term: L = D_u L̄ with eq. 1.16's normalisation D_u = 1/Σ_j w_ij, so
+    // (L X)_i is a length (the δ-coordinate) like the positional term; none at boundary vertices.
+    Eigen::VectorXd row_weight(n);
+    for (int i = 0; i < n; ++i) {
+      const double sum = -lbar.coeff(i, i);
+      row_weight[i] = boundary[i] || !(sum > 0) ? 0.0 : 1.0 / (sum * sum);
+    }
+    const SparseMatrix rl = row_weight.asDiagonal() * lbar;
+    SparseMatrix A2 = SparseMatrix(lbar.transpose()) * rl;
+    Eigen::MatrixXd rhs = SparseMatrix(lbar.transpose()) * Eigen::MatrixXd(row_weight.asDiagonal() * (b - lx));
+    Coordinates delta = Coordinates::Zero(n, 3);
+    if (!options.hard_constraints) {
+      for (int i = 0; i < n; ++i)
+        if (mask[i] > 0) A2.coeffRef(i, i) += options.lambda * mask[i];
+      rhs += options.lambda * Eigen::MatrixXd(mask.asDiagonal() * (target_full - X));
+      A2.makeCompressed();
+      step_two.compute_same_pattern(A2, true);
+      delta = step_two.solve(rhs);
+    } else if (!free_vertices.empty()) {
+      const int nf = static_cast<int>(free_vertices.size());
+      SparseMatrix P(nf, n);
+      std::vector<Eigen::Triplet<double>> t;
+      for (int j = 0; j < nf; ++j) t.emplace_back(j, free_vertices[j], 1.0);
+      P.setFromTriplets(t.begin(), t.end());
+      SparseMatrix Aff = P * A2 * SparseMatrix(P.transpose());
+      Aff.makeCompressed();
+      step_two.compute_same_pattern(Aff, true);
+      const Eigen::MatrixXd df = step_two.solve(P * rhs);
+      for (int j = 0; j < nf; ++j) delta.row(free_vertices[j]) = df.row(j);
+    }
+    if (!delta.allFinite()) throw SolverError("surface diffusion: STEP 2 produced non-finite positions");
+    X += delta;
+    report.displacement.push_back(delta.rowwise().norm().maxCoeff() * (scale > 0 ? 1.0 : 1.0) /
+                                  (options.scale_to_unit_diagonal || diagonal <= 0 ? 1.0 : diagonal));
+    report.outer_iterations = k + 1;
+    if (options.stop_displacement > 0 && report.displacement.back() < options.stop_displacement) break;
+  }
+  lap.assemble(X);
+  report.mean_abs_curvature = lap.mean_curvature(X).cwiseAbs().mean();
+  report.pattern_reuses = step_one.pattern_reuses() + step_two.pattern_reuses();
+  // Back to the mesh's units.
+  X = ((X / scale).rowwise() + centre).eval();
+  target = ((target / scale).rowwise() + centre).eval();
+  for (std::size_t k = 0; k < constrained.size(); ++k)
+    report.max_constraint_residual =
+        std::max(report.max_constraint_residual, (X.row(constrained[k]) - target.row(k)).norm());
+  mesh.points = to_points(X);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace fires::geometry
