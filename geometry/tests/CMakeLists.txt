@@ -8,3 +8,4 @@ fires_doctest(test_iss_polyline_mesh SOURCES test_iss_polyline_mesh.cpp LIBS fir
 # Surface reconstruction (issue 15): subdivision, V1, V2, the validation table.
 fires_doctest(test_recon_subdivision SOURCES test_recon_subdivision.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_recon_v2 SOURCES test_recon_v2.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_recon_pipeline SOURCES test_recon_pipeline.cpp LIBS fires_geometry TIMEOUT 300)

@@ -142,6 +142,8 @@ Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const Catmu
   for (std::size_t i = 0; i < out.vertex_image.size(); ++i) out.vertex_image[i] = static_cast<int>(i);
   out.face_origin.resize(cage.num_faces());
   for (int f = 0; f < cage.num_faces(); ++f) out.face_origin[f] = f;
+  if (options.track_edges)
+    for (const auto& [a, b] : control_mesh_edges(cage)) out.edge_chains.push_back({a, b});
   for (int level = 1; level <= levels; ++level) {
     std::vector<Point> next(refiner->GetLevel(level).GetNumVertices());
     Point* dst = next.data();
@@ -149,6 +151,16 @@ Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const Catmu
     current.swap(next);
     const Far::TopologyLevel& parent = refiner->GetLevel(level - 1);
     for (int& v : out.vertex_image) v = parent.GetVertexChildVertex(v);
+    for (auto& chain : out.edge_chains) {
+      std::vector<int> next;
+      next.reserve(chain.size() * 2);
+      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+        next.push_back(parent.GetVertexChildVertex(chain[k]));
+        next.push_back(parent.GetEdgeChildVertex(parent.FindEdge(chain[k], chain[k + 1])));
+      }
+      next.push_back(parent.GetVertexChildVertex(chain.back()));
+      chain.swap(next);
+    }
     const Far::TopologyLevel& child = refiner->GetLevel(level);
     std::vector<int> origin(child.GetNumFaces());
     for (int f = 0; f < child.GetNumFaces(); ++f) origin[f] = out.face_origin[child.GetFaceParentFace(f)];

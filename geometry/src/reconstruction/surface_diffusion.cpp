@@ -133,11 +133,15 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
       b.row(i) = -2 * lap.areas()[i] * H[i] * N + tangential;
     }
     // Rows of the curvature term: L = D_u L̄ with eq. 1.16's normalisation D_u = 1/Σ_j w_ij, so
-    // (L X)_i is a length (the δ-coordinate) like the positional term; none at boundary vertices.
+    // (L X)_i is a length (the δ-coordinate) like the positional term. None at boundary vertices
+    // (one-sided) and at vertices on sharp curves (S > 0): there the surface has a tangent
+    // discontinuity, its curvature normal is concentrated on the curve and no field value; fitting
+    // it would couple the two sides of the crease (a face bounded by sharp curves then bends by 8 %
+    // of its size instead of staying planar). Those vertices are held by their positional term.
     Eigen::VectorXd row_weight(n);
     for (int i = 0; i < n; ++i) {
       const double sum = -lbar.coeff(i, i);
-      row_weight[i] = boundary[i] || !(sum > 0) ? 0.0 : 1.0 / (sum * sum);
+      row_weight[i] = boundary[i] || S[i] > 0 || !(sum > 0) ? 0.0 : 1.0 / (sum * sum);
     }
     const SparseMatrix rl = row_weight.asDiagonal() * lbar;
     SparseMatrix A2 = SparseMatrix(lbar.transpose()) * rl;

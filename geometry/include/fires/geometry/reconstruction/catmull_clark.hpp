@@ -30,6 +30,8 @@ struct CatmullClarkOptions {
   /// Move the vertices of the last level onto the limit surface (OpenSubdiv limit masks). The
   /// last level must be all quads: true after at least one level, or for an all-quad cage.
   bool project_to_limit = false;
+  /// Fill Refinement::edge_chains.
+  bool track_edges = false;
 };
 
 struct Refinement {
@@ -39,6 +41,9 @@ struct Refinement {
   ControlMesh mesh;
   std::vector<int> vertex_image;  ///< per cage vertex: its child vertex in `mesh`
   std::vector<int> face_origin;   ///< per refined face: the cage face it lies in
+  /// With track_edges: per cage edge (control_mesh_edges order, from its smaller vertex index to the
+  /// larger) the refined vertices along its image, ends included (2^levels + 1 of them).
+  std::vector<std::vector<int>> edge_chains;
 };
 
 /// `levels` (≥ 0) uniform Catmull–Clark steps. Throws MeshInputError when check_control_mesh()

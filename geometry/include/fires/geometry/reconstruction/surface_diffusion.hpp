@@ -10,17 +10,26 @@
 //     the symmetric kernel K_ij = exp(−|S(X_i) − S(X_j)|/σ²) of eq. 6.5 (the row normalisation
 //     Z(i) would break the symmetry the thesis needs for an SPD system; S = vertex sharpness of
 //     sharpness.hpp: crease vertices exchange H only along their crease, smooth regions see sharp
-//     curves as walls). D⁻¹ = diag(Σ_j w_ij) — eq. 1.16's normalisation Σ_j w_ij = 1 — so τ is
-//     dimensionless (StepOneScaling::Geometric uses D⁻¹ = 2A_i instead, τ then in length²).
+//     curves as walls). D⁻¹ = diag(2A_i), the area (mass) matrix of L = D L̄ (eq. 1.19): the
+//     implicit heat step of the Laplace–Beltrami operator, τ in (unit-diagonal length)², so
+//     τ ∈ [0.1, 1] spreads H over the whole smooth region each step (StepOneScaling::Unit takes
+//     eq. 1.16's normalisation D⁻¹ = diag(Σ_j w_ij) instead: τ dimensionless, H spreads a few
+//     rings per step and open surfaces converge far more slowly — an open cylinder is 6 % of r off
+//     after 5 outer iterations, against 0.07 % with the area matrix).
 //   STEP 2 (eqs. 6.4, 6.7, 6.8 as min ‖L X − H⃗‖² + λ‖S X − X̄₀‖²):
-//       (L̄ᵀ L̄ + λ SᵀS) X = L̄ᵀ b + λ Sᵀ X̄₀,   b_i = −2A_i H_i N_i(X),
-//     with L = L̄ (D = I, as the library's flows; L̄X = −2A H⃗ at vertex i) so that λ weighs
-//     positions against curvature on comparable scales; S selects the constrained vertices (those
-//     on user-drawn curves — never the straight generated polylines of §6.4.2) and the fidelity
-//     term pulls X toward X̄₀ (the thesis prints λ(X − X̄₀)). With hard_constraints the constrained
-//     vertices are set to X̄₀ and eliminated instead.
-//   Boundary vertices (one-sided rows: no curvature) take no part in STEP 1 and have no
-//   curvature row in STEP 2; they move through the constraints and their neighbours' rows.
+//       (L̄ᵀ W L̄ + λ SᵀS) X = L̄ᵀ W b + λ Sᵀ X̄₀,   b_i = −2A_i H_i N_i(X),   W = D_u²,
+//     i.e. L = D_u L̄ with eq. 1.16's normalisation D_u = diag(1/Σ_j w_ij): (L X)_i is the
+//     δ-coordinate of vertex i, a length like the positional residual, so λ weighs two squared
+//     lengths (with L̄ alone λ = 1 would barely hold the curves: the sphere's curves drifted 3 % of
+//     R); S selects the constrained vertices (those on user-drawn curves — never the straight
+//     generated polylines of §6.4.2) and the fidelity term pulls X toward X̄₀ (the thesis prints
+//     λ(X − X̄₀)). With hard_constraints the constrained vertices are set to X̄₀ and eliminated.
+//   Boundary vertices (one-sided rows: no curvature) take no part in STEP 1. Boundary vertices and
+//   vertices on sharp curves (S > 0: a tangent discontinuity, whose curvature normal is
+//   concentrated on the curve) have no curvature row in STEP 2, so the two sides of a crease are
+//   fitted independently; they move through their constraints and their neighbours' rows. The
+//   tangential part of L̄X is kept in b (only the normal part is prescribed), so vertices do not
+//   drift along the surface.
 // Outer iteration k recomputes L̄(X^k), A, N and H⁰ = −(L X^k)·N, runs STEP 1 then STEP 2 (solved
 // for the update X^{k+1} − X^k, so a fixed point is reproduced to rounding). The sparsity patterns
 // are fixed by the faces: both systems are analysed once (CHOLMOD ordering + symbolic
@@ -41,8 +50,8 @@
 namespace fires::geometry {
 
 enum class StepOneScaling {
+  Geometric,  ///< D⁻¹ = diag(2 A_i): τ in (unit-diagonal length)² (default)
   Unit,       ///< D⁻¹ = diag(Σ_j w_ij): τ dimensionless
-  Geometric,  ///< D⁻¹ = diag(2 A_i): τ in (unit-diagonal length)²
 };
 
 struct SurfaceDiffusionOptions {
@@ -56,7 +65,7 @@ struct SurfaceDiffusionOptions {
   double stop_displacement = 0;
   bool hard_constraints = false;
   bool scale_to_unit_diagonal = true;
-  StepOneScaling step_one_scaling = StepOneScaling::Unit;
+  StepOneScaling step_one_scaling = StepOneScaling::Geometric;
   SolverKind solver = SolverKind::Auto;
 };
 
