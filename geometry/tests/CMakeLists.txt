@@ -9,3 +9,4 @@ fires_doctest(test_iss_polyline_mesh SOURCES test_iss_polyline_mesh.cpp LIBS fir
 fires_doctest(test_recon_subdivision SOURCES test_recon_subdivision.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_recon_v2 SOURCES test_recon_v2.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_recon_pipeline SOURCES test_recon_pipeline.cpp LIBS fires_geometry TIMEOUT 300)
+fires_doctest(test_recon_validation SOURCES test_recon_validation.cpp LIBS fires_geometry TIMEOUT 600)

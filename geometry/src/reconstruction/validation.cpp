@@ -1,0 +1,57 @@
+#include "fires/geometry/reconstruction/validation.hpp"
+
+#include "fires/geometry/mesh_measures.hpp"
+#include "fires/geometry/metrics.hpp"
+
+namespace fires::geometry {
+
+ValidationRow validate_reconstruction(const SyntheticNetwork& input, const ReconstructionOptions& options,
+                                      const std::string& label) {
+  const Reconstruction r = reconstruct(input.network, options);
+  const TriMesh fine = to_trimesh(input.fine), surface = to_trimesh(r.surface);
+  const double diagonal = bounding_box_diagonal(fine);
+  const DistanceStats a = vertex_to_surface_distance(surface, fine), b = vertex_to_surface_distance(fine, surface);
+  ValidationRow row;
+  row.label = label;
+  row.method = to_string(options.method);
+  row.subdivision = to_string(options.subdivision);
+  row.surface_faces = r.surface.num_faces();
+  row.surface_to_fine_mean = a.mean / diagonal;
+  row.surface_to_fine_max = a.max / diagonal;
+  row.fine_to_surface_mean = b.mean / diagonal;
+  row.fine_to_surface_max = b.max / diagonal;
+  row.seconds = r.stats.seconds;
+  return row;
+}
+
+std::vector<ValidationRow> validation_table(const SyntheticNetwork& input, int steps,
+                                            const ReconstructionOptions& base) {
+  std::vector<ValidationRow> rows;
+  const std::pair<const char*, const char*> v1[] = {
+      {"V1 CC", "cc"}, {"V1 NULISS", "nuliss"}, {"V1 NULISSmod", "nulissmod"}};
+  for (const auto& [label, sub] : v1) {
+    ReconstructionOptions o = base;
+    o.method = ReconstructionMethod::V1;
+    o.subdivision = parse_subdivision(sub, steps);
+    rows.push_back(validate_reconstruction(input, o, label));
+  }
+  ReconstructionOptions o = base;
+  o.method = ReconstructionMethod::V2;
+  o.subdivision.steps = steps;
+  rows.push_back(validate_reconstruction(input, o, "V2"));
+  return rows;
+}
+
+ControlMesh unit_cube_cage() {
+  ControlMesh m;
+  for (int i = 0; i < 8; ++i) m.points.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  m.add_face({0, 2, 3, 1});
+  m.add_face({4, 5, 7, 6});
+  m.add_face({0, 1, 5, 4});
+  m.add_face({2, 6, 7, 3});
+  m.add_face({0, 4, 6, 2});
+  m.add_face({1, 3, 7, 5});
+  return m;
+}
+
+}  // namespace fires::geometry
