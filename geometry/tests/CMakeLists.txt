@@ -4,6 +4,7 @@ fires_doctest(test_recon_subdivision SOURCES test_recon_subdivision.cpp LIBS fir
 fires_doctest(test_recon_v2 SOURCES test_recon_v2.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_recon_pipeline SOURCES test_recon_pipeline.cpp LIBS fires_geometry TIMEOUT 300)
 fires_doctest(test_recon_validation SOURCES test_recon_validation.cpp LIBS fires_geometry TIMEOUT 600)
+fires_doctest(test_recon_export SOURCES test_recon_export.cpp LIBS fires_geometry TIMEOUT 60)
 fires_doctest(test_geometry_mesh_io SOURCES test_mesh_io.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_geometry_operators SOURCES test_operators.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_geometry_smoothing SOURCES test_smoothing.cpp LIBS fires_geometry TIMEOUT 300)

@@ -119,6 +119,8 @@ ControlMesh subdivide(const RefinedMesh& refined, const SubdivisionPlan& plan) {
   throw std::invalid_argument("unknown subdivision scheme");
 }
 
+void check_network(const PolylineMesh& network) { (void)refined_mesh_from_network(network); }
+
 Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOptions& options) {
   const auto start = Clock::now();
   if (options.split_levels < 1 || options.split_levels > 6) throw std::invalid_argument("V2 split levels must be 1..6");

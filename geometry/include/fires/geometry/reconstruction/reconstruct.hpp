@@ -75,6 +75,10 @@ struct Reconstruction {
   ReconstructionStats stats;
 };
 
+/// Throws MeshInputError (one sentence) when the network cannot be reconstructed: it fails
+/// validate(), or it has no face.
+void check_network(const PolylineMesh& network);
+
 /// Reconstructs the surface of a network. Throws MeshInputError (one sentence) for a network that
 /// is invalid or has no face, std::invalid_argument for bad options, SolverError when the V2 flow
 /// or the interpolating cage cannot be solved.
