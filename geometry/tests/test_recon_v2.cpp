@@ -99,6 +99,8 @@ TEST_CASE("quad Laplacian: symmetric, rows sum to zero, H exact on a sphere, zer
   CHECK(H.maxCoeff() < 2 / R * (1 + 2e-3));
   // Meyer's obtuse rule alone would be 37 % off at the valence-3 octant centres; Delaunay
   // diagonals vs both diagonals: both exact here with circumcentric areas.
+  // The matrix-free evaluation agrees with the assembled operator.
+  CHECK((quad_mean_curvature(s.mesh) - H).cwiseAbs().maxCoeff() < 1e-12 * H.cwiseAbs().maxCoeff());
   QuadLaplacian both(s.mesh, QuadTriangulation::BothDiagonals);
   both.assemble(X);
   CHECK(both.mean_curvature(X).maxCoeff() < 2 / R * (1 + 2e-3));

@@ -21,13 +21,15 @@ namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
 
 // A position as OpenSubdiv's primvar interface wants it.
+// A position and one scalar carried along (a per-vertex value refined like a coordinate).
 struct Point {
-  double p[3];
-  void Clear(void* = nullptr) { p[0] = p[1] = p[2] = 0; }
+  double p[4];
+  void Clear(void* = nullptr) { p[0] = p[1] = p[2] = p[3] = 0; }
   void AddWithWeight(const Point& s, double w) {
     p[0] += w * s.p[0];
     p[1] += w * s.p[1];
     p[2] += w * s.p[2];
+    p[3] += w * s.p[3];
   }
 };
 
@@ -93,7 +95,7 @@ std::unique_ptr<Far::TopologyRefiner> make_refiner(const ControlMesh& cage, cons
 }
 
 // The cage of one refiner level, with its sharp edges and corners.
-ControlMesh level_mesh(const Far::TopologyLevel& level, std::vector<Point>&& positions) {
+ControlMesh level_mesh(const Far::TopologyLevel& level, const std::vector<Point>& positions) {
   ControlMesh out;
   out.points.resize(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i)
@@ -122,7 +124,10 @@ ControlMesh level_mesh(const Far::TopologyLevel& level, std::vector<Point>&& pos
 
 }  // namespace
 
-Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const CatmullClarkOptions& options) {
+Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const CatmullClarkOptions& options,
+                                const std::vector<double>* vertex_values) {
+  if (vertex_values && vertex_values->size() != cage.points.size())
+    throw std::invalid_argument("Catmull-Clark: one value per cage vertex is needed");
   if (levels < 0) throw std::invalid_argument("Catmull-Clark: the number of levels must be >= 0");
   check_control_mesh(cage, "Catmull-Clark cage");
   if (options.project_to_limit && levels == 0 && !cage.all_quads())
@@ -135,7 +140,7 @@ Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const Catmu
   }
   std::vector<Point> current(cage.points.size());
   for (std::size_t i = 0; i < cage.points.size(); ++i)
-    current[i] = {{cage.points[i][0], cage.points[i][1], cage.points[i][2]}};
+    current[i] = {{cage.points[i][0], cage.points[i][1], cage.points[i][2], vertex_values ? (*vertex_values)[i] : 0.0}};
   Far::PrimvarRefinerReal<double> primvar(*refiner);
   Refinement out;
   out.vertex_image.resize(cage.points.size());
@@ -174,7 +179,11 @@ Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const Catmu
     if (!osd_error.empty()) throw std::runtime_error("OpenSubdiv limit evaluation failed: " + osd_error);
     current.swap(limit);
   }
-  out.mesh = level_mesh(refiner->GetLevel(levels), std::move(current));
+  out.mesh = level_mesh(refiner->GetLevel(levels), current);
+  if (vertex_values) {
+    out.values.resize(current.size());
+    for (std::size_t i = 0; i < current.size(); ++i) out.values[i] = current[i].p[3];
+  }
   if (levels == 0) {
     // Keep the caller's tags as they are (boundary edges were never creases there).
     out.mesh.creases = cage.creases;
@@ -221,20 +230,28 @@ std::vector<Vec3> limit_positions(const ControlMesh& cage, const CatmullClarkOpt
   return out;
 }
 
-ControlMesh interpolating_cage(const ControlMesh& cage, const CatmullClarkOptions& options) {
+ControlMesh interpolating_cage(const ControlMesh& cage, const CatmullClarkOptions& options,
+                               std::vector<double>* vertex_values) {
+  if (vertex_values && vertex_values->size() != cage.points.size())
+    throw std::invalid_argument("interpolating Catmull-Clark cage: one value per vertex is needed");
   const SparseMatrix M = limit_matrix(cage, options);
   Eigen::SparseLU<SparseMatrix> lu;
   lu.compute(M);
   if (lu.info() != Eigen::Success)
     throw SolverError("interpolating Catmull-Clark cage: the limit-mask matrix is singular");
-  Eigen::MatrixXd X(cage.num_vertices(), 3);
-  for (int i = 0; i < cage.num_vertices(); ++i)
+  const int columns = vertex_values ? 4 : 3;
+  Eigen::MatrixXd X(cage.num_vertices(), columns);
+  for (int i = 0; i < cage.num_vertices(); ++i) {
     for (int c = 0; c < 3; ++c) X(i, c) = cage.points[i][c];
+    if (vertex_values) X(i, 3) = (*vertex_values)[i];
+  }
   const Eigen::MatrixXd P = lu.solve(X);
   if (lu.info() != Eigen::Success || !P.allFinite())
     throw SolverError("interpolating Catmull-Clark cage: the limit-mask system could not be solved");
   ControlMesh out = cage;
   for (int i = 0; i < cage.num_vertices(); ++i) out.points[i] = Vec3(P(i, 0), P(i, 1), P(i, 2));
+  if (vertex_values)
+    for (int i = 0; i < cage.num_vertices(); ++i) (*vertex_values)[i] = P(i, 3);
   return out;
 }
 

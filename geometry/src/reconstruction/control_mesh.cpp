@@ -39,7 +39,8 @@ void check_control_mesh(const ControlMesh& mesh, const std::string& what) {
       throw MeshInputError(sentence(what, "vertex " + std::to_string(i) + " is not finite"));
   }
   // Directed edges: each may appear once (two faces traverse a shared edge in opposite directions).
-  std::map<std::pair<int, int>, int> directed;
+  std::vector<std::pair<int, int>> directed;
+  directed.reserve(mesh.face_vertices.size());
   std::vector<char> used(n, 0);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const auto loop = mesh.face(f);
@@ -54,22 +55,22 @@ void check_control_mesh(const ControlMesh& mesh, const std::string& what) {
         if (loop[j] == v)
           throw MeshInputError(sentence(what, "face " + std::to_string(f) + " repeats vertex " + std::to_string(v)));
       used[v] = 1;
-    }
-    for (std::size_t k = 0; k < loop.size(); ++k) {
-      const auto key = std::make_pair(loop[k], loop[(k + 1) % loop.size()]);
-      if (directed.count(key))
-        throw MeshInputError(sentence(what, "edge " + std::to_string(key.first) + "-" + std::to_string(key.second) +
-                                                " is traversed twice in the same direction (a non-manifold or "
-                                                "inconsistently oriented edge)"));
-      directed[key] = f;
+      directed.emplace_back(v, loop[(k + 1) % loop.size()]);
     }
   }
+  std::sort(directed.begin(), directed.end());
+  const auto twice = std::adjacent_find(directed.begin(), directed.end());
+  if (twice != directed.end())
+    throw MeshInputError(sentence(what, "edge " + std::to_string(twice->first) + "-" + std::to_string(twice->second) +
+                                            " is traversed twice in the same direction (a non-manifold or "
+                                            "inconsistently oriented edge)"));
+  auto has = [&](int a, int b) { return std::binary_search(directed.begin(), directed.end(), std::make_pair(a, b)); };
   for (int i = 0; i < n; ++i)
     if (!used[i]) throw MeshInputError(sentence(what, "vertex " + std::to_string(i) + " belongs to no face"));
   for (const auto& c : mesh.creases) {
     if (!std::isfinite(c.sharpness) || c.sharpness < 0)
       throw MeshInputError(sentence(what, "a crease has a negative or non-finite sharpness"));
-    if (!directed.count({c.a, c.b}) && !directed.count({c.b, c.a}))
+    if (c.a < 0 || c.b < 0 || c.a >= n || c.b >= n || (!has(c.a, c.b) && !has(c.b, c.a)))
       throw MeshInputError(
           sentence(what, "crease " + std::to_string(c.a) + "-" + std::to_string(c.b) + " is not an edge of the mesh"));
   }

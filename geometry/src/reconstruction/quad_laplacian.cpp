@@ -22,6 +22,47 @@ int slot_of(const SparseMatrix& m, int r, int c) {
   return static_cast<int>(it - m.innerIndexPtr());
 }
 
+// Weight of diagonal a-c of quad p[0..3]: 1 when it is the Delaunay diagonal (the angles at b and d,
+// opposite it, sum to less than those at a and c), 0 when b-d is, blended linearly within ±10° of a
+// tie so the operator changes continuously with the shape (a rectangle gets ½ each).
+double diagonal_ac_weight(const Eigen::Vector3d p[4], QuadTriangulation mode) {
+  if (mode == QuadTriangulation::BothDiagonals) return 0.5;
+  constexpr double kBlend = 10.0 * M_PI / 180.0;
+  double angle[4];
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector3d e1 = p[(k + 3) % 4] - p[k], e2 = p[(k + 1) % 4] - p[k];
+    angle[k] = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+  }
+  const double delta = (angle[0] + angle[2]) - (angle[1] + angle[3]);
+  return std::clamp(0.5 + delta / (2 * kBlend), 0.0, 1.0);
+}
+
+// Corner i of triangle (i, j, k): the guarded cotangents at j and k (the weights of edges ik and
+// ij), the circumcentric (Voronoi) dual area of i and Meyer's mixed area of i.
+struct CornerTerms {
+  double cot_j = 0, cot_k = 0, voronoi = 0, mixed = 0;
+};
+CornerTerms corner_terms(const Vec3& pi, const Vec3& pj, const Vec3& pk) {
+  const auto cot = triangle_cotangents(pi, pj, pk);  // at i, j, k
+  CornerTerms c;
+  c.cot_j = cot[1];
+  c.cot_k = cot[2];
+  const double twice = cross(pj - pi, pk - pi).norm();
+  if (!(twice > 0)) return c;
+  const double cj = dot(pi - pj, pk - pj) / twice, ck = dot(pi - pk, pj - pk) / twice;
+  c.voronoi = 0.125 * ((pk - pi).sqrnorm() * cj + (pj - pi).sqrnorm() * ck);
+  if (dot(pj - pi, pk - pi) < 0)
+    c.mixed = 0.25 * twice;  // obtuse at i: half the triangle
+  else if (cj < 0 || ck < 0)
+    c.mixed = 0.125 * twice;  // obtuse elsewhere: a quarter
+  else
+    c.mixed = c.voronoi;
+  return c;
+}
+
+// The circumcentric area where it is not much smaller than the mixed one (see the header).
+double vertex_area(double voronoi, double mixed) { return voronoi >= 0.5 * mixed ? voronoi : mixed; }
+
 }  // namespace
 
 Coordinates to_coordinates(const std::vector<Vec3>& points) {
@@ -95,54 +136,24 @@ void QuadLaplacian::assemble(const Coordinates& x) {
   std::fill(value, value + lbar_.nonZeros(), 0.0);
   area_.setZero();
   voronoi_.setZero();
-  // Weight of diagonal a-c per quad: 1 when it is the Delaunay diagonal (the angles at b and d,
-  // opposite it, sum to less than those at a and c), 0 when b-d is, blended linearly within
-  // ±kBlend of a tie so the operator changes continuously with the shape (a rectangle gets ½ each).
-  constexpr double kBlend = 10.0 * M_PI / 180.0;
   for (std::size_t q = 0; q < quads_.size(); ++q) {
-    const auto& v = quads_[q];
-    if (mode_ == QuadTriangulation::BothDiagonals) {
-      quad_weight_[q] = 0.5;
-      continue;
-    }
-    double angle[4];
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d p = row(x, v[k]), prev = row(x, v[(k + 3) % 4]), next = row(x, v[(k + 1) % 4]);
-      const Eigen::Vector3d e1 = prev - p, e2 = next - p;
-      angle[k] = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
-    }
-    const double delta = (angle[0] + angle[2]) - (angle[1] + angle[3]);
-    quad_weight_[q] = std::clamp(0.5 + delta / (2 * kBlend), 0.0, 1.0);
+    const Eigen::Vector3d p[4] = {row(x, quads_[q][0]), row(x, quads_[q][1]), row(x, quads_[q][2]),
+                                  row(x, quads_[q][3])};
+    quad_weight_[q] = diagonal_ac_weight(p, mode_);
   }
   for (const auto& tri : triangles_) {
     RowTriangle t = tri;
     if (t.quad >= 0) t.weight = t.diagonal == 0 ? quad_weight_[t.quad] : 1.0 - quad_weight_[t.quad];
     if (t.weight == 0) continue;
     const Vec3 pi = to_vec3(row(x, t.i)), pj = to_vec3(row(x, t.j)), pk = to_vec3(row(x, t.k));
-    const auto cot = triangle_cotangents(pi, pj, pk);  // at i, j, k
-    value[t.slot_ij] += t.weight * cot[2];
-    value[t.slot_ik] += t.weight * cot[1];
-    value[t.slot_ii] -= t.weight * (cot[1] + cot[2]);
-    // Circumcentric (Voronoi) dual area of corner i, signed, and Meyer's mixed area as the fallback.
-    const double twice = cross(pj - pi, pk - pi).norm();
-    if (!(twice > 0)) continue;
-    const double cot_j = dot(pi - pj, pk - pj) / twice, cot_k = dot(pi - pk, pj - pk) / twice;
-    const double voronoi = 0.125 * ((pk - pi).sqrnorm() * cot_j + (pj - pi).sqrnorm() * cot_k);
-    double mixed;
-    if (dot(pj - pi, pk - pi) < 0)
-      mixed = 0.25 * twice;  // obtuse at i: half the triangle
-    else if (cot_j < 0 || cot_k < 0)
-      mixed = 0.125 * twice;  // obtuse elsewhere: a quarter
-    else
-      mixed = voronoi;
-    voronoi_[t.i] += t.weight * voronoi;
-    area_[t.i] += t.weight * mixed;
+    const CornerTerms c = corner_terms(pi, pj, pk);
+    value[t.slot_ij] += t.weight * c.cot_k;
+    value[t.slot_ik] += t.weight * c.cot_j;
+    value[t.slot_ii] -= t.weight * (c.cot_j + c.cot_k);
+    voronoi_[t.i] += t.weight * c.voronoi;
+    area_[t.i] += t.weight * c.mixed;
   }
-  // The circumcentric area makes the cotangent H exact on a sphere (to 0.1 % on the 16n octant
-  // meshes, where Meyer's obtuse rule is 37 % off at valence-3 vertices); it is used wherever it
-  // is not much smaller than the mixed area (very obtuse neighbourhoods make it small or negative).
-  for (int i = 0; i < n; ++i)
-    if (voronoi_[i] >= 0.5 * area_[i]) area_[i] = voronoi_[i];
+  for (int i = 0; i < n; ++i) area_[i] = vertex_area(voronoi_[i], area_[i]);
   const double mean = area_.sum() / std::max(1, n);
   const double floor_area = mean > 0 ? 1e-12 * mean : 1e-300;
   for (int i = 0; i < n; ++i) area_[i] = std::max(area_[i], floor_area);
@@ -175,6 +186,85 @@ Eigen::VectorXd QuadLaplacian::mean_curvature(const Coordinates& x) const {
   Eigen::VectorXd h(size());
   for (int i = 0; i < size(); ++i) h[i] = -lx.row(i).dot(normal_.row(i));
   return h;
+}
+
+}  // namespace fires::geometry
+
+namespace fires::geometry {
+
+Eigen::VectorXd quad_mean_curvature(const ControlMesh& mesh, QuadTriangulation mode, std::vector<char>* boundary) {
+  const int n = mesh.num_vertices();
+  std::vector<Eigen::Vector3d> lx(n, Eigen::Vector3d::Zero()), normal(n, Eigen::Vector3d::Zero());
+  std::vector<double> voronoi(n, 0.0), mixed(n, 0.0);
+  auto P = [&](int v) { return Eigen::Vector3d(mesh.points[v][0], mesh.points[v][1], mesh.points[v][2]); };
+  auto triangle = [&](int a, int b, int c, double w) {
+    if (w == 0) return;
+    const int t[3] = {a, b, c};
+    const Vec3 p[3] = {mesh.points[a], mesh.points[b], mesh.points[c]};
+    const auto cot = triangle_cotangents(p[0], p[1], p[2]);  // guarded: the weights
+    const double twice = cross(p[1] - p[0], p[2] - p[0]).norm();
+    double exact[3] = {0, 0, 0}, dots[3];
+    for (int r = 0; r < 3; ++r) {
+      dots[r] = dot(p[(r + 1) % 3] - p[r], p[(r + 2) % 3] - p[r]);
+      if (twice > 0) exact[r] = dots[r] / twice;
+    }
+    for (int r = 0; r < 3; ++r) {
+      const int j = (r + 1) % 3, k = (r + 2) % 3;
+      lx[t[r]] += w * (cot[k] * (P(t[j]) - P(t[r])) + cot[j] * (P(t[k]) - P(t[r])));
+      if (!(twice > 0)) continue;
+      const double vor = 0.125 * ((p[k] - p[r]).sqrnorm() * exact[j] + (p[j] - p[r]).sqrnorm() * exact[k]);
+      const double mix = dots[r] < 0 ? 0.25 * twice : (dots[j] < 0 || dots[k] < 0) ? 0.125 * twice : vor;
+      voronoi[t[r]] += w * vor;
+      mixed[t[r]] += w * mix;
+    }
+  };
+  // Out-neighbours of every vertex (CSR): a directed edge a→b is on the boundary when b→a is absent.
+  std::vector<int> start(n + 1, 0);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.face(f)) ++start[v + 1];
+  for (int i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<int> out(start.back()), fill(start.begin(), start.end() - 1);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const auto loop = mesh.face(f);
+    const int m = static_cast<int>(loop.size());
+    if (m != 3 && m != 4)
+      throw std::invalid_argument("quad_mean_curvature: face " + std::to_string(f) + " is not a triangle or a quad");
+    for (int k = 0; k < m; ++k) out[fill[loop[k]]++] = loop[(k + 1) % m];
+    Eigen::Vector3d area_vector;
+    if (m == 3) {
+      triangle(loop[0], loop[1], loop[2], 1.0);
+      area_vector = 0.5 * (P(loop[1]) - P(loop[0])).cross(P(loop[2]) - P(loop[0]));
+    } else {
+      const Eigen::Vector3d p[4] = {P(loop[0]), P(loop[1]), P(loop[2]), P(loop[3])};
+      const double w = diagonal_ac_weight(p, mode);
+      triangle(loop[0], loop[1], loop[2], w);
+      triangle(loop[0], loop[2], loop[3], w);
+      triangle(loop[0], loop[1], loop[3], 1 - w);
+      triangle(loop[1], loop[2], loop[3], 1 - w);
+      area_vector = 0.5 * (p[2] - p[0]).cross(p[3] - p[1]);
+    }
+    for (int v : loop) normal[v] += area_vector;
+  }
+  std::vector<char> on_boundary(n, 0);
+  for (int a = 0; a < n; ++a)
+    for (int e = start[a]; e < start[a + 1]; ++e) {
+      const int b = out[e];
+      if (std::find(out.begin() + start[b], out.begin() + start[b + 1], a) == out.begin() + start[b + 1])
+        on_boundary[a] = on_boundary[b] = 1;
+    }
+  double total = 0;
+  for (int i = 0; i < n; ++i) total += mixed[i];
+  const double floor_area = total > 0 ? 1e-12 * total / n : 1e-300;
+  Eigen::VectorXd H(n);
+  for (int i = 0; i < n; ++i) {
+    const double area = std::max(vertex_area(voronoi[i], mixed[i]), floor_area);
+    const double len = normal[i].norm();
+    const Eigen::Vector3d N =
+        len > 0 && std::isfinite(len) ? Eigen::Vector3d(normal[i] / len) : Eigen::Vector3d::UnitZ();
+    H[i] = on_boundary[i] ? 0.0 : -lx[i].dot(N) / (2 * area);
+  }
+  if (boundary) *boundary = std::move(on_boundary);
+  return H;
 }
 
 }  // namespace fires::geometry

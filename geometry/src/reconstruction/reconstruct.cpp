@@ -94,25 +94,33 @@ std::string to_string(const SubdivisionPlan& plan) {
   return "?";
 }
 
-ControlMesh subdivide(const RefinedMesh& refined, const SubdivisionPlan& plan) {
+ControlMesh subdivide(const RefinedMesh& refined, const SubdivisionPlan& plan, std::vector<double>* values) {
   switch (plan.scheme) {
-    case SubdivisionScheme::CatmullClark: return catmull_clark(to_control_mesh(refined), plan.steps);
+    case SubdivisionScheme::CatmullClark: {
+      Refinement r = refine_catmull_clark(to_control_mesh(refined), plan.steps, {}, values);
+      if (values) *values = std::move(r.values);
+      return std::move(r.mesh);
+    }
     case SubdivisionScheme::InterpolatingCatmullClark: {
-      const ControlMesh cage = interpolating_cage(to_control_mesh(refined));
+      const ControlMesh cage = interpolating_cage(to_control_mesh(refined), {}, values);
       CatmullClarkOptions o;
       o.project_to_limit = true;
-      return catmull_clark(cage, plan.steps, o);
+      Refinement r = refine_catmull_clark(cage, plan.steps, o, values);
+      if (values) *values = std::move(r.values);
+      return std::move(r.mesh);
     }
     case SubdivisionScheme::Nuliss:
     case SubdivisionScheme::NulissMod: {
       RefinedMesh m = refined;
       const auto variant = plan.scheme == SubdivisionScheme::Nuliss ? NulissVariant::Plain : NulissVariant::Modified;
       for (int s = 0; s < plan.steps; ++s) m = nuliss_step(m, variant);
+      if (values) values->clear();
       return to_control_mesh(m);
     }
     case SubdivisionScheme::Hybrid: {
       RefinedMesh m = refined;
       for (int s = 0; s < plan.nuliss_steps; ++s) m = nuliss_step(m, NulissVariant::Modified);
+      if (values) values->clear();
       return catmull_clark(to_control_mesh(m), plan.steps);
     }
   }
@@ -171,17 +179,21 @@ Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOpti
   }
   r.stats.seconds_refinement = since(t);
   t = Clock::now();
-  r.surface = subdivide(r.refined, options.subdivision);
+  std::vector<double> H;
+  const bool interpolated = options.curvature == CurvatureSource::Interpolated;
+  if (interpolated) {
+    const ControlMesh refined_cage = to_control_mesh(r.refined);
+    const Eigen::VectorXd h = quad_mean_curvature(refined_cage);
+    H.assign(h.data(), h.data() + h.size());
+  }
+  r.surface = subdivide(r.refined, options.subdivision, interpolated ? &H : nullptr);
   bool quads_and_triangles = true;
   for (int f = 0; f < r.surface.num_faces(); ++f) quads_and_triangles &= r.surface.face_size(f) <= 4;
-  if (quads_and_triangles) {
-    QuadLaplacian lap(r.surface);
-    const Coordinates X = to_coordinates(r.surface.points);
-    lap.assemble(X);
-    const Eigen::VectorXd H = lap.mean_curvature(X);
-    r.mean_curvature.assign(H.data(), H.data() + H.size());
-    for (int i = 0; i < H.size(); ++i)
-      if (lap.boundary()[i]) r.mean_curvature[i] = 0;  // one-sided rows: no curvature
+  if (H.size() == r.surface.points.size()) {
+    r.mean_curvature = std::move(H);
+  } else if (quads_and_triangles) {
+    const Eigen::VectorXd h = quad_mean_curvature(r.surface);  // 0 on boundaries (one-sided rows)
+    r.mean_curvature.assign(h.data(), h.data() + h.size());
   } else {
     r.mean_curvature.assign(r.surface.points.size(), 0.0);
   }

@@ -45,6 +45,58 @@ SparseMatrix weighted_laplacian(const SparseMatrix& lbar, const std::vector<doub
   return lw;
 }
 
+// G = L̄ᵀ diag(w) L̄ on a fixed sparsity pattern (L̄ symmetric, as QuadLaplacian's is): the pattern
+// and, per row r of L̄, the value slots of every product L̄_ra w_r L̄_rb are found once, so each
+// outer iteration fills G in O(nnz(G)) instead of a general sparse product.
+class WeightedGram {
+ public:
+  explicit WeightedGram(const SparseMatrix& lbar) {
+    const int n = static_cast<int>(lbar.rows());
+    std::vector<Eigen::Triplet<double>> pattern;
+    for (int r = 0; r < n; ++r)
+      for (SparseMatrix::InnerIterator a(lbar, r); a; ++a)
+        for (SparseMatrix::InnerIterator b(lbar, r); b; ++b) pattern.emplace_back(a.row(), b.row(), 0.0);
+    gram_.resize(n, n);
+    gram_.setFromTriplets(pattern.begin(), pattern.end());
+    gram_.makeCompressed();
+    row_start_.push_back(0);
+    for (int r = 0; r < n; ++r) {
+      for (SparseMatrix::InnerIterator a(lbar, r); a; ++a)
+        for (SparseMatrix::InnerIterator b(lbar, r); b; ++b) slots_.push_back(slot(a.row(), b.row()));
+      row_start_.push_back(static_cast<int>(slots_.size()));
+    }
+    for (int i = 0; i < n; ++i) diagonal_.push_back(slot(i, i));
+  }
+  // G for the current values of L̄ (same pattern as at construction) plus diag(extra).
+  const SparseMatrix& fill(const SparseMatrix& lbar, const Eigen::VectorXd& w, const Eigen::VectorXd& extra) {
+    double* value = gram_.valuePtr();
+    std::fill(value, value + gram_.nonZeros(), 0.0);
+    const int n = static_cast<int>(lbar.rows());
+    std::vector<double> column;
+    for (int r = 0; r < n; ++r) {
+      if (w[r] == 0) continue;
+      column.assign(lbar.valuePtr() + lbar.outerIndexPtr()[r], lbar.valuePtr() + lbar.outerIndexPtr()[r + 1]);
+      const int k = static_cast<int>(column.size());
+      const int* slot = slots_.data() + row_start_[r];
+      for (int a = 0; a < k; ++a) {
+        const double wa = w[r] * column[a];
+        for (int b = 0; b < k; ++b) value[*slot++] += wa * column[b];
+      }
+    }
+    for (int i = 0; i < n; ++i) value[diagonal_[i]] += extra[i];
+    return gram_;
+  }
+
+ private:
+  int slot(Eigen::Index r, Eigen::Index c) const {
+    const int* begin = gram_.innerIndexPtr() + gram_.outerIndexPtr()[c];
+    const int* end = gram_.innerIndexPtr() + gram_.outerIndexPtr()[c + 1];
+    return static_cast<int>(std::lower_bound(begin, end, static_cast<int>(r)) - gram_.innerIndexPtr());
+  }
+  SparseMatrix gram_;
+  std::vector<int> slots_, row_start_, diagonal_;
+};
+
 }  // namespace
 
 SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
@@ -58,6 +110,7 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
   for (int c : constrained)
     if (c < 0 || c >= n) throw std::invalid_argument("surface diffusion: a constrained vertex does not exist");
   QuadLaplacian lap(mesh);  // validates the face sizes
+  WeightedGram gram(lap.Lbar());
   const std::vector<double> S = vertex_sharpness(mesh);
 
   // Work on a copy scaled to unit bounding-box diagonal (the units of λ, σ, τ).
@@ -143,18 +196,16 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
       const double sum = -lbar.coeff(i, i);
       row_weight[i] = boundary[i] || S[i] > 0 || !(sum > 0) ? 0.0 : 1.0 / (sum * sum);
     }
-    const SparseMatrix rl = row_weight.asDiagonal() * lbar;
-    SparseMatrix A2 = SparseMatrix(lbar.transpose()) * rl;
-    Eigen::MatrixXd rhs = SparseMatrix(lbar.transpose()) * Eigen::MatrixXd(row_weight.asDiagonal() * (b - lx));
+    // L̄ is symmetric: L̄ᵀ v = L̄ v.
+    Eigen::MatrixXd rhs = lbar * Eigen::MatrixXd(row_weight.asDiagonal() * (b - lx));
     Coordinates delta = Coordinates::Zero(n, 3);
     if (!options.hard_constraints) {
-      for (int i = 0; i < n; ++i)
-        if (mask[i] > 0) A2.coeffRef(i, i) += options.lambda * mask[i];
+      const SparseMatrix& A2 = gram.fill(lbar, row_weight, options.lambda * mask);
       rhs += options.lambda * Eigen::MatrixXd(mask.asDiagonal() * (target_full - X));
-      A2.makeCompressed();
       step_two.compute_same_pattern(A2, true);
       delta = step_two.solve(rhs);
     } else if (!free_vertices.empty()) {
+      const SparseMatrix& A2 = gram.fill(lbar, row_weight, Eigen::VectorXd::Zero(n));
       const int nf = static_cast<int>(free_vertices.size());
       SparseMatrix P(nf, n);
       std::vector<Eigen::Triplet<double>> t;

@@ -44,12 +44,17 @@ struct Refinement {
   /// With track_edges: per cage edge (control_mesh_edges order, from its smaller vertex index to the
   /// larger) the refined vertices along its image, ends included (2^levels + 1 of them).
   std::vector<std::vector<int>> edge_chains;
+  /// The per-vertex values given to refine_catmull_clark, refined (and limit-projected) like a
+  /// coordinate; empty when none were given.
+  std::vector<double> values;
 };
 
 /// `levels` (≥ 0) uniform Catmull–Clark steps. Throws MeshInputError when check_control_mesh()
 /// rejects the cage, std::invalid_argument for levels < 0 or project_to_limit on a cage that is
 /// not all quads with levels = 0, and std::runtime_error when OpenSubdiv refuses the topology.
-Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const CatmullClarkOptions& options = {});
+/// `vertex_values` (one per cage vertex, optional) are refined with the positions.
+Refinement refine_catmull_clark(const ControlMesh& cage, int levels, const CatmullClarkOptions& options = {},
+                                const std::vector<double>* vertex_values = nullptr);
 /// refine_catmull_clark(...).mesh.
 ControlMesh catmull_clark(const ControlMesh& cage, int levels, const CatmullClarkOptions& options = {});
 
@@ -62,6 +67,9 @@ std::vector<Vec3> limit_positions(const ControlMesh& cage, const CatmullClarkOpt
 /// The cage with control points P solving M P = cage.points (same faces, creases and corners):
 /// its limit surface passes through every point of `cage` at that vertex's limit position. Sparse
 /// LU; throws SolverError when M is singular, std::invalid_argument when the cage is not all quads.
-ControlMesh interpolating_cage(const ControlMesh& cage, const CatmullClarkOptions& options = {});
+/// `vertex_values`, when given, are replaced by their control values the same way (so that their
+/// limit interpolates them too).
+ControlMesh interpolating_cage(const ControlMesh& cage, const CatmullClarkOptions& options = {},
+                               std::vector<double>* vertex_values = nullptr);
 
 }  // namespace fires::geometry

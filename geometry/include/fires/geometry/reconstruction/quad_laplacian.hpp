@@ -82,6 +82,13 @@ class QuadLaplacian {
   std::vector<char> boundary_;
 };
 
+/// H_i = −(L X)_i · N_i of the mesh's own points with the same discretisation as QuadLaplacian,
+/// computed directly (no sparse matrix: for one evaluation on a large surface); 0 at boundary
+/// vertices (one-sided rows), which `boundary` receives when given. Throws std::invalid_argument for
+/// faces other than triangles and quads.
+Eigen::VectorXd quad_mean_curvature(const ControlMesh& mesh, QuadTriangulation mode = QuadTriangulation::Delaunay,
+                                    std::vector<char>* boundary = nullptr);
+
 /// Rows of `points` as an n × 3 matrix and back.
 Coordinates to_coordinates(const std::vector<Vec3>& points);
 std::vector<Vec3> to_points(const Coordinates& x);

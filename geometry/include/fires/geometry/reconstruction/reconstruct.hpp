@@ -45,8 +45,19 @@ SubdivisionPlan parse_subdivision(const std::string& text, int steps = 2);
 /// The text parse_subdivision reads back ("hybrid:1+2", "cc-interp", ...).
 std::string to_string(const SubdivisionPlan& plan);
 
+/// Where the per-vertex mean curvature of the surface comes from.
+enum class CurvatureSource {
+  /// H of the Refined Mesh (quad_laplacian.hpp), refined with the positions by the Catmull–Clark
+  /// schemes (a NULISS or hybrid plan computes it on the surface instead). About a tenth of the
+  /// cost of the exact evaluation on the subdivided surface, and smooth; for colouring.
+  Interpolated,
+  /// quad_mean_curvature of the final surface.
+  Surface,
+};
+
 struct ReconstructionOptions {
   ReconstructionMethod method = ReconstructionMethod::V2;
+  CurvatureSource curvature = CurvatureSource::Interpolated;
   SubdivisionPlan subdivision;
   /// V1: basic refinement steps S; −1 = automatic_basic_refinement_steps (2, or 3 for dense curves).
   int basic_refinement_steps = -1;
@@ -85,7 +96,10 @@ void check_network(const PolylineMesh& network);
 Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOptions& options = {});
 
 /// Runs only the subdivision part on a Refined Mesh (all quads unless the plan is plain cc).
-ControlMesh subdivide(const RefinedMesh& refined, const SubdivisionPlan& plan);
+/// `values` (one per Refined Mesh vertex), when given, are refined with the positions by the cc and
+/// cc-interp schemes and replaced by one value per surface vertex; the NULISS and hybrid schemes
+/// clear them (they carry positions only).
+ControlMesh subdivide(const RefinedMesh& refined, const SubdivisionPlan& plan, std::vector<double>* values = nullptr);
 
 struct CurveDistance {
   double max = 0, mean = 0;

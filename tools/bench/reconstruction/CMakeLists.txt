@@ -1,0 +1,6 @@
+# bench-reconstruction: PolylineMesh → surface (V1, V2) for networks of 10 … 1,000 faces, and the
+# subdivision alone beside OpenSubdiv's own refinement of the same cage, in the same run.
+add_executable(bench-reconstruction bench_reconstruction.cpp)
+target_include_directories(bench-reconstruction SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
+target_link_libraries(bench-reconstruction PRIVATE fires_geometry ${OPENSUBDIV_CPU_LIBRARY} CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
