@@ -4,3 +4,6 @@ add_library(fires_mesh_codec STATIC src/polyline_mesh_codec.cpp)
 target_include_directories(fires_mesh_codec PUBLIC include)
 target_link_libraries(fires_mesh_codec PUBLIC fires_msgs fires_geometry)
 fires_doctest(test_mesh_codec SOURCES tests/test_mesh_codec.cpp LIBS fires_mesh_codec TIMEOUT 60)
+# The reconstruction's surfaces (SurfaceMesh <-> ControlMesh).
+target_sources(fires_mesh_codec PRIVATE src/surface_mesh_codec.cpp)
+fires_doctest(test_surface_mesh_codec SOURCES tests/test_surface_mesh_codec.cpp LIBS fires_mesh_codec TIMEOUT 60)

@@ -146,6 +146,10 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
 
   SolverOptions solver_options;
   solver_options.kind = options.solver;
+  // Auto: Eigen's LDLᵀ with AMD below 20,000 vertices — measured on the 50-face network (3,300
+  // vertices): AMD analyses the STEP 2 matrix in 5 ms where CHOLMOD's METIS takes 25 ms, for the same
+  // factorisation time — and CHOLMOD (METIS) above, where nested dissection's lower fill wins.
+  if (options.solver == SolverKind::Auto && n < 20000) solver_options.kind = SolverKind::SimplicialLDLT;
   LinearSolver step_one(solver_options), step_two(solver_options);
   SurfaceDiffusionReport report;
   const std::vector<char>& boundary = lap.boundary();

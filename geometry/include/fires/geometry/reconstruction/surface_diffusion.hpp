@@ -66,6 +66,7 @@ struct SurfaceDiffusionOptions {
   bool hard_constraints = false;
   bool scale_to_unit_diagonal = true;
   StepOneScaling step_one_scaling = StepOneScaling::Geometric;
+  /// Auto: Eigen's LDLᵀ (AMD ordering) below 20,000 vertices, CHOLMOD (METIS) above.
   SolverKind solver = SolverKind::Auto;
 };
 
