@@ -95,6 +95,13 @@ TEST_CASE("sphere from three orthogonal great circles (Fig. 7.7, R = 50 mm)") {
           100 * cc.max, " % R");
   CHECK(v1r.max > refined.max);
   CHECK(surface_topology(v2.surface).genus == 0);
+  // Mean curvature per vertex: 2/R, whether refined from the Refined Mesh or evaluated on the surface.
+  ReconstructionOptions exact;
+  exact.curvature = CurvatureSource::Surface;
+  for (const auto& H : {v2.mean_curvature, reconstruct(net, exact).mean_curvature}) {
+    REQUIRE(H.size() == v2.surface.points.size());
+    for (double h : H) CHECK(h == doctest::Approx(2 / R).epsilon(0.02));
+  }
 }
 
 TEST_CASE("box network (Fig. 7.6, 100 mm) with the four curves of one face sharp") {

@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--hard-constraints", d.hard_constraints, "V2: the drawn curves' vertices are fixed exactly");
   app.add_flag("--v2-triquadrify", options.v2_triquadrify, "V2: triquadrify n-gons first (straight new polylines)");
+  bool exact_curvature = false;
+  app.add_flag("--exact-curvature", exact_curvature,
+               "evaluate the mean curvature on the final surface (default: the Refined Mesh's, refined with it)");
   app.add_option("--control-mesh", control_out, "also write the Refined Mesh as OBJ with OpenSubdiv crease tags");
   app.add_option("--curves", curves_out, "also write the curve network as OBJ polylines");
   app.add_flag("--json", json, "print one JSON summary as the last stdout line");
@@ -87,6 +90,7 @@ int main(int argc, char** argv) {
     options.subdivision = parse_subdivision(subdivision_text, steps);
     options.basic_refinement_steps = basic_steps;
     options.split_levels = split_levels;
+    if (exact_curvature) options.curvature = CurvatureSource::Surface;
   } catch (const std::invalid_argument& e) {
     std::cerr << "fires-reconstruct: " << e.what() << ".\n";
     return 2;

@@ -45,6 +45,26 @@ void follow_vertices(RefinedMesh& mesh) {
   }
 }
 
+// H of a cage; at boundary vertices (one-sided rows, no curvature) the mean of their interior face
+// neighbours' H, so a colour map does not darken the rims of open surfaces.
+std::vector<double> cage_curvature(const ControlMesh& cage) {
+  std::vector<char> boundary;
+  const Eigen::VectorXd h = quad_mean_curvature(cage, QuadTriangulation::Delaunay, &boundary);
+  std::vector<double> out(h.data(), h.data() + h.size());
+  std::vector<double> sum(out.size(), 0.0);
+  std::vector<int> count(out.size(), 0);
+  for (int f = 0; f < cage.num_faces(); ++f) {
+    const auto loop = cage.face(f);
+    for (int v : loop)
+      if (boundary[v])
+        for (int w : loop)
+          if (!boundary[w]) sum[v] += out[w], ++count[v];
+  }
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (boundary[v] && count[v]) out[v] = sum[v] / count[v];
+  return out;
+}
+
 }  // namespace
 
 ReconstructionMethod parse_reconstruction_method(const std::string& name) {
@@ -182,9 +202,7 @@ Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOpti
   std::vector<double> H;
   const bool interpolated = options.curvature == CurvatureSource::Interpolated;
   if (interpolated) {
-    const ControlMesh refined_cage = to_control_mesh(r.refined);
-    const Eigen::VectorXd h = quad_mean_curvature(refined_cage);
-    H.assign(h.data(), h.data() + h.size());
+    H = cage_curvature(to_control_mesh(r.refined));
   }
   r.surface = subdivide(r.refined, options.subdivision, interpolated ? &H : nullptr);
   bool quads_and_triangles = true;
@@ -192,8 +210,7 @@ Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOpti
   if (H.size() == r.surface.points.size()) {
     r.mean_curvature = std::move(H);
   } else if (quads_and_triangles) {
-    const Eigen::VectorXd h = quad_mean_curvature(r.surface);  // 0 on boundaries (one-sided rows)
-    r.mean_curvature.assign(h.data(), h.data() + h.size());
+    r.mean_curvature = cage_curvature(r.surface);
   } else {
     r.mean_curvature.assign(r.surface.points.size(), 0.0);
   }

@@ -79,10 +79,12 @@ struct ReconstructionStats {
 };
 
 struct Reconstruction {
-  RefinedMesh base;                    ///< the Base Mesh
-  RefinedMesh refined;                 ///< the Refined Mesh (V2: after the flow)
-  ControlMesh surface;                 ///< the final surface (quads; creases along sharp curves)
-  std::vector<double> mean_curvature;  ///< H per surface vertex (1/length, κ1 + κ2)
+  RefinedMesh base;     ///< the Base Mesh
+  RefinedMesh refined;  ///< the Refined Mesh (V2: after the flow)
+  ControlMesh surface;  ///< the final surface (quads; creases along sharp curves)
+  /// H per surface vertex (1/length, κ1 + κ2); at boundary vertices, whose one-sided stencil has no
+  /// curvature, the mean of their interior face neighbours.
+  std::vector<double> mean_curvature;
   ReconstructionStats stats;
 };
 
