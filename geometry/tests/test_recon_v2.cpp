@@ -179,3 +179,27 @@ TEST_CASE("surface diffusion refuses bad input and leaves the mesh alone") {
   CHECK_THROWS_AS(surface_diffusion(s.mesh, {100000}, {Vec3(0, 0, 0)}), std::invalid_argument);
   CHECK(s.mesh.points == before);
 }
+
+TEST_CASE("a workspace keeps the analysis for the next flow on the same faces, with the same result") {
+  OctantSphere a = octant_sphere(50, 3), b = octant_sphere(50, 3);
+  SurfaceDiffusionWorkspace workspace;
+  ControlMesh first = a.mesh;
+  const auto r1 = surface_diffusion(first, a.constrained, a.targets, {}, workspace);
+  CHECK(workspace.reuses() == 0);
+  // An edit that reshapes the curves (the sphere grows by 10 %) but keeps the topology.
+  for (auto& t : b.targets) t *= 1.1;
+  for (auto& p : b.mesh.points) p *= 1.1;
+  ControlMesh second = b.mesh, alone = b.mesh;
+  const auto r2 = surface_diffusion(second, b.constrained, b.targets, {}, workspace);
+  CHECK(workspace.reuses() == 1);
+  CHECK(r2.pattern_reuses == 2 * 5);  // every factorisation of the second flow was numeric only
+  CHECK(r1.pattern_reuses == 2 * 4);
+  surface_diffusion(alone, b.constrained, b.targets);
+  double worst = 0;
+  for (int i = 0; i < second.num_vertices(); ++i) worst = std::max(worst, (second.points[i] - alone.points[i]).norm());
+  CHECK(worst < 1e-12 * 55);
+  // Other faces: the workspace starts over.
+  OctantSphere c = octant_sphere(50, 2);
+  surface_diffusion(c.mesh, c.constrained, c.targets, {}, workspace);
+  CHECK(workspace.reuses() == 1);
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "fires/geometry/reconstruction/quad_laplacian.hpp"
@@ -99,8 +100,41 @@ class WeightedGram {
 
 }  // namespace
 
+// What depends on the faces only: the Laplacian's and the normal matrix's patterns and the two
+// solvers with their symbolic analyses.
+struct SurfaceDiffusionWorkspace::State {
+  std::vector<int> offsets, vertices;
+  SolverKind kind = SolverKind::Auto;
+  std::unique_ptr<QuadLaplacian> lap;
+  std::unique_ptr<WeightedGram> gram;
+  LinearSolver step_one, step_two;
+  State(const ControlMesh& mesh, const SolverOptions& solver)
+      : offsets(mesh.face_offsets),
+        vertices(mesh.face_vertices),
+        kind(solver.kind),
+        lap(std::make_unique<QuadLaplacian>(mesh)),
+        gram(std::make_unique<WeightedGram>(lap->Lbar())),
+        step_one(solver),
+        step_two(solver) {}
+  bool fits(const ControlMesh& mesh, SolverKind k) const {
+    return k == kind && mesh.face_offsets == offsets && mesh.face_vertices == vertices;
+  }
+};
+
+SurfaceDiffusionWorkspace::SurfaceDiffusionWorkspace() = default;
+SurfaceDiffusionWorkspace::~SurfaceDiffusionWorkspace() = default;
+SurfaceDiffusionWorkspace::SurfaceDiffusionWorkspace(SurfaceDiffusionWorkspace&&) noexcept = default;
+SurfaceDiffusionWorkspace& SurfaceDiffusionWorkspace::operator=(SurfaceDiffusionWorkspace&&) noexcept = default;
+
 SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
                                          const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options) {
+  SurfaceDiffusionWorkspace workspace;
+  return surface_diffusion(mesh, constrained, targets, options, workspace);
+}
+
+SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
+                                         const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options,
+                                         SurfaceDiffusionWorkspace& workspace) {
   const auto start = std::chrono::steady_clock::now();
   check_options(options);
   const int n = mesh.num_vertices();
@@ -109,8 +143,22 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
   if (constrained.empty()) throw std::invalid_argument("surface diffusion: no constrained vertex (nothing to fit)");
   for (int c : constrained)
     if (c < 0 || c >= n) throw std::invalid_argument("surface diffusion: a constrained vertex does not exist");
-  QuadLaplacian lap(mesh);  // validates the face sizes
-  WeightedGram gram(lap.Lbar());
+  SolverOptions solver_options;
+  solver_options.kind = options.solver;
+  // Auto: Eigen's LDLᵀ with AMD below 20,000 vertices — measured on the 50-face network (3,300
+  // vertices): AMD analyses the STEP 2 matrix in 5 ms where CHOLMOD's METIS takes 25 ms, for the same
+  // factorisation time — and CHOLMOD (METIS) above, where nested dissection's lower fill wins.
+  if (options.solver == SolverKind::Auto && n < 20000) solver_options.kind = SolverKind::SimplicialLDLT;
+  if (workspace.state_ && workspace.state_->fits(mesh, solver_options.kind)) {
+    ++workspace.reuses_;
+  } else {
+    workspace.state_ = std::make_unique<SurfaceDiffusionWorkspace::State>(mesh, solver_options);  // checks faces
+  }
+  QuadLaplacian& lap = *workspace.state_->lap;
+  WeightedGram& gram = *workspace.state_->gram;
+  LinearSolver& step_one = workspace.state_->step_one;
+  LinearSolver& step_two = workspace.state_->step_two;
+  const int reuses_before = step_one.pattern_reuses() + step_two.pattern_reuses();
   const std::vector<double> S = vertex_sharpness(mesh);
 
   // Work on a copy scaled to unit bounding-box diagonal (the units of λ, σ, τ).
@@ -144,13 +192,6 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
       if (is_constrained[i]) X.row(i) = target_full.row(i);
   }
 
-  SolverOptions solver_options;
-  solver_options.kind = options.solver;
-  // Auto: Eigen's LDLᵀ with AMD below 20,000 vertices — measured on the 50-face network (3,300
-  // vertices): AMD analyses the STEP 2 matrix in 5 ms where CHOLMOD's METIS takes 25 ms, for the same
-  // factorisation time — and CHOLMOD (METIS) above, where nested dissection's lower fill wins.
-  if (options.solver == SolverKind::Auto && n < 20000) solver_options.kind = SolverKind::SimplicialLDLT;
-  LinearSolver step_one(solver_options), step_two(solver_options);
   SurfaceDiffusionReport report;
   const std::vector<char>& boundary = lap.boundary();
 
@@ -230,7 +271,7 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
   }
   lap.assemble(X);
   report.mean_abs_curvature = lap.mean_curvature(X).cwiseAbs().mean();
-  report.pattern_reuses = step_one.pattern_reuses() + step_two.pattern_reuses();
+  report.pattern_reuses = step_one.pattern_reuses() + step_two.pattern_reuses() - reuses_before;
   // Back to the mesh's units.
   X = ((X / scale).rowwise() + centre).eval();
   target = ((target / scale).rowwise() + centre).eval();

@@ -188,7 +188,22 @@ int main(int argc, char** argv) {
       if (peer_faces != static_cast<std::size_t>(last.surface.num_faces()))
         std::cerr << "bench-reconstruction: face counts differ (" << peer_faces << " vs " << last.surface.num_faces()
                   << ")\n";
+      double cached_cpu_p50 = 0, cached_cpu_p99 = 0;
+      if (method == ReconstructionMethod::V2) {
+        // An edit that keeps the topology: the same network again with a cache (analysis reused).
+        ReconstructionCache cache;
+        (void)reconstruct(net, o, &cache);
+        const Stats cached = measure(reps, [&] { last = reconstruct(net, o, &cache); });
+        cached_cpu_p50 = cached.cpu_p50;
+        cached_cpu_p99 = cached.cpu_p99;
+        std::printf("| %d | v2, same topology (cache) | %d | %.2f | %.2f | %.2f | %.2f | | | |\n", n,
+                    last.surface.num_faces(), 1e3 * cached.wall_p50, 1e3 * cached.wall_p99, 1e3 * cached.cpu_p50,
+                    1e3 * cached.cpu_p99);
+        std::fflush(stdout);
+      }
       rows.push_back({{"faces", n},
+                      {"cached_cpu_p50", cached_cpu_p50},
+                      {"cached_cpu_p99", cached_cpu_p99},
                       {"method", to_string(method)},
                       {"out_faces", last.surface.num_faces()},
                       {"refined_faces", last.refined.faces.size()},

@@ -92,10 +92,19 @@ struct Reconstruction {
 /// validate(), or it has no face.
 void check_network(const PolylineMesh& network);
 
+/// What repeated reconstructions reuse: V2's sparsity patterns and symbolic analyses, kept while
+/// the Refined Mesh's faces stay the same (an edit that reshapes curves without changing the
+/// topology). A node rebuilding after every edit holds one.
+struct ReconstructionCache {
+  SurfaceDiffusionWorkspace diffusion;
+};
+
 /// Reconstructs the surface of a network. Throws MeshInputError (one sentence) for a network that
 /// is invalid or has no face, std::invalid_argument for bad options, SolverError when the V2 flow
-/// or the interpolating cage cannot be solved.
-Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOptions& options = {});
+/// or the interpolating cage cannot be solved. With a `cache` the result is the same, faster when
+/// the topology did not change since the cache's last use.
+Reconstruction reconstruct(const PolylineMesh& network, const ReconstructionOptions& options = {},
+                           ReconstructionCache* cache = nullptr);
 
 /// Runs only the subdivision part on a Refined Mesh (all quads unless the plan is plain cc).
 /// `values` (one per Refined Mesh vertex), when given, are refined with the positions by the cc and

@@ -41,6 +41,7 @@
 // same shape.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,26 @@ struct SurfaceDiffusionReport {
   double seconds = 0;
 };
 
+/// What a flow keeps for the next one on the same faces: the sparsity patterns and the solvers'
+/// symbolic analyses (fill-reducing ordering and symbolic factorisation). A reconstruction that is
+/// run again after an edit that moved curves but kept the topology then only refactorises.
+class SurfaceDiffusionWorkspace {
+ public:
+  SurfaceDiffusionWorkspace();
+  ~SurfaceDiffusionWorkspace();
+  SurfaceDiffusionWorkspace(SurfaceDiffusionWorkspace&&) noexcept;
+  SurfaceDiffusionWorkspace& operator=(SurfaceDiffusionWorkspace&&) noexcept;
+  /// Calls that found the same faces and reused the analysis.
+  int reuses() const { return reuses_; }
+
+ private:
+  friend SurfaceDiffusionReport surface_diffusion(ControlMesh&, const std::vector<int>&, const std::vector<Vec3>&,
+                                                  const SurfaceDiffusionOptions&, SurfaceDiffusionWorkspace&);
+  struct State;
+  std::unique_ptr<State> state_;
+  int reuses_ = 0;
+};
+
 /// Runs the flow on `mesh` (faces with 3 or 4 corners; creases give S(X_i)), moving its points in
 /// place. `constrained` lists the vertices of X̄₀ and `targets` their positions (same length).
 /// Throws std::invalid_argument for bad parameters (λ ≤ 0 without hard constraints, σ ≤ 0, τ ≤ 0,
@@ -86,5 +107,10 @@ struct SurfaceDiffusionReport {
 /// other face sizes) and SolverError when a system cannot be solved; the mesh is then unchanged.
 SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
                                          const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options = {});
+/// The same, keeping (and reusing, when `mesh` has the faces of the previous call) the patterns and
+/// symbolic analyses in `workspace`. The results are the same as without it.
+SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
+                                         const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options,
+                                         SurfaceDiffusionWorkspace& workspace);
 
 }  // namespace fires::geometry
