@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "network_edit.hpp"
 
@@ -44,18 +45,97 @@ Frame pca(const Points& pts) {
   return f;
 }
 
-// Distances from points to a set of polylines: brute force with per-polyline boxes.
+// Closest points of the reference curve's polylines, through a grid (cells of 1/40 of the curve's
+// extent): most ICP queries are near the curve; a far one widens the search.
 struct Reference {
   std::vector<Points> polylines;
-  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q) const {
-    double best = std::numeric_limits<double>::infinity();
+  std::unique_ptr<detail::SegmentGrid> grid;
+  double cell = 0.0;
+  void index() {
+    Eigen::Vector3d lo = polylines.front().front(), hi = lo;
+    std::vector<const Points*> ptrs;
     for (const auto& pl : polylines) {
-      const auto c = closest_on_polyline(pl, p);
-      if (c.distance < best) best = c.distance, *q = c.point;
+      ptrs.push_back(&pl);
+      for (const auto& q : pl) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
     }
-    return best;
+    cell = std::max(0.002, (hi - lo).maxCoeff() / 40.0);
+    grid = std::make_unique<detail::SegmentGrid>(ptrs, cell);
+  }
+  double closest(const Eigen::Vector3d& p, Eigen::Vector3d* q, Eigen::Vector3d* tangent = nullptr) const {
+    auto hit = grid->nearest(p, 2 * cell);  // 125 cells
+    if (!std::isfinite(hit.distance)) hit = grid->nearest(p, std::numeric_limits<double>::infinity());
+    *q = hit.point;
+    if (tangent) {
+      const Points& pl = polylines[hit.polyline];
+      *tangent = (pl[hit.segment + 1] - pl[hit.segment]).normalized();
+    }
+    return hit.distance;
   }
 };
+
+// One ICP run from M (reference -> objective): closest points on the reference, then a
+// Gauss-Newton step on the residuals across the reference curve (point-to-line, which does not
+// stall when the curves slide along each other), accepted only when the score falls (halving
+// the step up to 6 times). Returns the final mean squared distance on `obj`.
+double icp(const Reference& ref, const Points& obj, Eigen::Isometry3d& M, int max_iterations, double rel_tol,
+           int* iterations) {
+  auto msd = [&](const Eigen::Isometry3d& T) {
+    const Eigen::Isometry3d inv = T.inverse();
+    double sum = 0.0;
+    Eigen::Vector3d q;
+    for (const auto& o : obj) {
+      const double d = ref.closest(inv * o, &q);
+      sum += d * d;
+    }
+    return sum / static_cast<double>(obj.size());
+  };
+  double current = msd(M);
+  int it = 0;
+  for (; it < max_iterations; ++it) {
+    const Eigen::Isometry3d inv = M.inverse();
+    Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Jtr = Eigen::Matrix<double, 6, 1>::Zero();
+    for (const auto& o : obj) {
+      const Eigen::Vector3d p = inv * o;
+      Eigen::Vector3d q = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::UnitX();
+      ref.closest(p, &q, &t);
+      const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - t * t.transpose();
+      Eigen::Matrix<double, 3, 6> J;
+      Eigen::Matrix3d skew;
+      skew << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+      J.leftCols<3>() = -P * skew;  // d(ω × p)/dω = −[p]×
+      J.rightCols<3>() = P;
+      const Eigen::Vector3d r = P * (p - q);
+      JtJ += J.transpose() * J;
+      Jtr += J.transpose() * r;
+    }
+    JtJ += 1e-12 * JtJ.trace() * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 1> x = -JtJ.ldlt().solve(Jtr);
+    if (!x.allFinite()) break;
+    bool accepted = false;
+    double step = 1.0, next = current;
+    Eigen::Isometry3d candidate = M;
+    for (int h = 0; h < 7 && !accepted; ++h, step *= 0.5) {
+      const Eigen::Vector3d w = step * x.head<3>();
+      Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+      if (w.norm() > 0) delta.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+      delta.translation() = step * x.tail<3>();
+      candidate = (delta * inv).inverse();
+      next = msd(candidate);
+      accepted = next < current;
+    }
+    if (!accepted) break;
+    const double gain = current - next;
+    M = candidate;
+    current = next;
+    if (gain <= rel_tol * current) {
+      ++it;
+      break;
+    }
+  }
+  if (iterations) *iterations = it;
+  return current;
+}
 
 // Mean squared distance of `obj` from M·ref, and the closest points (in the reference frame).
 double score(const Reference& ref, const Points& obj, const Eigen::Isometry3d& M, Points* closest) {
@@ -107,6 +187,7 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
     ref.polylines.push_back(p);
     ref_points.insert(ref_points.end(), p.begin() + (ref_points.empty() ? 0 : 1), p.end());
   }
+  ref.index();
   // Objective points for ICP iterations (evenly strided).
   Points icp_obj;
   const std::size_t stride = std::max<std::size_t>(1, (obj.size() + opt.max_icp_points - 1) / opt.max_icp_points);
@@ -141,8 +222,13 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
   const bool deg12 = close(fr.eigenvalues(0), fr.eigenvalues(1)) || close(fo.eigenvalues(0), fo.eigenvalues(1));
   const bool deg23 = close(fr.eigenvalues(1), fr.eigenvalues(2)) || close(fo.eigenvalues(1), fo.eigenvalues(2));
   r.degenerate = deg12 || deg23;
+  Points coarse;
+  const std::size_t cstride = std::max<std::size_t>(1, (icp_obj.size() + 59) / 60);
+  for (std::size_t i = 0; i < icp_obj.size(); i += cstride) coarse.push_back(icp_obj[i]);
   if (r.degenerate) {
+    // Rotations about the distinct axis in 30° steps; the four that fit best join the starts.
     const int axis = deg12 ? 2 : 0;
+    std::vector<std::pair<double, Eigen::Isometry3d>> rotated;
     for (int k = 0; k < 4; ++k)
       for (int step = 1; step < 12; ++step) {
         Eigen::Isometry3d M = starts[static_cast<std::size_t>(k)];
@@ -150,35 +236,31 @@ AlignResult align_network(const PolylineMesh& mesh, CurveId reference, const Poi
         const Eigen::Matrix3d Rz = Eigen::AngleAxisd(step * M_PI / 6.0, ax).toRotationMatrix();
         M.linear() = Rz * M.linear();
         M.translation() = fo.centroid - M.linear() * fr.centroid;
-        starts.push_back(M);
+        rotated.push_back({score(ref, coarse, M, nullptr), M});
       }
+    std::sort(rotated.begin(), rotated.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < 4 && k < rotated.size(); ++k) starts.push_back(rotated[k].second);
   }
-  // ICP from every start.
+  // ICP from every start (a few iterations on a coarse sample of C_obj: enough to tell the
+  // basins apart), then the best one to convergence on the full sample.
   double best = std::numeric_limits<double>::infinity();
+  Eigen::Isometry3d best_motion = r.pca_motion;
   for (std::size_t k = 0; k < starts.size(); ++k) {
     Eigen::Isometry3d M = starts[k];
-    Points closest;
-    double prev = score(ref, icp_obj, M, &closest);
-    int it = 0;
-    for (; it < opt.max_icp_iterations; ++it) {
-      const Eigen::Isometry3d next = kabsch(closest, icp_obj);
-      Points c2;
-      const double s = score(ref, icp_obj, next, &c2);
-      if (!(s <= prev)) break;
-      M = next;
-      closest.swap(c2);
-      const bool done = prev - s <= opt.icp_relative_tolerance * std::max(prev, 1e-30);
-      prev = s;
-      if (done) break;
-    }
-    const double full = score(ref, obj, M, nullptr);
-    if (full < best) {
-      best = full;
-      r.motion = M;
+    int its = 0;
+    const double s = icp(ref, coarse, M, opt.max_icp_iterations, 1e-4, &its);
+    if (s < best) {
+      best = s;
+      best_motion = M;
       r.icp_start = static_cast<int>(k);
-      r.icp_iterations = it;
+      r.icp_iterations = its;
     }
   }
+  int more = 0;
+  icp(ref, icp_obj, best_motion, 30 * opt.max_icp_iterations, opt.icp_relative_tolerance, &more);
+  r.icp_iterations += more;
+  r.motion = best_motion;
+  best = score(ref, obj, best_motion, nullptr);
   // ICP never ends worse than PCA (each start only improves on the sampled points; guard the
   // full-sample score too).
   if (best > best_pca) {
