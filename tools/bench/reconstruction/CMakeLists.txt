@@ -4,3 +4,9 @@ add_executable(bench-reconstruction bench_reconstruction.cpp)
 target_include_directories(bench-reconstruction SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
 target_link_libraries(bench-reconstruction PRIVATE fires_geometry ${OPENSUBDIV_CPU_LIBRARY} CLI11::CLI11
                       nlohmann_json::nlohmann_json)
+
+# The "published" part: a node that times PolylineMesh published -> SurfaceMesh received through
+# fires-reconstructor (run-published.sh launches published.yaml).
+add_executable(bench-reconstruction-published published_main.cpp)
+target_link_libraries(bench-reconstruction-published PRIVATE fires_runtime fires_graph_file fires_mesh_codec
+                      nlohmann_json::nlohmann_json)

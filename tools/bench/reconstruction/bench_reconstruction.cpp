@@ -28,6 +28,7 @@
 
 #include "fires/geometry/reconstruction/example_networks.hpp"
 #include "fires/geometry/reconstruction/reconstruct.hpp"
+#include "sheet_network.hpp"
 
 using namespace fires::geometry;
 namespace Far = OpenSubdiv::Far;
@@ -62,38 +63,6 @@ Stats measure(int repeats, const std::function<void()>& run) {
     w.push_back(wall() - w0);
   }
   return {percentile(w, 0.5), percentile(w, 0.99), percentile(c, 0.5), percentile(c, 0.99)};
-}
-
-// The sheet network: (nu + 1) × (nv + 1) vertices on z = h(x, y).
-PolylineMesh sheet_network(int nu, int nv, int samples) {
-  ControlMesh cage;
-  auto height = [](double x, double y) { return 0.15 * std::sin(2.1 * x) * std::cos(1.7 * y) + 0.05 * x * y; };
-  const double size = 1.0;
-  for (int j = 0; j <= nv; ++j)
-    for (int i = 0; i <= nu; ++i) {
-      const double x = size * i / nu, y = size * j / nv;
-      cage.points.emplace_back(x, y, height(x, y));
-    }
-  auto id = [&](int i, int j) { return j * (nu + 1) + i; };
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) cage.add_face({id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-  std::vector<EdgePolyline> polylines;
-  for (const auto& [a, b] : control_mesh_edges(cage)) {
-    EdgePolyline p;
-    p.a = a;
-    p.b = b;
-    const Vec3 pa = cage.points[a], pb = cage.points[b];
-    for (int k = 0; k < samples; ++k) {
-      const double t = double(k) / (samples - 1);
-      const double x = (1 - t) * pa[0] + t * pb[0], y = (1 - t) * pa[1] + t * pb[1];
-      p.points.emplace_back(x, y, height(x, y));
-    }
-    const bool sharp = (a / (nu + 1) == nv / 2 && b / (nu + 1) == nv / 2) ||  // the middle row of curves
-                       (a % (nu + 1) == nu / 2 && b % (nu + 1) == nu / 2);    // and the middle column
-    p.sharpness = sharp ? 1.0f : 0.0f;
-    polylines.push_back(std::move(p));
-  }
-  return network_from_cage(cage, polylines);
 }
 
 struct OsdPoint {
@@ -155,17 +124,14 @@ int main(int argc, char** argv) {
   app.add_option("--repeat", repeats, "repetitions per row (fewer for 1,000 faces: repeat/10, at least 3)");
   app.add_flag("--json", json, "print every row as one JSON object on the last line");
   CLI11_PARSE(app, argc, argv);
-  const std::pair<int, int> shapes[] = {{5, 2}, {10, 5}, {20, 10}, {40, 25}};
   nlohmann::json rows = nlohmann::json::array();
   std::printf(
       "| faces | method | out faces | wall p50 ms | wall p99 ms | CPU p50 ms | CPU p99 ms | OpenSubdiv 2 levels CPU "
       "p50 ms | "
       "ratio (CPU p50) | our subdivision alone CPU p50 ms |\n|---|---|---|---|---|---|---|---|---|---|\n");
   for (int n : sizes) {
-    std::pair<int, int> shape{n, 1};
-    for (const auto& s : shapes)
-      if (s.first * s.second == n) shape = s;
-    const PolylineMesh net = sheet_network(shape.first, shape.second, 17);
+    const auto shape = fires::bench::sheet_shape(n);
+    const PolylineMesh net = fires::bench::sheet_network(shape.first, shape.second, 17);
     const int reps = n >= 1000 ? std::max(3, repeats / 10) : n >= 200 ? std::max(5, repeats / 3) : repeats;
     std::cerr << "bench-reconstruction: " << n << " faces (" << shape.first << " x " << shape.second << "), " << reps
               << " repetitions\n";
