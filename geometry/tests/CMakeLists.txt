@@ -4,3 +4,7 @@ fires_doctest(test_geometry_operators SOURCES test_operators.cpp LIBS fires_geom
 fires_doctest(test_geometry_smoothing SOURCES test_smoothing.cpp LIBS fires_geometry TIMEOUT 300)
 fires_doctest(test_geometry_solvers SOURCES test_solvers.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geometry TIMEOUT 120)
+# Deformation (§2.3): linear models, nonlinear models, the drag API and its inputs.
+fires_doctest(test_deform_linear SOURCES test_deform_linear.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_deform_nonlinear SOURCES test_deform_nonlinear.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_deform_api SOURCES test_deform_api.cpp LIBS fires_geometry TIMEOUT 120)

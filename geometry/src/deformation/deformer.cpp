@@ -1,0 +1,439 @@
+#include "fires/geometry/deformation/deformer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <time.h>
+
+#include "deformation_internal.hpp"
+#include "fires/geometry/curvature.hpp"
+#include "fires/geometry/deformation/laplacian_rotation.hpp"
+#include "fires/geometry/laplacian.hpp"
+#include "fires/geometry/mesh_measures.hpp"
+#include "fires/geometry/solvers.hpp"
+
+namespace fires::geometry {
+namespace {
+
+using namespace deformation_detail;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::vector<int> sorted_unique(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+}  // namespace
+
+DeformMethod parse_deform_method(const std::string& name) {
+  if (name == "stretch") return DeformMethod::Stretch;
+  if (name == "bend") return DeformMethod::Bend;
+  if (name == "combined") return DeformMethod::Combined;
+  if (name == "total-alt") return DeformMethod::TotalAlternating;
+  if (name == "total-gn") return DeformMethod::TotalGaussNewton;
+  if (name == "laplacian") return DeformMethod::Laplacian;
+  throw std::invalid_argument("unknown deformation method '" + name +
+                              "' (use stretch, bend, combined, total-alt, total-gn or laplacian)");
+}
+
+const char* to_string(DeformMethod m) {
+  switch (m) {
+    case DeformMethod::Stretch: return "stretch";
+    case DeformMethod::Bend: return "bend";
+    case DeformMethod::Combined: return "combined";
+    case DeformMethod::TotalAlternating: return "total-alt";
+    case DeformMethod::TotalGaussNewton: return "total-gn";
+    case DeformMethod::Laplacian: return "laplacian";
+  }
+  return "?";
+}
+
+bool is_linear(DeformMethod m) {
+  return m == DeformMethod::Stretch || m == DeformMethod::Bend || m == DeformMethod::Combined;
+}
+
+void validate_deformation_sets(std::size_t n, const std::vector<int>& fixed, const std::vector<int>& handle) {
+  if (handle.empty()) throw std::invalid_argument("the handle set H is empty (select at least one handle vertex)");
+  auto check = [&](const std::vector<int>& s, const char* name) {
+    for (const int v : s)
+      if (v < 0 || static_cast<std::size_t>(v) >= n) {
+        std::ostringstream m;
+        m << "vertex id " << v << " in the " << name << " is out of range (the mesh has " << n << " vertices)";
+        throw std::invalid_argument(m.str());
+      }
+  };
+  check(fixed, "fixed set F");
+  check(handle, "handle set H");
+  std::vector<char> in_f(n, 0);
+  for (const int v : fixed) in_f[static_cast<std::size_t>(v)] = 1;
+  std::size_t both = 0;
+  int first = -1;
+  for (const int v : sorted_unique(handle))
+    if (in_f[static_cast<std::size_t>(v)]) {
+      if (first < 0) first = v;
+      ++both;
+    }
+  if (both) {
+    std::ostringstream m;
+    m << both << " vertices (e.g. vertex " << first
+      << ") are in both the fixed set F and the handle set H; the two must not overlap";
+    throw std::invalid_argument(m.str());
+  }
+}
+
+struct Deformer::Impl {
+  DeformOptions o;
+  Coordinates rest, current;
+  std::vector<int> fixed, handle;
+  double diagonal = 1;
+  double setup_seconds = 0;
+  DeformFrame frame;
+  bool rigid = false;  // F empty
+  std::vector<char> constrained;
+  FreeSet fs;
+  // linear
+  Eigen::MatrixXd phi;
+  double soft_lambda = 0;
+  // nonlinear: g(Y) = L̄ (D ∘ (e (L̄Y − β) + λ (L̄Y − β̂))) + S2 (Y − X), r = −g_free
+  SparseMatrix Lbar, S2;  // S2 = 2 S_G (total) or empty
+  Eigen::VectorXd D;
+  double e_weight = 0, detail_weight = 1;  // Laplacian: 0, 1; total: 1, λ2
+  SpdFactorization solver;
+  std::optional<RotatedLaplacianCoordinates> rot;
+  std::optional<LocalShapeMatching> shape;
+  NonlinearStep step = NonlinearStep::FixedPoint;
+  std::optional<Eigen::Affine3d> last_T;
+  double last_residual = 0, last_eta = 0.5;  // Eisenstat–Walker state, reset every frame
+  bool full_step = true;                     // the last Gauss–Newton step needed no halving and GMRES reduced ‖r‖
+
+  Eigen::MatrixXd beta;  // rest integrated Laplacian coordinates L̄ X
+  Eigen::Matrix3d handle_rotation = Eigen::Matrix3d::Identity();
+
+  // β̂(Y): the rotated coordinates on the free vertices (the "nonlinear constraints on
+  // X \ F ∪ H" of eq. 2.67); on the constrained vertices the constraint itself says how their
+  // neighbourhood turned: not at all on F, by the handle's rotation on H.
+  void constrain_rows(Eigen::MatrixXd& bh) const {
+    for (std::size_t i = 0; i < constrained.size(); ++i)
+      if (constrained[i]) bh.row(static_cast<Eigen::Index>(i)) = beta.row(static_cast<Eigen::Index>(i));
+    for (const int h : handle) bh.row(h) = (handle_rotation * beta.row(h).transpose()).transpose();
+  }
+  Eigen::MatrixXd beta_hat(const Eigen::MatrixXd& Y) const {
+    Eigen::MatrixXd bh = rot ? rot->evaluate(Y) : shape->evaluate(Y);
+    constrain_rows(bh);
+    return bh;
+  }
+
+  Eigen::MatrixXd residual(const Eigen::MatrixXd& Y, const Eigen::MatrixXd& bh) const {
+    const Eigen::MatrixXd u = symmetric_times(Lbar, Y);
+    Eigen::MatrixXd inner = detail_weight * (u - bh);
+    if (e_weight != 0) inner += e_weight * (u - beta);
+    Eigen::MatrixXd g = symmetric_times(Lbar, D.asDiagonal() * inner);
+    if (S2.nonZeros()) g += symmetric_times(S2, Y - rest);
+    return -fs.gather(g);
+  }
+  // K v = −J_r v for v on the free rows
+  Eigen::MatrixXd jacobian_free(const Eigen::MatrixXd& v) const {
+    Eigen::MatrixXd full = Eigen::MatrixXd::Zero(rest.rows(), 3);
+    fs.scatter(v, full);
+    Eigen::MatrixXd J = rot->jacobian_product(full);
+    for (std::size_t i = 0; i < constrained.size(); ++i)
+      if (constrained[i]) J.row(static_cast<Eigen::Index>(i)).setZero();  // fixed by the constraints
+    const Eigen::MatrixXd w = symmetric_times(Lbar, full);
+    Eigen::MatrixXd g = symmetric_times(Lbar, D.asDiagonal() * ((e_weight + detail_weight) * w - detail_weight * J));
+    if (S2.nonZeros()) g += symmetric_times(S2, full);
+    return fs.gather(g);
+  }
+
+  void set_constraints(const Eigen::Affine3d& T) {
+    for (const int h : handle) current.row(h) = (T * rest.row(h).transpose()).transpose();
+    handle_rotation = T.rotation();  // the rotation factor of T's polar decomposition
+  }
+
+  // One nonlinear iteration; returns the largest vertex move / diagonal and the new ‖r‖.
+  double iterate(Eigen::MatrixXd& Y, double& residual_out, const std::function<bool()>& out_of_time) {
+    Eigen::MatrixXd s;
+    if (step == NonlinearStep::GaussNewton) {
+      Eigen::MatrixXd bh = rot->linearize(Y);
+      constrain_rows(bh);
+      const Eigen::MatrixXd r = residual(Y, bh);
+      const double f0 = 0.5 * r.squaredNorm();
+      auto K = [&](const Eigen::MatrixXd& v) { return jacobian_free(v); };
+      auto Minv = [&](const Eigen::MatrixXd& z) { return solver.solve(z); };
+      // forcing term: fixed, or Eisenstat & Walker's choice 2 (loose far from the solution, tight
+      // near it, so the outer iteration converges superlinearly without oversolving)
+      double eta = o.gmres_forcing;
+      if (!(eta > 0)) {
+        eta = 0.5;
+        if (last_residual > 0) {
+          const double ratio = std::sqrt(2 * f0) / last_residual;
+          eta = std::min(0.5, 0.9 * ratio * ratio);
+          const double safeguard = 0.9 * last_eta * last_eta;
+          if (safeguard > 0.1) eta = std::max(eta, safeguard);
+          eta = std::max(eta, 1e-6);
+        }
+      }
+      last_eta = eta;
+      last_residual = std::sqrt(2 * f0);
+      const GmresResult g = gmres(K, Minv, r, o.gmres_iterations, eta, out_of_time);
+      frame.inner_iterations += g.iterations;
+      const double slope = -(r.array() * g.Ks.array()).sum();  // ∇(½‖r‖²)·s = rᵀ J_r s, J_r = −K
+      if (!(slope < 0)) {
+        frame.stalled = true;
+        residual_out = std::sqrt(2 * f0);
+        return 0;
+      }
+      double alpha = 1;
+      for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+        Eigen::MatrixXd trial = Y;
+        fs.scatter(fs.gather(Y) + alpha * g.s, trial);
+        const Eigen::MatrixXd rt = residual(trial, beta_hat(trial));
+        const double ft = 0.5 * rt.squaredNorm();
+        if (ft <= f0 + 1e-4 * alpha * slope) {
+          Y = std::move(trial);
+          residual_out = std::sqrt(2 * ft);
+          full_step = k == 0 && g.relative_residual <= 0.5;  // and the linear model was solvable
+          return alpha * g.s.rowwise().norm().maxCoeff() / diagonal;
+        }
+        ++frame.line_search_halvings;
+      }
+      frame.stalled = true;
+      residual_out = std::sqrt(2 * f0);
+      return 0;
+    }
+    // fixed point (the thesis's J = 0 step) and the alternating method: Y ← Y + A⁻¹ r
+    const Eigen::MatrixXd r = residual(Y, beta_hat(Y));
+    s = solver.solve(r);
+    Eigen::MatrixXd yf = fs.gather(Y) + s;
+    fs.scatter(yf, Y);
+    residual_out = -1;  // computed by the caller when needed
+    return s.rowwise().norm().maxCoeff() / diagonal;
+  }
+
+  void run(const Eigen::Affine3d& T, int max_iterations, double seconds_budget) {
+    const auto t0 = Clock::now();
+    frame = DeformFrame{};
+    if (rigid) {
+      for (Eigen::Index i = 0; i < rest.rows(); ++i) current.row(i) = (T * rest.row(i).transpose()).transpose();
+      frame.converged = true;
+      frame.seconds = since(t0);
+      return;
+    }
+    if (is_linear(o.method)) {
+      Eigen::Matrix<double, 4, 3> M;
+      M.topRows<3>() = (T.linear() - Eigen::Matrix3d::Identity()).transpose();
+      M.row(3) = T.translation().transpose();
+      current = rest + phi * M;
+      frame.converged = true;
+      frame.seconds = since(t0);
+      return;
+    }
+    set_constraints(T);
+    const bool same_T = last_T && last_T->matrix() == T.matrix();
+    last_T = T;
+    Eigen::MatrixXd Y = current;
+    last_residual = 0;
+    last_eta = 0.5;
+    double res = residual(Y, beta_hat(Y)).norm();
+    frame.residual_history.push_back(res);
+    full_step = true;
+    double cheapest_iteration = 0;  // the smallest iteration cost seen in this frame
+    const double cpu0 = thread_cpu_seconds();
+    auto used = [&] { return o.frame_cpu_clock ? thread_cpu_seconds() - cpu0 : since(t0); };
+    // inner GMRES iterations stop when another preconditioner solve would overrun the budget
+    double solve_cost = 0;
+    std::function<bool()> out_of_time;
+    if (seconds_budget > 0) out_of_time = [&] { return used() + solve_cost > seconds_budget; };
+    for (int k = 0; k < max_iterations; ++k) {
+      if (seconds_budget > 0 && k > 0 && used() + cheapest_iteration > seconds_budget) break;
+      const double ti = used();
+      double r_after = -1;
+      solve_cost = cheapest_iteration * 0.5;
+      frame.step = iterate(Y, r_after, out_of_time);
+      ++frame.iterations;
+      if (r_after < 0) r_after = residual(Y, beta_hat(Y)).norm();
+      res = r_after;
+      frame.residual_history.push_back(res);
+      const double cost = used() - ti;
+      cheapest_iteration = k == 0 ? cost : std::min(cheapest_iteration, cost);
+      // converged: a small full step (a small damped step or a failed line search is a stall at
+      // a local minimum of ½‖r‖² that is not a solution: reported, not called converged)
+      if (frame.stalled) break;
+      if (frame.step <= o.tolerance) {
+        if (step == NonlinearStep::GaussNewton && !full_step) {
+          frame.stalled = true;
+          break;
+        }
+        frame.converged = true;
+        break;
+      }
+    }
+    (void)same_T;
+    current = Y;
+    frame.residual = res;
+    frame.seconds = since(t0);
+  }
+};
+
+Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int> handle, DeformOptions options)
+    : impl_(std::make_unique<Impl>()) {
+  const auto t0 = Clock::now();
+  require_compact(mesh, "Deformer");
+  validate_deformation_sets(mesh.n_vertices(), fixed, handle);
+  Impl& m = *impl_;
+  m.o = options;
+  if (!(options.tolerance > 0)) throw std::invalid_argument("the deformation tolerance must be positive");
+  if (options.iterations_per_frame < 1) throw std::invalid_argument("iterations_per_frame must be at least 1");
+  m.fixed = sorted_unique(std::move(fixed));
+  m.handle = sorted_unique(std::move(handle));
+  m.rest = vertex_positions(mesh);
+  m.current = m.rest;
+  m.diagonal = std::max(bounding_box_diagonal(mesh), 1e-300);
+  const auto n = static_cast<Eigen::Index>(mesh.n_vertices());
+  if (m.fixed.empty()) {
+    m.rigid = true;
+    m.setup_seconds = since(t0);
+    return;
+  }
+  // constrained: F ∪ H, plus every component that holds neither (it stays where it is)
+  m.constrained.assign(static_cast<std::size_t>(n), 0);
+  for (const int v : m.fixed) m.constrained[static_cast<std::size_t>(v)] = 1;
+  for (const int v : m.handle) m.constrained[static_cast<std::size_t>(v)] = 1;
+  int ncomp = 0;
+  const std::vector<int> comp = vertex_components(mesh, &ncomp);
+  std::vector<char> touched(static_cast<std::size_t>(ncomp), 0);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (m.constrained[static_cast<std::size_t>(i)])
+      touched[static_cast<std::size_t>(comp[static_cast<std::size_t>(i)])] = 1;
+  std::vector<char> soft_mask = m.constrained;  // soft: only F ∪ H carry λ
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!touched[static_cast<std::size_t>(comp[static_cast<std::size_t>(i)])])
+      m.constrained[static_cast<std::size_t>(i)] = 1;
+
+  const Laplacian L = laplacian(mesh);  // cotangent, D = 1/(2A_i)
+  const SparseMatrix& Lbar = L.Lbar;
+  const SparseMatrix bilap = weighted_bilaplacian(Lbar, L.D);  // L̄DL̄ = Lᵀ D⁻¹ L
+
+  if (is_linear(options.method)) {
+    SparseMatrix A;
+    if (options.method == DeformMethod::Stretch) {
+      A = -Lbar;
+    } else if (options.method == DeformMethod::Bend) {
+      A = bilap;
+    } else {
+      const double ell = options.combined_length > 0 ? options.combined_length : 0.1 * m.diagonal;
+      if (!(options.k_stretch >= 0) || !(options.k_bend >= 0) || !(options.k_stretch + options.k_bend > 0))
+        throw std::invalid_argument("k_stretch and k_bend must be non-negative and not both zero");
+      A = SparseMatrix((-options.k_stretch / (ell * ell)) * Lbar + options.k_bend * bilap);
+    }
+    // E: the affine basis [X_h 1] on the handle rows
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, 4);
+    for (const int h : m.handle) {
+      E.block<1, 3>(h, 0) = m.rest.row(h);
+      E(h, 3) = 1;
+    }
+    m.phi = Eigen::MatrixXd::Zero(n, 4);
+    if (options.constraints == ConstraintMode::Hard) {
+      m.fs = FreeSet::from_constrained(n, m.constrained);
+      if (!m.fs.free.empty()) {
+        m.solver.compute(m.fs.restrict(A));
+        m.fs.scatter(m.solver.solve(-m.fs.gather(A * E)), m.phi);
+      }
+      for (const int h : m.handle) m.phi.row(h) = E.row(h);  // H follows T exactly
+    } else {
+      if (!(options.soft_weight > 0)) throw std::invalid_argument("soft_weight must be positive");
+      // the soft system lives on every vertex but the components that stay put
+      std::vector<char> outside(static_cast<std::size_t>(n), 0);
+      for (Eigen::Index i = 0; i < n; ++i)
+        outside[static_cast<std::size_t>(i)] =
+            m.constrained[static_cast<std::size_t>(i)] && !soft_mask[static_cast<std::size_t>(i)];
+      m.fs = FreeSet::from_constrained(n, outside);
+      m.soft_lambda = options.soft_weight * A.diagonal().mean();
+      Eigen::VectorXd sel = Eigen::VectorXd::Zero(n);
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (soft_mask[static_cast<std::size_t>(i)]) sel[i] = m.soft_lambda;
+      const SparseMatrix As = SparseMatrix(A + SparseMatrix(sel.asDiagonal()));
+      m.solver.compute(m.fs.restrict(As));
+      m.fs.scatter(m.solver.solve(m.fs.gather(m.soft_lambda * E)), m.phi);
+      // the handle rows of E are the rest positions of H; F rows are zero (they stay)
+    }
+    m.current = m.rest;
+    m.setup_seconds = since(t0);
+    return;
+  }
+
+  // nonlinear methods
+  m.Lbar = Lbar;
+  m.D = L.D;
+  const Eigen::MatrixXd X = m.rest;
+  m.beta = symmetric_times(Lbar, X);  // integrated rest Laplacian coordinates (D⁻¹ δ)
+  const Eigen::MatrixXd& beta = m.beta;
+  SparseMatrix A = bilap;  // Laplacian: eq. 2.83 over all rows, Σ A_i |L X′ − δ̂|² → L̄DL̄
+  if (options.method != DeformMethod::Laplacian) {
+    if (!(options.lambda2 > 0)) throw std::invalid_argument("lambda2 must be positive");
+    const Eigen::VectorXd H = mean_curvature(mesh) / 2.0;  // H_mean (curvature.hpp returns κ1 + κ2)
+    const Eigen::VectorXd K = gaussian_curvature(mesh);
+    Eigen::VectorXd G = (H.array().square() - K.array()).max(0.0).matrix();
+    for (const auto v : mesh.vertices())
+      if (mesh.is_boundary(v)) G[v.idx()] = 0;  // no curvature estimate on the boundary
+    m.S2 = SparseMatrix(2.0 * weighted_cotan_stiffness(mesh, G));
+    m.e_weight = 1;
+    m.detail_weight = options.lambda2;
+    A = SparseMatrix((1.0 + options.lambda2) * bilap + m.S2);  // Q + λ2 L̄DL̄, Q = L̄DL̄ + 2 S_G
+  }
+  m.fs = FreeSet::from_constrained(n, m.constrained);
+  if (!m.fs.free.empty()) m.solver.compute(m.fs.restrict(A));
+  if (options.method == DeformMethod::TotalAlternating) {
+    m.shape.emplace(mesh, m.rest, Lbar, beta, options.alternating_scale);
+    m.step = NonlinearStep::FixedPoint;
+  } else {
+    m.rot.emplace(mesh, m.rest, beta);
+    m.step = options.step == NonlinearStep::Default ? NonlinearStep::GaussNewton : options.step;
+  }
+  m.setup_seconds = since(t0);
+}
+
+Deformer::~Deformer() = default;
+Deformer::Deformer(Deformer&&) noexcept = default;
+Deformer& Deformer::operator=(Deformer&&) noexcept = default;
+
+const Coordinates& Deformer::drag(const Eigen::Affine3d& T) {
+  impl_->run(T, impl_->o.frame_seconds > 0 ? 1000000 : impl_->o.iterations_per_frame, impl_->o.frame_seconds);
+  return impl_->current;
+}
+
+const Coordinates& Deformer::solve(const Eigen::Affine3d& T, int max_iterations) {
+  if (max_iterations < 1) throw std::invalid_argument("max_iterations must be at least 1");
+  impl_->run(T, max_iterations, 0);
+  return impl_->current;
+}
+
+const Coordinates& Deformer::positions() const { return impl_->current; }
+const Coordinates& Deformer::rest_positions() const { return impl_->rest; }
+const DeformFrame& Deformer::last_frame() const { return impl_->frame; }
+double Deformer::setup_seconds() const { return impl_->setup_seconds; }
+DeformMethod Deformer::method() const { return impl_->o.method; }
+const std::vector<int>& Deformer::fixed() const { return impl_->fixed; }
+const std::vector<int>& Deformer::handle() const { return impl_->handle; }
+double Deformer::soft_lambda() const { return impl_->soft_lambda; }
+const Eigen::MatrixXd& Deformer::handle_basis() const { return impl_->phi; }
+
+double Deformer::residual_norm(const Coordinates& Y) const {
+  if (impl_->rigid || is_linear(impl_->o.method)) return 0;
+  const Eigen::MatrixXd y = Y;
+  return impl_->residual(y, impl_->beta_hat(y)).norm();
+}
+
+}  // namespace fires::geometry
