@@ -3,3 +3,5 @@ fires_doctest(test_geometry_meshproc_cli SOURCES test_meshproc_cli.cpp LIBS fire
 add_dependencies(test_geometry_meshproc_cli meshproc)
 fires_doctest(test_simplify_cli SOURCES test_simplify_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(test_simplify_cli simplify simplify-check)
+fires_doctest(test_deform_cli SOURCES test_deform_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(test_deform_cli meshproc)
