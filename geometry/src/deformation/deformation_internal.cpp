@@ -222,16 +222,25 @@ GmresResult gmres(const std::function<Eigen::MatrixXd(const Eigen::MatrixXd&)>& 
 }
 
 Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& M) {
-  const Eigen::Matrix3d S = M.transpose();  // S_ab = Σ w x_a y_b
-  Eigen::Matrix4d N;
-  N << S(0, 0) + S(1, 1) + S(2, 2), S(1, 2) - S(2, 1), S(2, 0) - S(0, 2), S(0, 1) - S(1, 0),  //
-      S(1, 2) - S(2, 1), S(0, 0) - S(1, 1) - S(2, 2), S(0, 1) + S(1, 0), S(2, 0) + S(0, 2),   //
-      S(2, 0) - S(0, 2), S(0, 1) + S(1, 0), -S(0, 0) + S(1, 1) - S(2, 2), S(1, 2) + S(2, 1),  //
-      S(0, 1) - S(1, 0), S(2, 0) + S(0, 2), S(1, 2) + S(2, 1), -S(0, 0) - S(1, 1) + S(2, 2);
-  if (!(N.cwiseAbs().maxCoeff() > 0)) return Eigen::Matrix3d::Identity();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> es(N);
-  const Eigen::Vector4d q = es.eigenvectors().col(3);  // eigenvalues ascending
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  // M = U Σ Vᵀ from the eigen-decomposition of MᵀM (closed form for 3 × 3): u_i = M v_i / σ_i for
+  // the two largest σ, u_3 = u_1 × u_2, so R = U Vᵀ is proper and, when det M < 0, flips the
+  // weakest direction — the optimum over rotations. A planar one-ring (rank 2) is handled alike.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(M.transpose() * M);
+  const Eigen::Vector3d lambda = es.eigenvalues();  // ascending
+  if (!(lambda[2] > 0) || !std::isfinite(lambda[2])) return Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d v1 = es.eigenvectors().col(2), v2 = es.eigenvectors().col(1);
+  if (!(lambda[1] > 1e-24 * lambda[2])) return Eigen::Matrix3d::Identity();  // rank ≤ 1: no rotation fits
+  Eigen::Vector3d u1 = M * v1, u2 = M * v2;
+  u1.normalize();
+  u2 -= u1 * u1.dot(u2);
+  const double n2 = u2.norm();
+  if (!(n2 > 0)) return Eigen::Matrix3d::Identity();
+  u2 /= n2;
+  Eigen::Matrix3d U, V;
+  U << u1, u2, u1.cross(u2);
+  V << v1, v2, v1.cross(v2);
+  return U * V.transpose();
 }
 
 std::vector<int> vertex_components(const TriMesh& mesh, int* count) {

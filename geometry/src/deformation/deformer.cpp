@@ -115,7 +115,6 @@ struct Deformer::Impl {
   std::optional<RotatedLaplacianCoordinates> rot;
   std::optional<LocalShapeMatching> shape;
   NonlinearStep step = NonlinearStep::FixedPoint;
-  std::optional<Eigen::Affine3d> last_T;
   double last_residual = 0, last_eta = 0.5;  // Eisenstat–Walker state, reset every frame
   bool full_step = true;                     // the last Gauss–Newton step needed no halving and GMRES reduced ‖r‖
 
@@ -162,16 +161,39 @@ struct Deformer::Impl {
     handle_rotation = T.rotation();  // the rotation factor of T's polar decomposition
   }
 
-  // One nonlinear iteration; returns the largest vertex move / diagonal and the new ‖r‖.
-  double iterate(Eigen::MatrixXd& Y, double& residual_out, const std::function<bool()>& out_of_time) {
-    Eigen::MatrixXd s;
+  // Costs of the pieces of an iteration (exponential averages, seconds on the frame's clock),
+  // so that a frame budget is kept: an iteration or an inner GMRES step starts only when it fits.
+  struct Costs {
+    double solve = 0, product = 0, evaluation = 0;
+    static void add(double& avg, double x) { avg = avg > 0 ? 0.7 * avg + 0.3 * x : x; }
+  } cost;
+  std::function<double()> clock_now = [] { return 0.0; };
+
+  Eigen::MatrixXd evaluate_residual(const Eigen::MatrixXd& Y) {
+    const double t = clock_now();
+    Eigen::MatrixXd r = residual(Y, beta_hat(Y));
+    Costs::add(cost.evaluation, clock_now() - t);
+    return r;
+  }
+
+  // One nonlinear iteration from Y with r = r(Y); updates both. Returns the largest vertex move /
+  // diagonal.
+  double iterate(Eigen::MatrixXd& Y, Eigen::MatrixXd& r, const std::function<bool()>& out_of_time) {
     if (step == NonlinearStep::GaussNewton) {
-      Eigen::MatrixXd bh = rot->linearize(Y);
-      constrain_rows(bh);
-      const Eigen::MatrixXd r = residual(Y, bh);
+      rot->linearize(Y);
       const double f0 = 0.5 * r.squaredNorm();
-      auto K = [&](const Eigen::MatrixXd& v) { return jacobian_free(v); };
-      auto Minv = [&](const Eigen::MatrixXd& z) { return solver.solve(z); };
+      auto K = [&](const Eigen::MatrixXd& v) {
+        const double t = clock_now();
+        Eigen::MatrixXd w = jacobian_free(v);
+        Costs::add(cost.product, clock_now() - t);
+        return w;
+      };
+      auto Minv = [&](const Eigen::MatrixXd& z) {
+        const double t = clock_now();
+        Eigen::MatrixXd x = solver.solve(z);
+        Costs::add(cost.solve, clock_now() - t);
+        return x;
+      };
       // forcing term: fixed, or Eisenstat & Walker's choice 2 (loose far from the solution, tight
       // near it, so the outer iteration converges superlinearly without oversolving)
       double eta = o.gmres_forcing;
@@ -192,34 +214,39 @@ struct Deformer::Impl {
       const double slope = -(r.array() * g.Ks.array()).sum();  // ∇(½‖r‖²)·s = rᵀ J_r s, J_r = −K
       if (!(slope < 0)) {
         frame.stalled = true;
-        residual_out = std::sqrt(2 * f0);
         return 0;
       }
       double alpha = 1;
       for (int k = 0; k < 30; ++k, alpha *= 0.5) {
         Eigen::MatrixXd trial = Y;
         fs.scatter(fs.gather(Y) + alpha * g.s, trial);
-        const Eigen::MatrixXd rt = residual(trial, beta_hat(trial));
+        Eigen::MatrixXd rt = evaluate_residual(trial);
         const double ft = 0.5 * rt.squaredNorm();
         if (ft <= f0 + 1e-4 * alpha * slope) {
           Y = std::move(trial);
-          residual_out = std::sqrt(2 * ft);
+          r = std::move(rt);
           full_step = k == 0 && g.relative_residual <= 0.5;  // and the linear model was solvable
           return alpha * g.s.rowwise().norm().maxCoeff() / diagonal;
         }
         ++frame.line_search_halvings;
       }
       frame.stalled = true;
-      residual_out = std::sqrt(2 * f0);
       return 0;
     }
     // fixed point (the thesis's J = 0 step) and the alternating method: Y ← Y + A⁻¹ r
-    const Eigen::MatrixXd r = residual(Y, beta_hat(Y));
-    s = solver.solve(r);
-    Eigen::MatrixXd yf = fs.gather(Y) + s;
-    fs.scatter(yf, Y);
-    residual_out = -1;  // computed by the caller when needed
+    const double t = clock_now();
+    const Eigen::MatrixXd s = solver.solve(r);
+    Costs::add(cost.solve, clock_now() - t);
+    fs.scatter(fs.gather(Y) + s, Y);
+    r = evaluate_residual(Y);
     return s.rowwise().norm().maxCoeff() / diagonal;
+  }
+
+  // the cost of one more iteration (GN: linearisation ≈ an evaluation, a solve and a product per
+  // inner step, a line-search evaluation)
+  double iteration_cost() const {
+    return step == NonlinearStep::GaussNewton ? 2 * cost.evaluation + cost.solve + cost.product
+                                              : cost.evaluation + cost.solve;
   }
 
   void run(const Eigen::Affine3d& T, int max_iterations, double seconds_budget) {
@@ -240,34 +267,23 @@ struct Deformer::Impl {
       frame.seconds = since(t0);
       return;
     }
+    const double cpu0 = thread_cpu_seconds();
+    clock_now = [this, cpu0, t0] { return o.frame_cpu_clock ? thread_cpu_seconds() - cpu0 : since(t0); };
     set_constraints(T);
-    const bool same_T = last_T && last_T->matrix() == T.matrix();
-    last_T = T;
     Eigen::MatrixXd Y = current;
     last_residual = 0;
     last_eta = 0.5;
-    double res = residual(Y, beta_hat(Y)).norm();
-    frame.residual_history.push_back(res);
+    Eigen::MatrixXd r = evaluate_residual(Y);
+    frame.residual_history.push_back(r.norm());
     full_step = true;
-    double cheapest_iteration = 0;  // the smallest iteration cost seen in this frame
-    const double cpu0 = thread_cpu_seconds();
-    auto used = [&] { return o.frame_cpu_clock ? thread_cpu_seconds() - cpu0 : since(t0); };
-    // inner GMRES iterations stop when another preconditioner solve would overrun the budget
-    double solve_cost = 0;
     std::function<bool()> out_of_time;
-    if (seconds_budget > 0) out_of_time = [&] { return used() + solve_cost > seconds_budget; };
+    if (seconds_budget > 0)  // another inner step needs a solve, a product and the line search
+      out_of_time = [&] { return clock_now() + 1.1 * (cost.solve + cost.product + cost.evaluation) > seconds_budget; };
     for (int k = 0; k < max_iterations; ++k) {
-      if (seconds_budget > 0 && k > 0 && used() + cheapest_iteration > seconds_budget) break;
-      const double ti = used();
-      double r_after = -1;
-      solve_cost = cheapest_iteration * 0.5;
-      frame.step = iterate(Y, r_after, out_of_time);
+      if (seconds_budget > 0 && k > 0 && clock_now() + 1.1 * iteration_cost() > seconds_budget) break;  // 10 % margin
+      frame.step = iterate(Y, r, out_of_time);
       ++frame.iterations;
-      if (r_after < 0) r_after = residual(Y, beta_hat(Y)).norm();
-      res = r_after;
-      frame.residual_history.push_back(res);
-      const double cost = used() - ti;
-      cheapest_iteration = k == 0 ? cost : std::min(cheapest_iteration, cost);
+      frame.residual_history.push_back(r.norm());
       // converged: a small full step (a small damped step or a failed line search is a stall at
       // a local minimum of ½‖r‖² that is not a solution: reported, not called converged)
       if (frame.stalled) break;
@@ -280,9 +296,8 @@ struct Deformer::Impl {
         break;
       }
     }
-    (void)same_T;
     current = Y;
-    frame.residual = res;
+    frame.residual = r.norm();
     frame.seconds = since(t0);
   }
 };
