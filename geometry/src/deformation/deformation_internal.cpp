@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -93,10 +94,17 @@ SpdFactorization::~SpdFactorization() = default;
 SpdFactorization::SpdFactorization(SpdFactorization&&) noexcept = default;
 SpdFactorization& SpdFactorization::operator=(SpdFactorization&&) noexcept = default;
 
-void SpdFactorization::compute(const SparseMatrix& A) {
+void SpdFactorization::compute(const SparseMatrix& A, bool few_solves) {
   if (A.rows() != A.cols()) throw std::invalid_argument("SpdFactorization: the matrix must be square");
   n_ = A.rows();
   impl_ = std::make_unique<Impl>();
+  if (few_solves) {
+    impl_->eigen.emplace();
+    impl_->eigen->compute(A);
+    if (impl_->eigen->info() != Eigen::Success)
+      throw SolverError("sparse Cholesky factorisation failed: the deformation matrix is not positive definite");
+    return;
+  }
 #ifdef FIRES_HAVE_CHOLMOD
   impl_->cholmod.emplace();
   cholmod_common& cc = impl_->cholmod->cholmod();
@@ -152,6 +160,45 @@ SparseMatrix FreeSet::restrict(const SparseMatrix& A) const {
   SparseMatrix R(m, m);
   R.setFromTriplets(t.begin(), t.end());
   return R;
+}
+
+SparseMatrix FreeSet::restricted_bilaplacian(const SparseMatrix& Lbar, const Eigen::VectorXd& omega) const {
+  if (!Lbar.isCompressed()) throw std::invalid_argument("restricted_bilaplacian: L̄ must be compressed");
+  const int* outer = Lbar.outerIndexPtr();
+  const int* inner = Lbar.innerIndexPtr();
+  const double* val = Lbar.valuePtr();
+  const auto m = static_cast<int>(free.size());
+  std::vector<int> col_start(static_cast<std::size_t>(m) + 1, 0), rows, mark(free.size(), -1), pattern;
+  std::vector<double> values, acc(free.size(), 0.0);
+  rows.reserve(static_cast<std::size_t>(m) * 20);
+  values.reserve(static_cast<std::size_t>(m) * 20);
+  for (int c = 0; c < m; ++c) {
+    const int j = free[static_cast<std::size_t>(c)];
+    pattern.clear();
+    for (int p = outer[j]; p < outer[j + 1]; ++p) {
+      const int k = inner[p];
+      const double w = omega[k] * val[p];  // ω_k L̄_kj
+      if (w == 0) continue;
+      for (int q = outer[k]; q < outer[k + 1]; ++q) {  // column k of L̄ = row k (symmetric)
+        const int r = index[static_cast<std::size_t>(inner[q])];
+        if (r < 0) continue;
+        if (mark[static_cast<std::size_t>(r)] != c) {
+          mark[static_cast<std::size_t>(r)] = c;
+          acc[static_cast<std::size_t>(r)] = 0;
+          pattern.push_back(r);
+        }
+        acc[static_cast<std::size_t>(r)] += val[q] * w;
+      }
+    }
+    std::sort(pattern.begin(), pattern.end());
+    for (const int r : pattern) {
+      rows.push_back(r);
+      values.push_back(acc[static_cast<std::size_t>(r)]);
+    }
+    col_start[static_cast<std::size_t>(c) + 1] = static_cast<int>(rows.size());
+  }
+  return Eigen::Map<const SparseMatrix>(m, m, static_cast<Eigen::Index>(rows.size()), col_start.data(), rows.data(),
+                                        values.data());
 }
 
 Eigen::MatrixXd FreeSet::gather(const Eigen::MatrixXd& full) const {

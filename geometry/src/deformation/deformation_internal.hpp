@@ -34,7 +34,10 @@ class SpdFactorization {
   ~SpdFactorization();
   SpdFactorization(SpdFactorization&&) noexcept;
   SpdFactorization& operator=(SpdFactorization&&) noexcept;
-  void compute(const SparseMatrix& A);
+  /// `few_solves`: the factor will be used for a handful of solves only (the linear methods'
+  /// basis), so Eigen's SimplicialLLT is used, which factorises ~20 % faster here and solves ~2x
+  /// slower than CHOLMOD.
+  void compute(const SparseMatrix& A, bool few_solves = false);
   Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
   Eigen::Index rows() const { return n_; }
 
@@ -49,6 +52,9 @@ struct FreeSet {
   std::vector<int> free;                               ///< free vertex ids, ascending
   std::vector<int> index;                              ///< vertex id → row in the free system, −1 when constrained
   SparseMatrix restrict(const SparseMatrix& A) const;  ///< A_ff
+  /// [L̄ diag(ω) L̄]_ff for a symmetric L̄ (compressed, sorted), assembled directly by Gustavson's
+  /// column-by-column product — about 3x faster than forming L̄ΩL̄ and restricting it.
+  SparseMatrix restricted_bilaplacian(const SparseMatrix& Lbar, const Eigen::VectorXd& omega) const;
   Eigen::MatrixXd gather(const Eigen::MatrixXd& full) const;
   void scatter(const Eigen::MatrixXd& rows, Eigen::MatrixXd& full) const;
   static FreeSet from_constrained(Eigen::Index n, const std::vector<char>& constrained);

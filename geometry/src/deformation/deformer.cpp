@@ -278,9 +278,9 @@ struct Deformer::Impl {
     full_step = true;
     std::function<bool()> out_of_time;
     if (seconds_budget > 0)  // another inner step needs a solve, a product and the line search
-      out_of_time = [&] { return clock_now() + 1.1 * (cost.solve + cost.product + cost.evaluation) > seconds_budget; };
+      out_of_time = [&] { return clock_now() + 1.25 * (cost.solve + cost.product + cost.evaluation) > seconds_budget; };
     for (int k = 0; k < max_iterations; ++k) {
-      if (seconds_budget > 0 && k > 0 && clock_now() + 1.1 * iteration_cost() > seconds_budget) break;  // 10 % margin
+      if (seconds_budget > 0 && k > 0 && clock_now() + 1.25 * iteration_cost() > seconds_budget) break;  // 25 % margin
       frame.step = iterate(Y, r, out_of_time);
       ++frame.iterations;
       frame.residual_history.push_back(r.norm());
@@ -339,20 +339,34 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
 
   const Laplacian L = laplacian(mesh);  // cotangent, D = 1/(2A_i)
   const SparseMatrix& Lbar = L.Lbar;
-  const SparseMatrix bilap = weighted_bilaplacian(Lbar, L.D);  // L̄DL̄ = Lᵀ D⁻¹ L
+  // The bi-Laplacian L̄DL̄ (= Lᵀ D⁻¹ L) is only ever formed restricted to the unknowns.
 
   if (is_linear(options.method)) {
-    SparseMatrix A;
+    // A = −a L̄ + b L̄DL̄: stretch a = 1, b = 0; bend a = 0, b = 1; combined a = k_s/ℓ², b = k_b
+    double a = 0, b = 0;
     if (options.method == DeformMethod::Stretch) {
-      A = -Lbar;
+      a = 1;
     } else if (options.method == DeformMethod::Bend) {
-      A = bilap;
+      b = 1;
     } else {
       const double ell = options.combined_length > 0 ? options.combined_length : 0.1 * m.diagonal;
       if (!(options.k_stretch >= 0) || !(options.k_bend >= 0) || !(options.k_stretch + options.k_bend > 0))
         throw std::invalid_argument("k_stretch and k_bend must be non-negative and not both zero");
-      A = SparseMatrix((-options.k_stretch / (ell * ell)) * Lbar + options.k_bend * bilap);
+      a = options.k_stretch / (ell * ell);
+      b = options.k_bend;
     }
+    auto restricted = [&](const FreeSet& fs) {
+      SparseMatrix A(static_cast<Eigen::Index>(fs.free.size()), static_cast<Eigen::Index>(fs.free.size()));
+      if (b != 0) A = fs.restricted_bilaplacian(Lbar, b * L.D);
+      if (a != 0) A = SparseMatrix(A - a * fs.restrict(Lbar));
+      return A;
+    };
+    auto apply = [&](const Eigen::MatrixXd& Z) {
+      const Eigen::MatrixXd LZ = Lbar * Z;
+      Eigen::MatrixXd out = -a * LZ;
+      if (b != 0) out += b * (Lbar * (L.D.asDiagonal() * LZ));
+      return out;
+    };
     // E: the affine basis [X_h 1] on the handle rows
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, 4);
     for (const int h : m.handle) {
@@ -363,8 +377,8 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
     if (options.constraints == ConstraintMode::Hard) {
       m.fs = FreeSet::from_constrained(n, m.constrained);
       if (!m.fs.free.empty()) {
-        m.solver.compute(m.fs.restrict(A));
-        m.fs.scatter(m.solver.solve(-m.fs.gather(A * E)), m.phi);
+        m.solver.compute(restricted(m.fs), true);
+        m.fs.scatter(m.solver.solve(-m.fs.gather(apply(E))), m.phi);
       }
       for (const int h : m.handle) m.phi.row(h) = E.row(h);  // H follows T exactly
     } else {
@@ -375,14 +389,19 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
         outside[static_cast<std::size_t>(i)] =
             m.constrained[static_cast<std::size_t>(i)] && !soft_mask[static_cast<std::size_t>(i)];
       m.fs = FreeSet::from_constrained(n, outside);
-      m.soft_lambda = options.soft_weight * A.diagonal().mean();
-      Eigen::VectorXd sel = Eigen::VectorXd::Zero(n);
-      for (Eigen::Index i = 0; i < n; ++i)
-        if (soft_mask[static_cast<std::size_t>(i)]) sel[i] = m.soft_lambda;
-      const SparseMatrix As = SparseMatrix(A + SparseMatrix(sel.asDiagonal()));
-      m.solver.compute(m.fs.restrict(As));
-      m.fs.scatter(m.solver.solve(m.fs.gather(m.soft_lambda * E)), m.phi);
+      // λ = soft_weight × mean diag(A) over every vertex; diag(L̄DL̄)_i = Σ_k D_k L̄_ki²
+      Eigen::VectorXd diag = -a * Lbar.diagonal();
+      if (b != 0)
+        for (int k = 0; k < Lbar.outerSize(); ++k)
+          for (SparseMatrix::InnerIterator it(Lbar, k); it; ++it)
+            diag[it.row()] += b * L.D[k] * it.value() * it.value();
+      m.soft_lambda = options.soft_weight * diag.mean();
+      Eigen::VectorXd sel = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.fs.free.size()));
+      for (std::size_t k = 0; k < m.fs.free.size(); ++k)
+        if (soft_mask[static_cast<std::size_t>(m.fs.free[k])]) sel[static_cast<Eigen::Index>(k)] = m.soft_lambda;
+      m.solver.compute(SparseMatrix(restricted(m.fs) + SparseMatrix(sel.asDiagonal())), true);
       // the handle rows of E are the rest positions of H; F rows are zero (they stay)
+      m.fs.scatter(m.solver.solve(m.fs.gather(m.soft_lambda * E)), m.phi);
     }
     m.current = m.rest;
     m.setup_seconds = since(t0);
@@ -395,7 +414,8 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
   const Eigen::MatrixXd X = m.rest;
   m.beta = symmetric_times(Lbar, X);  // integrated rest Laplacian coordinates (D⁻¹ δ)
   const Eigen::MatrixXd& beta = m.beta;
-  SparseMatrix A = bilap;  // Laplacian: eq. 2.83 over all rows, Σ A_i |L X′ − δ̂|² → L̄DL̄
+  m.fs = FreeSet::from_constrained(n, m.constrained);
+  double bend_weight = 1;  // Laplacian: eq. 2.83 over all rows, Σ A_i |L X′ − δ̂|² → L̄DL̄
   if (options.method != DeformMethod::Laplacian) {
     if (!(options.lambda2 > 0)) throw std::invalid_argument("lambda2 must be positive");
     const Eigen::VectorXd H = mean_curvature(mesh) / 2.0;  // H_mean (curvature.hpp returns κ1 + κ2)
@@ -406,10 +426,13 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
     m.S2 = SparseMatrix(2.0 * weighted_cotan_stiffness(mesh, G));
     m.e_weight = 1;
     m.detail_weight = options.lambda2;
-    A = SparseMatrix((1.0 + options.lambda2) * bilap + m.S2);  // Q + λ2 L̄DL̄, Q = L̄DL̄ + 2 S_G
+    bend_weight = 1.0 + options.lambda2;  // Q + λ2 L̄DL̄ with Q = L̄DL̄ + 2 S_G
   }
-  m.fs = FreeSet::from_constrained(n, m.constrained);
-  if (!m.fs.free.empty()) m.solver.compute(m.fs.restrict(A));
+  if (!m.fs.free.empty()) {
+    SparseMatrix A = m.fs.restricted_bilaplacian(Lbar, bend_weight * L.D);
+    if (m.S2.nonZeros()) A = SparseMatrix(A + m.fs.restrict(m.S2));
+    m.solver.compute(A);
+  }
   if (options.method == DeformMethod::TotalAlternating) {
     m.shape.emplace(mesh, m.rest, Lbar, beta, options.alternating_scale);
     m.step = NonlinearStep::FixedPoint;
