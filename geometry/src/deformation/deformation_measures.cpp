@@ -91,7 +91,7 @@ double arap_energy(const TriMesh& mesh, const Coordinates& X, const Coordinates&
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     std::vector<std::pair<int, double>> ring;
     for (const auto w : mesh.vv_range(vh)) {
-      const double wij = 0.5 * L.Lbar.coeff(i, w.idx());
+      const double wij = std::max(0.0, 0.5 * L.Lbar.coeff(i, w.idx()));  // clamped like CGAL's ARAP
       ring.emplace_back(w.idx(), wij);
       cov += wij * (row3(Y, w.idx()) - row3(Y, i)) * (row3(X, w.idx()) - row3(X, i)).transpose();
     }

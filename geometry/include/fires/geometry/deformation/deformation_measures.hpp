@@ -22,8 +22,10 @@ struct DeformationDistortion {
 DeformationDistortion deformation_distortion(const TriMesh& mesh, const Coordinates& rest, const Coordinates& Y);
 
 /// The as-rigid-as-possible energy of Y against X (Sorkine & Alexa 2007): Σ_i min_{R_i ∈ SO(3)}
-/// Σ_{j∈N(i)} w_ij |(Y_j − Y_i) − R_i (X_j − X_i)|² with w_ij = ½(cot α_ij + cot β_ij) of the rest
-/// mesh (the energy CGAL's Surface_mesh_deformation minimises). Units: m².
+/// Σ_{j∈N(i)} w_ij |(Y_j − Y_i) − R_i (X_j − X_i)|² with w_ij = max(0, ½(cot α_ij + cot β_ij)) of
+/// the rest mesh — the energy CGAL's Surface_mesh_deformation ORIGINAL_ARAP minimises, negative
+/// cotangent weights clamped to zero as CGAL does (with them the sum is not an energy: on a scanned
+/// mesh the negative terms can outweigh the rest). Units: m².
 double arap_energy(const TriMesh& mesh, const Coordinates& rest, const Coordinates& Y);
 
 /// max_h |Y_h − T X_h| (metres) over the handle vertices.
