@@ -12,6 +12,7 @@
 #include "fires/geometry/deformation/deformation_measures.hpp"
 #include "fires/geometry/deformation/deformer.hpp"
 #include "fires/geometry/deformation/figure_cases.hpp"
+#include "fires/geometry/mesh_measures.hpp"
 
 using namespace fires::geometry;
 using fires::geometry::test::worst_ring_radius_error;
@@ -109,6 +110,29 @@ TEST_CASE("the alternating method (local shape matching, then the linear solve) 
   MESSAGE("alternating: " << alt.last_frame().iterations << " iterations; largest distance to Gauss-Newton " << gap
                           << " m (tube radius 0.05 m)");
   CHECK(gap < 0.01);
+}
+
+TEST_CASE("Anderson acceleration: the alternating method reaches the same fixed point in fewer iterations") {
+  int plain_total = 0, accelerated_total = 0;
+  for (const DeformationCase& c : {bumpy_plane_case(0.5), cylinder_case(0.5), cube_case(0.5)}) {
+    Deformer plain(c.mesh, c.fixed, c.handle, {.method = DeformMethod::TotalAlternating, .anderson_depth = 0});
+    Deformer accelerated(c.mesh, c.fixed, c.handle, {.method = DeformMethod::TotalAlternating, .anderson_depth = 5});
+    const Coordinates Yp = plain.solve(c.transform, 400);
+    const Coordinates Ya = accelerated.solve(c.transform, 400);
+    REQUIRE(plain.last_frame().converged);
+    REQUIRE(accelerated.last_frame().converged);
+    const double gap = (Yp - Ya).rowwise().norm().maxCoeff() / bounding_box_diagonal(c.mesh);
+    MESSAGE(c.name << ": " << plain.last_frame().iterations << " plain iterations, "
+                   << accelerated.last_frame().iterations << " Anderson-accelerated; largest distance " << gap
+                   << " x diagonal");
+    plain_total += plain.last_frame().iterations;
+    accelerated_total += accelerated.last_frame().iterations;
+    CHECK(gap < 1e-4);
+  }
+  CHECK(accelerated_total < plain_total);
+  const DeformationCase c = cylinder_case(0.5);
+  CHECK_THROWS_AS(Deformer(c.mesh, c.fixed, c.handle, {.method = DeformMethod::TotalAlternating, .anderson_depth = -1}),
+                  std::invalid_argument);
 }
 
 TEST_CASE("drag: warm-started frames with a fixed budget converge after the handle stops") {

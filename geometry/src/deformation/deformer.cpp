@@ -117,6 +117,8 @@ struct Deformer::Impl {
   NonlinearStep step = NonlinearStep::FixedPoint;
   double last_residual = 0, last_eta = 0.5;  // Eisenstat–Walker state, reset every frame
   bool full_step = true;                     // the last Gauss–Newton step needed no halving and GMRES reduced ‖r‖
+  int anderson_depth = 0;                    // alternating method: Anderson acceleration history (0: off)
+  std::vector<Eigen::MatrixXd> aa_g, aa_f, aa_dg, aa_df;
 
   Eigen::MatrixXd beta;  // rest integrated Laplacian coordinates L̄ X
   Eigen::Matrix3d handle_rotation = Eigen::Matrix3d::Identity();
@@ -233,11 +235,54 @@ struct Deformer::Impl {
       frame.stalled = true;
       return 0;
     }
-    // fixed point (the thesis's J = 0 step) and the alternating method: Y ← Y + A⁻¹ r
+    // fixed point (the thesis's J = 0 step) and the alternating method: Y ← G(Y) = Y + A⁻¹ r
     const double t = clock_now();
     const Eigen::MatrixXd s = solver.solve(r);
     Costs::add(cost.solve, clock_now() - t);
-    fs.scatter(fs.gather(Y) + s, Y);
+    const Eigen::MatrixXd y = fs.gather(Y);
+    Eigen::MatrixXd g = y + s;
+    if (anderson_depth > 0) {
+      // Anderson acceleration (type II) of the alternating map: the combination of the last
+      // iterates' images that best cancels their steps. Accepted only when it lowers ‖r‖;
+      // otherwise the plain step is taken and the history restarts.
+      if (!aa_g.empty()) {
+        aa_dg.push_back(g - aa_g.back());
+        aa_df.push_back(s - aa_f.back());
+        if (static_cast<int>(aa_dg.size()) > anderson_depth) {
+          aa_dg.erase(aa_dg.begin());
+          aa_df.erase(aa_df.begin());
+        }
+      }
+      aa_g.assign(1, g);
+      aa_f.assign(1, s);
+      if (!aa_df.empty()) {
+        const auto k = static_cast<Eigen::Index>(aa_df.size());
+        Eigen::MatrixXd M(k, k);
+        Eigen::VectorXd rhs(k);
+        for (Eigen::Index a = 0; a < k; ++a) {
+          rhs[a] = (aa_df[static_cast<std::size_t>(a)].array() * s.array()).sum();
+          for (Eigen::Index b = 0; b <= a; ++b)
+            M(a, b) = M(b, a) =
+                (aa_df[static_cast<std::size_t>(a)].array() * aa_df[static_cast<std::size_t>(b)].array()).sum();
+        }
+        M.diagonal() *= 1 + 1e-10;  // regularised normal equations of min ‖s − ΔF γ‖
+        const Eigen::VectorXd gamma = M.ldlt().solve(rhs);
+        Eigen::MatrixXd accelerated = g;
+        for (Eigen::Index a = 0; a < k; ++a) accelerated -= gamma[a] * aa_dg[static_cast<std::size_t>(a)];
+        Eigen::MatrixXd trial = Y;
+        fs.scatter(accelerated, trial);
+        Eigen::MatrixXd rt = evaluate_residual(trial);
+        if (accelerated.allFinite() && rt.norm() < r.norm()) {
+          const double move = (accelerated - y).rowwise().norm().maxCoeff() / diagonal;
+          Y = std::move(trial);
+          r = std::move(rt);
+          return move;
+        }
+        aa_dg.clear();
+        aa_df.clear();
+      }
+    }
+    fs.scatter(g, Y);
     r = evaluate_residual(Y);
     return s.rowwise().norm().maxCoeff() / diagonal;
   }
@@ -273,6 +318,10 @@ struct Deformer::Impl {
     Eigen::MatrixXd Y = current;
     last_residual = 0;
     last_eta = 0.5;
+    aa_g.clear();  // the map changed with the constraints
+    aa_f.clear();
+    aa_dg.clear();
+    aa_df.clear();
     Eigen::MatrixXd r = evaluate_residual(Y);
     frame.residual_history.push_back(r.norm());
     full_step = true;
@@ -436,6 +485,8 @@ Deformer::Deformer(const TriMesh& mesh, std::vector<int> fixed, std::vector<int>
   if (options.method == DeformMethod::TotalAlternating) {
     m.shape.emplace(mesh, m.rest, Lbar, beta, options.alternating_scale);
     m.step = NonlinearStep::FixedPoint;
+    if (options.anderson_depth < 0) throw std::invalid_argument("anderson_depth must not be negative");
+    m.anderson_depth = options.anderson_depth;
   } else {
     m.rot.emplace(mesh, m.rest, beta);
     m.step = options.step == NonlinearStep::Default ? NonlinearStep::GaussNewton : options.step;

@@ -72,8 +72,8 @@ int run(int argc, char** argv) {
   app.name("deformation-bench run");
   std::string mesh_path, out, axis_name = "auto", move_name = "auto",
                               methods_text = "stretch,bend,combined,laplacian,total-alt,total-gn";
-  int frames = 20, ipf = 5, settle = 30, gmres = 4;
-  double forcing = 0.1;
+  int frames = 20, ipf = 5, settle = 30, gmres = 4, anderson = DeformOptions{}.anderson_depth;
+  double forcing = DeformOptions{}.gmres_forcing;
   std::string step_kind = "default";
   bool wall_budget = false;
   double step = 0.02, budget_laplacian = 16, budget_total = 33;
@@ -90,6 +90,7 @@ int run(int argc, char** argv) {
   app.add_option("--settle-frames", settle, "frames allowed after the handle stops");
   app.add_option("--step-kind", step_kind, "nonlinear step: default | fixed-point | gauss-newton");
   app.add_option("--gmres", gmres, "Gauss-Newton: inner GMRES iterations at most");
+  app.add_option("--anderson", anderson, "alternating method: Anderson acceleration depth");
   app.add_option("--forcing", forcing, "Gauss-Newton: inner relative residual");
   app.add_flag("--wall-budget", wall_budget, "frame budgets in wall time (default: this thread's CPU time)");
   try {
@@ -149,6 +150,7 @@ int run(int argc, char** argv) {
     DeformOptions o;
     o.method = method;
     o.gmres_iterations = gmres;
+    o.anderson_depth = anderson;
     o.gmres_forcing = forcing;
     o.frame_cpu_clock = !wall_budget;
     if (step_kind == "fixed-point")

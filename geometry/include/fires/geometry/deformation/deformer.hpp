@@ -40,7 +40,9 @@
 // shape matching instead; Gauss–Newton minimises ½‖r‖² with the exact Jacobian of β̂: its
 // linear model is solved by GMRES right-preconditioned with A⁻¹ (first inner iterate = the
 // thesis's step, scaled optimally), and an Armijo backtracking line search makes every
-// iteration decrease ½‖r‖². See docs/thesis-readings.md, "Deformation".
+// iteration decrease ½‖r‖². The alternating iteration is Anderson-accelerated (a step is taken only
+// when it lowers ‖r‖), which halves the frames it needs to settle. See docs/thesis-readings.md,
+// "Deformation".
 //
 // F may be empty: the whole mesh then follows the handle rigidly (T applied to every vertex —
 // the minimiser of every rotation-invariant energy here). Connected components without any
@@ -85,14 +87,15 @@ struct DeformOptions {
   double lambda2 = 100.0;      ///< total-curvature: weight of the detail term ‖LX′ − δ̂‖² (eq. 2.67)
   NonlinearStep step = NonlinearStep::Default;
   bool alternating_scale = false;  ///< total-alt: fit s_i R_i (true) or R_i alone (false)
-  int iterations_per_frame = 3;    ///< nonlinear: the iteration budget of one drag()
-  double frame_seconds = 0;        ///< > 0: iterate while this much time remains (≥ 1 iteration)
-  bool frame_cpu_clock = false;    ///< frame_seconds counts this thread's CPU time, not wall time
-                                   ///< (benchmarks on a shared machine)
-  double tolerance = 1e-6;         ///< converged when no vertex moved more than tolerance × diagonal
-  int gmres_iterations = 4;        ///< Gauss–Newton: inner GMRES iterations at most
-  double gmres_forcing = 0;        ///< Gauss–Newton: inner relative residual target; 0: Eisenstat–
-      ///< Walker (η = 0.9 (‖r_k‖/‖r_k−1‖)², at most 0.5, 0.5 at a frame's start)
+  int anderson_depth = 5;  ///< total-alt: Anderson acceleration over this many past iterates (0: plain alternation)
+  int iterations_per_frame = 3;  ///< nonlinear: the iteration budget of one drag()
+  double frame_seconds = 0;      ///< > 0: iterate while this much time remains (≥ 1 iteration)
+  bool frame_cpu_clock = false;  ///< frame_seconds counts this thread's CPU time, not wall time
+                                 ///< (benchmarks on a shared machine)
+  double tolerance = 1e-6;       ///< converged when no vertex moved more than tolerance × diagonal
+  int gmres_iterations = 4;      ///< Gauss–Newton: inner GMRES iterations at most
+  double gmres_forcing = 0;      ///< Gauss–Newton: inner relative residual target; 0: Eisenstat–
+                                 ///< Walker (η = 0.9 (‖r_k‖/‖r_k−1‖)², at most 0.5, 0.5 at a frame's start)
 };
 
 /// What one drag() (or solve()) did.
