@@ -26,6 +26,7 @@ packages=(
   libopenmesh-dev libbluetooth-dev libv4l-dev flatbuffers-compiler libflatbuffers-dev
   libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth libxwiimote-dev
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev procps
 )
 missing=()
