@@ -52,14 +52,24 @@ MeshRayCaster::MeshRayCaster(const MeshData& mesh)
   const std::uint32_t n = static_cast<std::uint32_t>(triangles_.size() / 3);
   order_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) order_[i] = i;
+  // Per triangle: its centroid and its box rounded outward once (the build only reads these).
   std::vector<float> centroids(3 * static_cast<std::size_t>(n));
+  boxes_.resize(6 * static_cast<std::size_t>(n));
   for (std::uint32_t t = 0; t < n; ++t) {
-    const Eigen::Vector3d c =
-        (positions_[triangles_[3 * t]] + positions_[triangles_[3 * t + 1]] + positions_[triangles_[3 * t + 2]]) / 3.0;
-    for (int a = 0; a < 3; ++a) centroids[3 * static_cast<std::size_t>(t) + a] = static_cast<float>(c[a]);
+    const Eigen::Vector3d& a = positions_[triangles_[3 * t]];
+    const Eigen::Vector3d& b = positions_[triangles_[3 * t + 1]];
+    const Eigen::Vector3d& c = positions_[triangles_[3 * t + 2]];
+    float* box = &boxes_[6 * static_cast<std::size_t>(t)];
+    for (int k = 0; k < 3; ++k) {
+      centroids[3 * static_cast<std::size_t>(t) + k] = static_cast<float>((a[k] + b[k] + c[k]) / 3.0);
+      box[k] = down(std::min({a[k], b[k], c[k]}));
+      box[3 + k] = up(std::max({a[k], b[k], c[k]}));
+    }
   }
   nodes_.reserve(n ? 2 * n / kLeafSize + 1 : 1);
   if (n) build(0, n, centroids);
+  boxes_.clear();
+  boxes_.shrink_to_fit();
 }
 
 std::uint32_t MeshRayCaster::build(std::uint32_t begin, std::uint32_t end, std::vector<float>& centroids) {
@@ -68,13 +78,9 @@ std::uint32_t MeshRayCaster::build(std::uint32_t begin, std::uint32_t end, std::
   Box box, centre_box;
   for (std::uint32_t i = begin; i < end; ++i) {
     const std::uint32_t t = order_[i];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d& p = positions_[triangles_[3 * t + k]];
-      const float lo[3] = {down(p.x()), down(p.y()), down(p.z())};
-      const float hi[3] = {up(p.x()), up(p.y()), up(p.z())};
-      box.extend(lo);
-      box.extend(hi);
-    }
+    const float* b = &boxes_[6 * static_cast<std::size_t>(t)];
+    box.extend(b);
+    box.extend(b + 3);
     centre_box.extend(&centroids[3 * static_cast<std::size_t>(t)]);
   }
   Node node{};
@@ -113,11 +119,8 @@ std::uint32_t MeshRayCaster::build(std::uint32_t begin, std::uint32_t end, std::
     const std::uint32_t t = order_[i];
     const int b = bin_of(t);
     ++bin_count[b];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d& p = positions_[triangles_[3 * t + k]];
-      const float f[3] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
-      bins[b].extend(f);
-    }
+    bins[b].extend(&boxes_[6 * static_cast<std::size_t>(t)]);
+    bins[b].extend(&boxes_[6 * static_cast<std::size_t>(t) + 3]);
   }
   float best_cost = std::numeric_limits<float>::max();
   int best_split = -1;

@@ -129,6 +129,9 @@ Image Framebuffer::read() const {
 
 namespace {
 
+// One vertex and one fragment shader, specialised per mode by #defines so each program passes
+// only the varyings its mode needs: the software rasteriser pays per triangle for every
+// interpolated value, and most triangles of a large mesh cover less than a pixel.
 const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -136,56 +139,87 @@ layout(location = 2) in float a_scalar;
 layout(location = 3) in vec3 a_color;
 uniform mat4 u_view;
 uniform mat4 u_projection;
-out vec3 v_view_position;
+#if defined(MODE_SMOOTH) || (defined(MODE_SCALAR) && defined(SHADE))
 out vec3 v_view_normal;
+#endif
+#if defined(MODE_FLAT)
+out vec3 v_view_position;
+#endif
+#if defined(MODE_NORMALS)
 out vec3 v_world_normal;
+#endif
+#if defined(MODE_SCALAR)
 out float v_scalar;
+#endif
+#if defined(VERTEX_COLOR)
 out vec3 v_color;
+#endif
 void main() {
   vec4 p = u_view * vec4(a_position, 1.0);
-  v_view_position = p.xyz;
+#if defined(MODE_SMOOTH) || (defined(MODE_SCALAR) && defined(SHADE))
   v_view_normal = mat3(u_view) * a_normal;
+#endif
+#if defined(MODE_FLAT)
+  v_view_position = p.xyz;
+#endif
+#if defined(MODE_NORMALS)
   v_world_normal = a_normal;
+#endif
+#if defined(MODE_SCALAR)
   v_scalar = a_scalar;
+#endif
+#if defined(VERTEX_COLOR)
   v_color = a_color;
+#endif
   gl_Position = u_projection * p;
 }
 )";
 
-// One fragment shader, specialised per mode by #defines (each program stays minimal: the
-// software rasteriser pays for every instruction per pixel).
 const char* kMeshFragment = R"(
-in vec3 v_view_position;
+#if defined(MODE_SMOOTH) || (defined(MODE_SCALAR) && defined(SHADE))
 in vec3 v_view_normal;
+#endif
+#if defined(MODE_FLAT)
+in vec3 v_view_position;
+#endif
+#if defined(MODE_NORMALS)
 in vec3 v_world_normal;
+#endif
+#if defined(MODE_SCALAR)
 in float v_scalar;
-in vec3 v_color;
 uniform vec3 u_stops[5];
 uniform float u_lo;
 uniform float u_inv_span;
+#endif
+#if defined(VERTEX_COLOR)
+in vec3 v_color;
+#else
+uniform vec3 u_base_color;
+#endif
 out vec4 frag_color;
 const vec3 kLight = vec3(0.25, 0.35, 1.0) / length(vec3(0.25, 0.35, 1.0));
+// Blinn-Phong with the viewer at infinity (half vector constant): no position varying needed.
+const vec3 kHalf = (kLight + vec3(0.0, 0.0, 1.0)) / length(kLight + vec3(0.0, 0.0, 1.0));
 vec3 lit(vec3 base, vec3 n) {
-  vec3 v = normalize(-v_view_position);
-  vec3 h = normalize(kLight + v);
   float diffuse = max(dot(n, kLight), 0.0);
-  float specular = pow(max(dot(n, h), 0.0), 48.0);
-  return base * (0.18 + 0.82 * diffuse) + vec3(0.18 * specular);
+  float specular = pow(max(dot(n, kHalf), 0.0), 48.0);
+  return base * (0.25 + 0.75 * diffuse) + vec3(0.18 * specular);
 }
+#if defined(MODE_SCALAR)
 vec3 colormap(float t) {
   t = clamp(t, 0.0, 1.0);
   float x = t * 4.0;
   int i = min(int(x), 3);
   return mix(u_stops[i], u_stops[i + 1], x - float(i));
 }
+#endif
 void main() {
 #if defined(MODE_NORMALS)
   frag_color = vec4(0.5 * normalize(v_world_normal) + 0.5, 1.0);
 #elif defined(MODE_SCALAR)
   vec3 c = colormap((v_scalar - u_lo) * u_inv_span);
 #if defined(SHADE)
-  vec3 n = normalize(gl_FrontFacing ? v_view_normal : -v_view_normal);
-  c = lit(c, n);
+  c = lit(c, normalize(gl_FrontFacing ? v_view_normal : -v_view_normal));
 #endif
   frag_color = vec4(c, 1.0);
 #else
@@ -194,7 +228,12 @@ void main() {
 #else
   vec3 n = normalize(gl_FrontFacing ? v_view_normal : -v_view_normal);
 #endif
-  vec3 base = gl_FrontFacing ? v_color : v_color * vec3(1.0, 0.62, 0.5);
+#if defined(VERTEX_COLOR)
+  vec3 base = v_color;
+#else
+  vec3 base = u_base_color;
+#endif
+  if (!gl_FrontFacing) base *= vec3(1.0, 0.62, 0.5);
   frag_color = vec4(lit(base, n), 1.0);
 #endif
 }
@@ -344,19 +383,17 @@ void drop_stale(Cache& cache, const Items& items) {
 }  // namespace
 
 struct Renderer::Impl {
-  GLuint smooth = 0, flat = 0, normals = 0, scalar = 0, scalar_shaded = 0, lines = 0, frame = 0;
-  GLuint stream_vao = 0, stream_buffer = 0;  // pens, markers, frame quads: rebuilt each frame
+  GLuint lines = 0, frame = 0;
+  std::map<std::string, GLuint> mesh_programs;  // by their #defines
+  GLuint stream_vao = 0, stream_buffer = 0;     // pens, markers, frame quads: rebuilt each frame
   std::map<std::string, GpuMesh> meshes;
   std::map<std::string, GpuLines> polylines;
   std::map<std::string, GpuLines> points;  // one "line" of all points
   std::map<std::string, GpuTexture> frames;
 
   Impl() {
-    smooth = link_program(kMeshVertex, kMeshFragment, "#define MODE_SMOOTH\n", "smooth");
-    flat = link_program(kMeshVertex, kMeshFragment, "#define MODE_FLAT\n", "flat");
-    normals = link_program(kMeshVertex, kMeshFragment, "#define MODE_NORMALS\n", "normals");
-    scalar = link_program(kMeshVertex, kMeshFragment, "#define MODE_SCALAR\n", "scalar");
-    scalar_shaded = link_program(kMeshVertex, kMeshFragment, "#define MODE_SCALAR\n#define SHADE\n", "scalar shaded");
+    for (const char* mode : {"MODE_SMOOTH", "MODE_FLAT", "MODE_NORMALS", "MODE_SCALAR"})
+      mesh_program(mode, false, false);
     lines = link_program(kLineVertex, kLineFragment, "", "lines");
     frame = link_program(kFrameVertex, kFrameFragment, "", "frame");
     glGenVertexArrays(1, &stream_vao);
@@ -369,9 +406,20 @@ struct Renderer::Impl {
     for (auto& [n, l] : polylines) l.release();
     for (auto& [n, l] : points) l.release();
     for (auto& [n, t] : frames) t.release();
-    for (GLuint p : {smooth, flat, normals, scalar, scalar_shaded, lines, frame}) glDeleteProgram(p);
+    for (auto& [defines, p] : mesh_programs) glDeleteProgram(p);
+    for (GLuint p : {lines, frame}) glDeleteProgram(p);
     glDeleteBuffers(1, &stream_buffer);
     glDeleteVertexArrays(1, &stream_vao);
+  }
+
+  GLuint mesh_program(const char* mode, bool vertex_color, bool shade) {
+    std::string defines = std::string("#define ") + mode + "\n";
+    if (vertex_color) defines += "#define VERTEX_COLOR\n";
+    if (shade) defines += "#define SHADE\n";
+    auto it = mesh_programs.find(defines);
+    if (it == mesh_programs.end())
+      it = mesh_programs.emplace(defines, link_program(kMeshVertex, kMeshFragment, defines, mode)).first;
+    return it->second;
   }
 
   void upload(GpuMesh& g, const MeshData& m, std::uint64_t revision) {
@@ -524,7 +572,8 @@ struct Renderer::Impl {
   void draw_meshes(const Scene& scene, const ViewParams& view, const RenderOptions& o) {
     const std::optional<ScalarField> field = scalar_field(o.mode);
     const bool wireframe = o.mode == RenderMode::Wireframe;
-    const double normal_length = o.normal_length > 0 ? o.normal_length : 0.04 * scene.bounding_sphere().radius;
+    const double normal_length =
+        o.normal_length > 0 ? o.normal_length : (o.normals ? 0.04 * scene.bounding_sphere().radius : 0.0);
     for (const auto& [name, item] : scene.meshes()) {
       if (!item.visible || !item.data) continue;
       const MeshData& m = *item.data;
@@ -532,18 +581,21 @@ struct Renderer::Impl {
       if (g.revision != item.revision || !g.vao) upload(g, m, item.revision);
       const bool faces = !wireframe && o.faces && g.triangle_indices > 0;
       if (faces) {
-        GLuint program = smooth;
+        const char* mode = "MODE_SMOOTH";
         std::optional<ScalarRange> range;
         if (field) {
           upload_field(g, m, field);
           if (g.uploaded_field) range = range_of(g, m, *field, o);
-          if (range) program = o.shade_scalar ? scalar_shaded : scalar;
+          if (range) mode = "MODE_SCALAR";
         } else if (o.mode == RenderMode::Flat) {
-          program = flat;
+          mode = "MODE_FLAT";
         } else if (o.mode == RenderMode::Normals) {
-          program = normals;
+          mode = "MODE_NORMALS";
         }
+        const GLuint program =
+            mesh_program(mode, g.has_colors && !range && o.mode != RenderMode::Normals, range && o.shade_scalar);
         glUseProgram(program);
+        glUniform3f(glGetUniformLocation(program, "u_base_color"), item.color.r, item.color.g, item.color.b);
         set_matrix(program, "u_view", view.view);
         set_matrix(program, "u_projection", view.projection);
         if (range) {
@@ -559,7 +611,6 @@ struct Renderer::Impl {
           glUniform1f(glGetUniformLocation(program, "u_inv_span"), static_cast<float>(1.0 / (range->hi - range->lo)));
         }
         glBindVertexArray(g.vao);
-        if (!g.has_colors) glVertexAttrib3f(3, item.color.r, item.color.g, item.color.b);
         if (o.edges) {
           glEnable(GL_POLYGON_OFFSET_FILL);
           glPolygonOffset(1.0f, 1.0f);

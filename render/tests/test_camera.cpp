@@ -16,6 +16,9 @@ Vector3d pixel(const ViewParams& v, const Vector3d& p) { return v.project(p); }
 
 TEST_CASE("front view: the target is at the centre, +Y up, +X right, the eye on +Z") {
   Camera c;
+  CHECK(c.yaw == 0.5);  // the initial three-quarter view
+  CHECK(c.pitch == 0.35);
+  c.yaw = c.pitch = 0;
   c.fit(kScene, 640.0 / 480.0);
   const ViewParams v = c.view(640, 480);
   CHECK((v.eye - (kScene.center + c.distance * Vector3d::UnitZ())).norm() < 1e-12);
@@ -56,6 +59,7 @@ TEST_CASE("presets: top looks down -U with -B up on screen; side looks from +X w
   CHECK(pixel(v, kScene.center + 0.1 * Vector3d::UnitY()).y() < 200);
   // The tracking world: U = −Y, B = −Z; front view looks along +Z with +X right, −Y up.
   Camera world(-Vector3d::UnitY(), -Vector3d::UnitZ());
+  world.yaw = world.pitch = 0;
   world.fit(kScene);
   v = world.view(400, 400);
   CHECK(pixel(v, kScene.center + 0.1 * Vector3d::UnitX()).x() > 200);
@@ -65,6 +69,7 @@ TEST_CASE("presets: top looks down -U with -B up on screen; side looks from +X w
 
 TEST_CASE("gestures: drags rotate, zoom and pan; the pan follows the mouse exactly; rotating turns") {
   Camera c;
+  c.yaw = 0;
   c.fit(kScene);
   c.set_preset(ViewPreset::Top, kScene);
   c.rotate_drag(10, -5);
@@ -90,6 +95,7 @@ TEST_CASE("gestures: drags rotate, zoom and pan; the pan follows the mouse exact
   CHECK(moved.x() - was.x() == doctest::Approx(10).epsilon(1e-9));
   CHECK(moved.y() - was.y() == doctest::Approx(-4).epsilon(1e-9));
   Camera r;
+  r.yaw = 0;
   r.set_preset(ViewPreset::Rotating, kScene);
   r.advance(2);
   CHECK(r.yaw == doctest::Approx(2 * r.rotation_speed));

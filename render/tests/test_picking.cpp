@@ -56,6 +56,7 @@ TEST_CASE("curve picking: the curve passing nearest to the pixel, within the tol
   set->lines.push_back({12, {{-1, 0.5f, 0}, {1, 0.5f, 0}}, {}, false});
   scene.set_polylines("network", set);
   Camera c;
+  c.yaw = c.pitch = 0;  // the front view: the curves run along the image's x axis
   c.fit(scene.bounding_sphere());
   const ViewParams v = c.view(400, 400);
   const Vector3d on_first = v.project({0.2, 0.05, 0});

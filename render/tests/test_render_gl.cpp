@@ -102,6 +102,7 @@ TEST_CASE("framebuffer rows come back top first and the background fills an empt
   tri->add_face({0, 1, 2});
   scene.set_mesh("t", tri);
   Camera c;
+  c.yaw = c.pitch = 0;
   c.target = Eigen::Vector3d::Zero();
   c.distance = 3;
   c.scene_radius = 1.5;
@@ -252,6 +253,7 @@ TEST_CASE("normals mode shows (n + 1)/2; polylines, points, pen and frames land 
   plane->add_face({0, 1, 2, 3});
   scene.set_mesh("plane", plane);
   Camera camera;
+  camera.yaw = camera.pitch = 0;
   camera.fit(plane->bounding_sphere());
   RenderOptions o;
   o.mode = RenderMode::Normals;
@@ -283,6 +285,7 @@ TEST_CASE("normals mode shows (n + 1)/2; polylines, points, pen and frames land 
   frame->h = 0.25f;
   scene.set_frame("left", frame);
   Camera c2;
+  c2.yaw = c2.pitch = 0;
   c2.fit(plane->bounding_sphere());
   s = shoot(scene, o, c2, 200, 200);
   keep(s.image, "lines-points-frame.png");

@@ -9,7 +9,8 @@
 //   right r = R_U(ψ) X,  up u = e × r,  looking along −e,
 // R_U(ψ) the right-handed rotation by ψ about U. Defaults U = +Y, B = +Z (mesh files); the
 // tracking world (OpenCV camera frame, y down) uses U = −Y, B = −Z.
-// Presets: Free = the user's pose (initially the front view ψ = θ = 0); Rotating = yaw turning
+// Presets: Free = the user's pose (initially the three-quarter view ψ = 0.5, θ = 0.35 rad: from
+// the front-right, above; ψ = θ = 0 is the front view); Rotating = yaw turning
 // at rotation_speed rad/s from the current pose; Top = θ = +π/2, ψ = 0 (looking down −U,
 // screen-up = −B); Side = ψ = +π/2, θ = 0 (looking from +X toward −X, screen-right = −B).
 // Presets and fit() frame a sphere around the scene — Scene::bounding_sphere(): centred on the
@@ -102,8 +103,8 @@ class Camera {
   ViewParams view(int width, int height) const;
 
   // State.
-  double yaw = 0;       ///< ψ, radians
-  double pitch = 0;     ///< θ, radians, clamped to [−π/2, π/2]
+  double yaw = 0.5;     ///< ψ, radians
+  double pitch = 0.35;  ///< θ, radians, clamped to [−π/2, π/2]
   double distance = 3;  ///< target → eye
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   double fov_y = 0.7853981633974483;  ///< 45°

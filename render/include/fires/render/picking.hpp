@@ -48,6 +48,7 @@ class MeshRayCaster {
   std::vector<std::uint32_t> triangles_, polygon_of_, face_offsets_, face_indices_;
   std::vector<std::uint32_t> order_;
   std::vector<Node> nodes_;
+  std::vector<float> boxes_;  // per-triangle boxes, during the build only
 };
 
 struct CurvePick {

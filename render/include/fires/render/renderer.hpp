@@ -9,8 +9,8 @@
 // are drawn unlit unless RenderOptions::shade_scalar is set: lighting would make equal values
 // look different, and the legend must read the same as the surface.
 // Toggles draw faces, edges (over the faces), vertices and normal vectors in any mode.
-// Lighting: one light near the eye (view-space direction (0.25, 0.35, 1)), ambient 0.18,
-// diffuse 0.82, a weak specular highlight; back faces are tinted warm.
+// Lighting: one light near the eye (view-space direction (0.25, 0.35, 1)), ambient 0.25,
+// diffuse 0.75, a weak specular highlight; back faces are tinted warm.
 //
 // A Renderer owns GL objects of the context current when it was made and must be used and
 // destroyed with that context current. It uploads an item when its revision changes and keeps
