@@ -187,7 +187,6 @@ in vec3 v_world_normal;
 #endif
 #if defined(MODE_SCALAR)
 in float v_scalar;
-uniform vec3 u_stops[5];
 uniform float u_lo;
 uniform float u_inv_span;
 #endif
@@ -206,11 +205,11 @@ vec3 lit(vec3 base, vec3 n) {
   return base * (0.25 + 0.75 * diffuse) + vec3(0.18 * specular);
 }
 #if defined(MODE_SCALAR)
+// ColorMap::rainbow() in closed form: the same piecewise-linear map through blue, cyan, green,
+// yellow and red at t = 0, 1/4, 1/2, 3/4, 1, without indexing a uniform array per pixel.
 vec3 colormap(float t) {
-  t = clamp(t, 0.0, 1.0);
-  float x = t * 4.0;
-  int i = min(int(x), 3);
-  return mix(u_stops[i], u_stops[i + 1], x - float(i));
+  float x = 4.0 * clamp(t, 0.0, 1.0);
+  return clamp(vec3(x - 2.0, min(x, 4.0 - x), 2.0 - x), 0.0, 1.0);
 }
 #endif
 void main() {
@@ -599,14 +598,6 @@ struct Renderer::Impl {
         set_matrix(program, "u_view", view.view);
         set_matrix(program, "u_projection", view.projection);
         if (range) {
-          const auto& stops = ColorMap::rainbow().stops();
-          float s[15];
-          for (int i = 0; i < 5; ++i) {
-            s[3 * i] = stops[i].r;
-            s[3 * i + 1] = stops[i].g;
-            s[3 * i + 2] = stops[i].b;
-          }
-          glUniform3fv(glGetUniformLocation(program, "u_stops"), 5, s);
           glUniform1f(glGetUniformLocation(program, "u_lo"), static_cast<float>(range->lo));
           glUniform1f(glGetUniformLocation(program, "u_inv_span"), static_cast<float>(1.0 / (range->hi - range->lo)));
         }

@@ -1,6 +1,7 @@
 // The colour map and the range rule of the false-colour modes (color_map.hpp).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -24,6 +25,17 @@ TEST_CASE("the map runs blue, cyan, green, yellow, red and clamps outside [0, 1]
   is(7, {255, 0, 0});
   is(std::numeric_limits<double>::quiet_NaN(), {0, 0, 255});
   is(0.125, {0, 128, 255});
+}
+
+TEST_CASE("the shaders' closed form of the map is the map") {
+  // renderer.cpp evaluates clamp((4t - 2, min(4t, 4 - 4t), 2 - 4t), 0, 1).
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = i / 1000.0, x = 4 * t;
+    const Color c = ColorMap::rainbow().at(t);
+    CHECK(c.r == doctest::Approx(std::clamp(x - 2, 0.0, 1.0)).epsilon(1e-6));
+    CHECK(c.g == doctest::Approx(std::clamp(std::min(x, 4 - x), 0.0, 1.0)).epsilon(1e-6));
+    CHECK(c.b == doctest::Approx(std::clamp(2 - x, 0.0, 1.0)).epsilon(1e-6));
+  }
 }
 
 TEST_CASE("robust range: 2nd and 98th percentiles, so one spike does not wash the map out") {

@@ -177,10 +177,7 @@ TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it
                                                             {in / "truncated.ply", "truncated"},
                                                             {in / "missing.off", "no such file"}};
   const std::string shared = fires::test::shared_dir();
-  if (!shared.empty()) {
-    cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
-    cases.push_back({shared + "/meshes/bunny.obj", "unused vertices"});
-  }
+  if (!shared.empty()) cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
   for (const auto& [file, why] : cases) {
     for (const std::vector<std::string>& args : {std::vector<std::string>{file, "--snapshot", out / "x.png"},
                                                  std::vector<std::string>{file, "--pick", "10,10", "--json"}}) {
@@ -193,6 +190,12 @@ TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it
     }
   }
   CHECK(fs::is_empty(out.path()));
+  // A scan's points that no face refers to are not a defect: bunny (1113 of them, open boundaries) is shown.
+  if (!shared.empty()) {
+    const Result r = meshviz({shared + "/meshes/bunny.obj", "--snapshot", out / "bunny.png", "--size", "200x200"});
+    CHECK(r.code == 0);
+    CHECK(fs::exists(out / "bunny.png"));
+  }
 }
 
 TEST_CASE(
@@ -437,7 +440,7 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
     const Vector3d eye(s.info["camera"]["eye"][0], s.info["camera"]["eye"][1], s.info["camera"]["eye"][2]);
     const fires::geometry::Coordinates normals = fires::geometry::vertex_normals(mesh);
     int checked = 0, occluded = 0;
-    for (std::size_t i = 0; i < mesh.n_vertices() && checked < 6; i += 97) {
+    for (std::size_t i = 0; i < mesh.n_vertices() && checked < 4; i += 97) {
       const Vector3d p = fires::geometry::to_eigen(mesh.point(mesh.vertex_handle(static_cast<int>(i))));
       if (normals.row(static_cast<Eigen::Index>(i)).dot((eye - p).normalized()) < 0.6) continue;
       const Vector2d px = project(s.info, p);

@@ -171,6 +171,13 @@ Loaded load_mesh(const std::string& path, const OperatorSpec& op, const LoadOpti
   }
   Loaded out;
   out.input = validate(soup);
+  // Points no face refers to change nothing about the surface (scans carry them): dropped, as
+  // geometry::load_trimesh does; the vertex ids are then those of the remaining points.
+  if (const std::size_t dropped = drop_unreferenced_vertices(soup)) {
+    out.notes.push_back("dropped " + std::to_string(dropped) +
+                        " points no face refers to (vertex ids count the remaining points)");
+    out.input = validate(soup);
+  }
   if (!out.input.ok() && !options.repair)
     throw LoadError(path + ": refused: " + problem_list(out.input) +
                         " (File > Open and repair fixes it, as does meshproc repair IN OUT).",

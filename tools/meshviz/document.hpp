@@ -116,10 +116,11 @@ struct LoadOptions {
 };
 struct Loaded {
   std::shared_ptr<const MeshState> state;
-  geometry::ValidationReport input;  ///< the file as read
+  geometry::ValidationReport input;  ///< the file as read (after dropping unreferenced points)
   std::vector<std::string> notes;    ///< repair changes, warnings (boundaries, zero-area faces)
 };
-/// Reads and validates a mesh file (OBJ, OFF, PLY, STL) and builds its first state. Throws
+/// Reads and validates a mesh file (OBJ, OFF, PLY, STL) and builds its first state; points no
+/// face refers to are dropped first (a note says so), like geometry::load_trimesh. Throws
 /// LoadError: unreadable file (no report) or blocking validation problems (with the report).
 Loaded load_mesh(const std::string& path, const OperatorSpec& op, const LoadOptions& options = {});
 

@@ -247,12 +247,27 @@ int main(int argc, char** argv) {
     const render::ViewParams view = app.camera().view(kWidth, kHeight);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> ux(0, kWidth), uy(0, kHeight);
-    std::vector<double> hit_ms, miss_ms;
+    std::vector<double> hit_ms, miss_ms, hit_cpu_ms;
+    auto thread_cpu_ms = [] {
+      timespec t{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+    };
     for (int i = 0; i < picks; ++i) {
-      const double x = ux(rng), y = uy(rng);
+      // Half the rays through random pixels, half through the projection of random vertices (hits).
+      double x = ux(rng), y = uy(rng);
+      if (i % 2) {
+        const auto& p = split_state->display()->positions[rng() % split_state->display()->positions.size()];
+        const Eigen::Vector3d px = view.project(p.cast<double>());
+        x = std::clamp(px.x(), 0.0, double(kWidth));
+        y = std::clamp(px.y(), 0.0, double(kHeight));
+      }
+      const double c0 = thread_cpu_ms();
       const auto t0 = Clock::now();
       const auto hit = caster.intersect(view.ray(x, y));
-      (hit ? hit_ms : miss_ms).push_back(ms_since(t0));
+      const double wall = ms_since(t0), cpu = thread_cpu_ms() - c0;
+      (hit ? hit_ms : miss_ms).push_back(wall);
+      if (hit) hit_cpu_ms.push_back(cpu);
     }
     // The viewer's click: its first one on a mesh builds the hierarchy and starts assembling the
     // Selection Info's operators on a helper thread (the window keeps drawing meanwhile).
@@ -304,6 +319,7 @@ int main(int argc, char** argv) {
                       {"p50_ms", quantile(hit_ms, 0.5)},
                       {"p99_ms", quantile(hit_ms, 0.99)},
                       {"max_ms", hit_ms.empty() ? 0 : *std::max_element(hit_ms.begin(), hit_ms.end())},
+                      {"max_cpu_ms", hit_cpu_ms.empty() ? 0 : *std::max_element(hit_cpu_ms.begin(), hit_cpu_ms.end())},
                       {"hits", hit_ms.size()},
                       {"first_click_ms", first_click_ms},
                       {"selection_info_ready_ms", operators_ms},

@@ -2,8 +2,9 @@
 //
 // The map (thesis App. A conventions: curvature and area red = high, blue = low) runs
 // blue → cyan → green → yellow → red, piecewise linear in RGB between equally spaced stops. The
-// shaders evaluate the same stops with the same formula, so the legend's colour of a value is
-// the colour a surface with that value is drawn in (up to 8-bit rounding).
+// shaders evaluate the same map (in closed form, checked against at() by the tests), so the
+// legend's colour of a value is the colour a surface with that value is drawn in (up to 8-bit
+// rounding).
 //
 // Range rule (robust_range), documented in docs/rendering.md:
 //  1. lo, hi = the 2nd and 98th percentiles of the finite values (linear interpolation between
