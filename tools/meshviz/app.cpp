@@ -227,9 +227,7 @@ void App::sync_scene() {
     shown_revision_ = document_->revision();
     caster_.reset();
     if (fit_pending_) {
-      camera_.set_preset(
-          camera_.preset() == render::ViewPreset::Rotating ? render::ViewPreset::Rotating : camera_.preset(),
-          scene_.bounding_sphere(), aspect_);
+      camera_.set_preset(camera_.preset(), scene_.bounding_sphere(), aspect_);
       fit_pending_ = false;
     }
   }

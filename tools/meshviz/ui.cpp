@@ -40,7 +40,12 @@ std::string format_ids(const std::vector<int>& ids) {
 
 int App::tab_flags(const char* name) const { return tab_request_ == name ? ImGuiTabItemFlags_SetSelected : 0; }
 
-void App::draw_ui(int width, int height) {
+void App::draw_ui(int framebuffer_width, int framebuffer_height) {
+  // Panels are laid out in ImGui's display units (window points), which differ from the
+  // framebuffer's pixels on a scaled (HiDPI) screen.
+  const ImVec2 display = ImGui::GetIO().DisplaySize;
+  const int width = display.x > 0 ? static_cast<int>(display.x) : framebuffer_width;
+  const int height = display.y > 0 ? static_cast<int>(display.y) : framebuffer_height;
   ui::reset_counters();
   tab_request_ = requested_tab_;
   requested_tab_.clear();
@@ -186,7 +191,7 @@ void App::draw_display_tab() {
   if (ui::button("Fit (F)", "Frame the whole mesh without changing the direction of view."))
     fit_view(render::ViewPreset::Free);
   ImGui::SameLine();
-  ui::slider_double("turn rad/s", &camera_.rotation_speed, -2.0, 2.0, "%.2f", "Speed of the Rotating preset.");
+  ui::slider_double("rad/s", &camera_.rotation_speed, -2.0, 2.0, "%.2f", "Speed of the Rotating preset.");
 }
 
 void App::draw_model_tab() {

@@ -132,6 +132,8 @@ struct Row {
   // p50 over the frames, wall and CPU ms: the viewer (mesh + panels + legend), the library's
   // renderer alone (no UI), the bare draw.
   double viewer = 0, viewer_cpu = 0, renderer = 0, renderer_cpu = 0, bare = 0, bare_cpu = 0;
+  // fastest frame (wall): the least disturbed by the machine's other work
+  double viewer_min = 0, renderer_min = 0, bare_min = 0;
 };
 
 }  // namespace
@@ -145,8 +147,8 @@ int main(int argc, char** argv) {
   cli.add_option("--ui-png", ui_png,
                  "write the last viewer frame (mesh, panels, legend) of each mode to PREFIX-MODE.png");
   cli.add_option("--mesh", mesh_file, "mesh (default: igea.ply from the shared meshes)");
-  cli.add_option("--frames", frames, "frames per round and draw (default 10)");
-  cli.add_option("--rounds", rounds, "alternating rounds (default 5)");
+  cli.add_option("--frames", frames, "frames per round (default 10)");
+  cli.add_option("--rounds", rounds, "rounds (default 5): frames x rounds interleaved frames of each kind");
   cli.add_option("--picks", picks, "random picks on the split mesh (default 500)");
   cli.add_flag("--json", as_json, "print one JSON object as the last line");
   CLI11_PARSE(cli, argc, argv);
@@ -203,20 +205,20 @@ int main(int argc, char** argv) {
           wall.push_back(t.wall);
           cpu.push_back(t.cpu);
         };
-        for (int r = 0; r < rounds; ++r) {
-          for (int i = 0; i < frames; ++i) keep(frame(), viewer, viewer_cpu);
-          for (int i = 0; i < frames; ++i)
-            keep(timed([&] {
-                   target.bind();
-                   app.renderer().render(app.scene(), view, app.options());
-                 }),
-                 lib, lib_cpu);
-          for (int i = 0; i < frames; ++i)
-            keep(timed([&] {
-                   target.bind();
-                   bare.draw(*buffers, view);
-                 }),
-                 baseline, baseline_cpu);
+        // Interleaved frame by frame (viewer, renderer, bare, viewer, ...): the three see the same
+        // machine load, which on a shared machine drifts within seconds.
+        for (int r = 0; r < rounds * frames; ++r) {
+          keep(frame(), viewer, viewer_cpu);
+          keep(timed([&] {
+                 target.bind();
+                 app.renderer().render(app.scene(), view, app.options());
+               }),
+               lib, lib_cpu);
+          keep(timed([&] {
+                 target.bind();
+                 bare.draw(*buffers, view);
+               }),
+               baseline, baseline_cpu);
         }
         if (!ui_png.empty() && &state == &meshes.front().second) {
           frame();
@@ -230,7 +232,10 @@ int main(int argc, char** argv) {
                 quantile(lib, 0.5),
                 quantile(lib_cpu, 0.5),
                 quantile(baseline, 0.5),
-                quantile(baseline_cpu, 0.5)};
+                quantile(baseline_cpu, 0.5),
+                quantile(viewer, 0),
+                quantile(lib, 0),
+                quantile(baseline, 0)};
         std::cerr << "bench-render: " << name << " " << row.mode << ": viewer " << row.viewer << " ms, bare "
                   << row.bare << " ms" << std::endl;
         rows.push_back(row);
@@ -290,6 +295,12 @@ int main(int argc, char** argv) {
                   r.mesh.c_str(), r.mode.c_str(), r.triangles, r.viewer, r.viewer_cpu, r.renderer, r.renderer_cpu,
                   r.bare, r.bare_cpu, r.viewer / r.bare, r.viewer_cpu / r.bare_cpu, r.renderer / r.bare,
                   r.renderer_cpu / r.bare_cpu);
+    std::printf("\nfastest frame (wall ms), least disturbed by other load\n");
+    std::printf("%-16s %-15s %12s %14s %10s %13s %14s\n", "mesh", "mode", "meshviz (UI)", "renderer only", "bare",
+                "meshviz/bare", "renderer/bare");
+    for (const Row& r : rows)
+      std::printf("%-16s %-15s %12.1f %14.1f %10.1f %12.2fx %13.2fx\n", r.mesh.c_str(), r.mode.c_str(), r.viewer_min,
+                  r.renderer_min, r.bare_min, r.viewer_min / r.bare_min, r.renderer_min / r.bare_min);
     std::printf(
         "\npicking on %s (%zu triangles): hierarchy %.0f ms once; ray cast p50 %.3f ms, p99 %.3f ms, max "
         "%.3f ms over %zu hits (%zu misses, max %.3f ms)\n",
@@ -313,7 +324,11 @@ int main(int argc, char** argv) {
                                {"bare_ms", r.bare},
                                {"bare_cpu_ms", r.bare_cpu},
                                {"ratio", r.viewer / r.bare},
-                               {"ratio_cpu", r.viewer_cpu / r.bare_cpu}});
+                               {"ratio_cpu", r.viewer_cpu / r.bare_cpu},
+                               {"viewer_min_ms", r.viewer_min},
+                               {"renderer_min_ms", r.renderer_min},
+                               {"bare_min_ms", r.bare_min},
+                               {"ratio_min", r.viewer_min / r.bare_min}});
     out["picking"] = {{"triangles", caster.triangle_count()},
                       {"build_ms", build_ms},
                       {"p50_ms", quantile(hit_ms, 0.5)},
