@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -53,6 +54,24 @@ void draw_legend(ImDrawList* list, const LegendLayout& l, const ColorMap& map, c
   list->AddText(ImVec2(right - t1.x, y1), text, title.c_str());
   list->AddText(ImVec2(right - t2.x + 1, y2 + 1), shadow, how.c_str());
   list->AddText(ImVec2(right - t2.x, y2), text, how.c_str());
+}
+
+LegendLayout draw_status(ImDrawList* list, const std::vector<std::string>& lines, float x, float y) {
+  float w = 0, h = 0;
+  for (const std::string& l : lines) {
+    const ImVec2 size = ImGui::CalcTextSize(l.c_str());
+    w = std::max(w, size.x);
+    h += size.y + 2;
+  }
+  LegendLayout box{x, y, w + 12, h + 8};
+  if (lines.empty()) return box;
+  list->AddRectFilled(ImVec2(box.x, box.y), ImVec2(box.x + box.w, box.y + box.h), IM_COL32(0, 0, 0, 160));
+  float at = y + 4;
+  for (const std::string& l : lines) {
+    list->AddText(ImVec2(x + 6, at), IM_COL32(240, 240, 240, 255), l.c_str());
+    at += ImGui::CalcTextSize(l.c_str()).y + 2;
+  }
+  return box;
 }
 
 ImGuiOverlay::ImGuiOverlay() {

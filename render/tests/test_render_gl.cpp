@@ -328,6 +328,30 @@ TEST_CASE("the legend bar's rows have the colour map's colours of their values")
   }
 }
 
+TEST_CASE("status lines are drawn in their box at the top-left, nothing elsewhere") {
+  context().make_current();
+  Framebuffer target(320, 200);
+  target.bind();
+  glClearColor(0, 0, 0, 1);
+  glClear(GL_COLOR_BUFFER_BIT);
+  ImGuiOverlay overlay;
+  const LegendLayout box = draw_status(overlay.begin(320, 200), {"tool: Hole", "diagnostic: curve 12 too short"});
+  overlay.end();
+  const Image im = target.read();
+  keep(im, "status.png");
+  int text = 0, outside = 0;
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 320; ++x) {
+      const bool lit = im.rgb(x, y)[0] > 128;
+      const bool inside = x >= box.x && x < box.x + box.w && y >= box.y && y < box.y + box.h;
+      text += lit && inside;
+      outside += lit && !inside;
+    }
+  CHECK(box.w > 100);
+  CHECK(text > 100);
+  CHECK(outside == 0);
+}
+
 TEST_CASE("PNG files are written whole through a temporary file, and a bad folder is one clear error") {
   fires::test::TempDir dir;
   Image im(3, 2);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "fires/render/color_map.hpp"
 
@@ -28,6 +29,11 @@ double legend_value_at_row(const LegendLayout& layout, const ScalarRange& range,
 /// Draws the bar, five tick labels, and `title` above (with "(fixed)" or "(2-98 %)" / "(constant)").
 void draw_legend(ImDrawList* list, const LegendLayout& layout, const ColorMap& map, const ScalarRange& range,
                  const std::string& title);
+
+/// Status lines (e.g. the current ISS tool and the last diagnostic) in the top-left corner of a
+/// width × height view, one per line, light text on a dark translucent box. Returns the box
+/// (pixels from the top-left corner).
+LegendLayout draw_status(ImDrawList* list, const std::vector<std::string>& lines, float x = 10, float y = 10);
 
 /// An ImGui context with the OpenGL3 backend, independent of any window's context.
 class ImGuiOverlay {
