@@ -1,5 +1,5 @@
 // Helpers shared by the stream tools (tap, topics, latency, record, replay): finding the graph,
-// joining a launch as a node, signals, number formatting.
+// joining a launch as a node, number formatting.
 #pragma once
 
 #include <cstdint>
@@ -10,13 +10,13 @@
 
 #include <zmq.hpp>
 
-#include "fires/graph/graph_file.hpp"
+#include "fires/graph_file/graph_file.hpp"
 
 namespace fires::cli {
 
 /// A graph to work on: the live resolved copy when its launcher runs here, else the file.
 struct GraphTarget {
-  graph::GraphSpec graph;
+  graph_file::GraphSpec graph;
   bool live = false;
 };
 
@@ -39,15 +39,6 @@ class LauncherLink {
 
  private:
   zmq::socket_t socket_;
-};
-
-/// SIGINT/SIGTERM (and SIGPIPE ignored) for a tool's lifetime; readable fd for poll loops.
-class StopSignals {
- public:
-  StopSignals();
-  int fd() const;
-  /// True once a signal arrived (drains the pipe).
-  bool raised();
 };
 
 /// "12.3 MB", "950 B" (decimal units).
