@@ -1,0 +1,446 @@
+#include "fires/renderer/live_view.hpp"
+
+#include <GLFW/glfw3.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "fires/geometry/mesh_validation.hpp"
+#include "fires/render/camera.hpp"
+#include "fires/render/context.hpp"
+#include "fires/render/image.hpp"
+#include "fires/render/live_scene.hpp"
+#include "fires/render/mesh_fields.hpp"
+#include "fires/render/overlay.hpp"
+#include "fires/render/pen_navigation.hpp"
+#include "fires/render/renderer.hpp"
+
+namespace fires::renderer {
+namespace r = fires::render;
+
+void Params::validate() const {
+  auto fail = [](const std::string& s) { throw std::invalid_argument(s); };
+  if (!(fps > 0 && fps <= 240)) fail("renderer parameter fps must be in (0, 240].");
+  if (width < 16 || height < 16 || width > 8192 || height > 8192)
+    fail("renderer parameters width and height must be between 16 and 8192 pixels.");
+  if (trail < 0) fail("renderer parameter trail must not be negative.");
+  if (event_capacity < 1) fail("renderer parameter event_capacity must be at least 1.");
+  if (!(snapshot_every >= 0)) fail("renderer parameter snapshot_every must not be negative.");
+  if (!(navigate_behind >= 0)) fail("renderer parameter navigate_behind must not be negative.");
+  if (!r::parse_view_preset(view))
+    fail("renderer parameter view must be free, rotating, top or side, not '" + view + "'.");
+}
+
+namespace {
+constexpr r::Color kRed{0.9f, 0.15f, 0.12f, 1}, kBlue{0.15f, 0.35f, 1, 1}, kYellow{1, 0.85f, 0.1f, 1};
+constexpr r::Color kGreen{0.3f, 1, 0.4f, 1}, kWhite{0.95f, 0.95f, 0.95f, 1}, kTrail{0.3f, 0.8f, 0.5f, 1};
+
+r::Polyline polyline(const Curve& c) {
+  r::Polyline l;
+  l.id = c.id;
+  l.closed = c.closed;
+  l.color = c.sharp ? kBlue : kRed;
+  l.points.reserve(c.points.size());
+  for (const auto& p : c.points) l.points.push_back(p.cast<float>());
+  return l;
+}
+
+struct PoseSample {
+  Eigen::Vector3d tip, direction;
+  std::int64_t time_ns = 0;
+};
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text << '\n';
+    if (!f) throw std::runtime_error("cannot write " + path + ".");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+nlohmann::json matrix_json(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
+  return rows;
+}
+}  // namespace
+
+struct LiveView::Impl {
+  explicit Impl(Params params)
+      : p(std::move(params)),
+        live(static_cast<std::size_t>(p.event_capacity)),
+        diagnostics(static_cast<std::size_t>(p.event_capacity)) {}
+
+  Params p;
+  r::LiveScene live;
+  r::BoundedQueue<std::string> diagnostics;
+  r::KeepLast<std::shared_ptr<const Surface>> surface;
+  r::KeepLast<PoseSample> pose;
+  r::KeepLast<std::string> tool;
+  std::mutex trail_mutex;
+  std::deque<Eigen::Vector3f> trail;
+
+  // The render thread.
+  std::thread thread;
+  std::mutex wake_mutex;
+  std::condition_variable wake;
+  bool stop_requested = false;
+  mutable std::mutex error_mutex;
+  std::string error;
+
+  // Drawing state (owned by whichever thread draws).
+  struct Gl {
+    std::unique_ptr<r::HeadlessContext> headless;
+    std::unique_ptr<r::Window> window;
+    std::unique_ptr<r::Renderer> renderer;
+    std::unique_ptr<r::Framebuffer> target;
+    std::unique_ptr<r::ImGuiOverlay> overlay;
+  } gl;
+  r::Scene scene;
+  r::Camera camera{-Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitZ()};  // tracking world: y down, z ahead
+  r::PenNavigator navigator;
+  std::uint64_t surface_revision = 0, snapshot_index = 0;
+  bool surface_new = false;
+  std::string current_tool = "none", last_diagnostic;
+  std::atomic<std::uint64_t> frames{0}, snapshots{0}, curves_shown{0};
+  bool user_camera = false, n_down = false, f_down = false;
+  r::LegendLayout status_box;
+  double last_x = 0, last_y = 0;
+
+  void make_gl(bool window) {
+    if (window) {
+      r::WindowOptions o;
+      o.width = static_cast<int>(p.width);
+      o.height = static_cast<int>(p.height);
+      o.title = "FIRES renderer";
+      o.imgui = false;
+      gl.window = std::make_unique<r::Window>(o);
+      gl.window->make_current();
+    } else {
+      gl.headless = std::make_unique<r::HeadlessContext>();
+      gl.headless->make_current();
+      gl.target = std::make_unique<r::Framebuffer>(static_cast<int>(p.width), static_cast<int>(p.height));
+    }
+    gl.renderer = std::make_unique<r::Renderer>();
+    gl.overlay = std::make_unique<r::ImGuiOverlay>();
+    camera.set_preset(*r::parse_view_preset(p.view), scene.bounding_sphere(), double(p.width) / p.height);
+  }
+
+  void install_surface(const Surface& s) {
+    auto data = std::make_shared<r::MeshData>();
+    try {
+      geometry::PolygonSoup soup;
+      for (const auto& v : s.vertices) soup.points.emplace_back(v.x(), v.y(), v.z());
+      for (std::size_t i = 0; i + 2 < s.triangles.size(); i += 3)
+        soup.faces.push_back({int(s.triangles[i]), int(s.triangles[i + 1]), int(s.triangles[i + 2])});
+      const geometry::TriMesh mesh = geometry::build_trimesh(soup, "surface");
+      *data = r::mesh_data(mesh);
+      r::add_app_a_fields(*data, mesh);
+    } catch (const std::exception&) {
+      // Not a manifold triangle mesh: drawn as given, coloured by its own quality values.
+      *data = r::MeshData{};
+      for (const auto& v : s.vertices) data->positions.push_back(v.cast<float>());
+      for (std::size_t i = 0; i + 2 < s.triangles.size(); i += 3)
+        if (s.triangles[i] < s.vertices.size() && s.triangles[i + 1] < s.vertices.size() &&
+            s.triangles[i + 2] < s.vertices.size())
+          data->add_face({s.triangles[i], s.triangles[i + 1], s.triangles[i + 2]});
+      data->normals = data->computed_normals();
+      if (s.quality.size() == s.vertices.size()) data->fields[r::ScalarField::MeanCurvature] = s.quality;
+    }
+    scene.set_mesh("surface", data);
+    surface_revision = s.revision;
+    surface_new = true;
+  }
+
+  void window_input(int w, int h) {
+    GLFWwindow* win = gl.window->handle();
+    const bool n = glfwGetKey(win, GLFW_KEY_N) == GLFW_PRESS, f = glfwGetKey(win, GLFW_KEY_F) == GLFW_PRESS;
+    if (n && !n_down) navigate->store(!navigate->load());
+    if (f && !f_down) user_camera = false;
+    n_down = n;
+    f_down = f;
+    double x = 0, y = 0;
+    glfwGetCursorPos(win, &x, &y);
+    const double dx = x - last_x, dy = y - last_y;
+    last_x = x;
+    last_y = y;
+    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) camera.rotate_drag(dx, dy), user_camera = true;
+    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) camera.zoom_drag(dy), user_camera = true;
+    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) camera.pan_drag(dx, dy, h), user_camera = true;
+    (void)w;
+  }
+
+  std::atomic<bool>* navigate = nullptr;
+
+  /// One frame into the bound target; `png` non-empty: also written, with its .json.
+  void draw(const std::string& png, double dt) {
+    int w = static_cast<int>(p.width), h = static_cast<int>(p.height);
+    if (gl.window) {
+      gl.window->poll_events();
+      std::tie(w, h) = gl.window->framebuffer_size();
+      window_input(w, h);
+      r::Framebuffer::bind_default(w, h);
+    } else {
+      gl.target->bind();
+    }
+    live.apply(scene);
+    if (auto s = surface.take()) install_surface(**s);
+    if (auto t = tool.take()) current_tool = *t;
+    for (auto& d : diagnostics.drain()) last_diagnostic = std::move(d);
+    const auto it = scene.polylines().find("curves");
+    curves_shown = it == scene.polylines().end() || !it->second.data ? 0 : it->second.data->lines.size();
+
+    const double aspect = double(w) / std::max(h, 1);
+    const auto sample = pose.take();
+    if (navigate->load()) {
+      if (sample) navigator.update(sample->tip, sample->direction, sample->time_ns);
+      camera.set_view_override(navigator.has_view() ? std::optional<Eigen::Matrix4d>(navigator.view()) : std::nullopt);
+    } else {
+      camera.set_view_override(std::nullopt);
+      navigator.reset();
+      if (camera.preset() == r::ViewPreset::Rotating) camera.advance(dt);
+      if (!user_camera) camera.fit(scene.bounding_sphere(), aspect);
+    }
+    const r::ViewParams view = camera.view(w, h);
+    r::RenderOptions options;
+    const bool has_surface = scene.meshes().count("surface") > 0;
+    options.mode = has_surface ? r::RenderMode::MeanCurvature : r::RenderMode::Smooth;
+    gl.renderer->render(scene, view, options);
+
+    ImDrawList* list = gl.overlay->begin(w, h);
+    const r::LiveScene::Stats st = live.stats();
+    std::vector<std::string> lines{"tool: " + current_tool,
+                                   "curves: " + std::to_string(curves_shown.load()) +
+                                       "   skipped: " + std::to_string(st.replaced) +
+                                       "   dropped: " + std::to_string(st.events_dropped + diagnostics.dropped())};
+    if (!last_diagnostic.empty()) lines.push_back("diagnostic: " + last_diagnostic);
+    if (navigate->load()) lines.push_back("navigation by the pen (N)");
+    if (has_surface) {
+      lines.push_back("surface revision " + std::to_string(surface_revision));
+      if (const auto range = gl.renderer->scalar_range(scene, "surface", options))
+        r::draw_legend(list, r::legend_layout(w, h), gl.renderer->color_map(), *range, "Mean curvature");
+    }
+    status_box = r::draw_status(list, lines);
+    gl.overlay->end();
+    ++frames;
+    if (gl.window) gl.window->swap_buffers();
+    if (gl.target && surface_new) {
+      surface_new = false;
+      write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view);
+    }
+    if (gl.target && !png.empty()) write_snapshot(png, view);
+  }
+
+  void write_snapshot(const std::string& path, const r::ViewParams& view) {
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    r::write_png(gl.target->read(), path);
+    nlohmann::json ids = nlohmann::json::array();
+    if (const auto it = scene.polylines().find("curves"); it != scene.polylines().end() && it->second.data)
+      for (const auto& l : it->second.data->lines) ids.push_back(l.id);
+    const Counts c = counts();
+    const std::string json_path = path.substr(0, path.size() - 4) + ".json";
+    write_text_atomically(json_path,
+                          nlohmann::json{{"png", path},
+                                         {"width", view.width},
+                                         {"height", view.height},
+                                         {"view", matrix_json(view.view)},
+                                         {"projection", matrix_json(view.projection)},
+                                         {"curves", ids},
+                                         {"status_box", {status_box.x, status_box.y, status_box.w, status_box.h}},
+                                         {"surface_revision", surface_revision},
+                                         {"navigating", navigate->load()},
+                                         {"posted", c.posted},
+                                         {"skipped", c.skipped},
+                                         {"events", c.events},
+                                         {"events_dropped", c.events_dropped},
+                                         {"frames", c.frames}}
+                              .dump());
+    ++snapshots;
+  }
+
+  std::string out(const std::string& name) const { return (std::filesystem::path(p.out_dir) / name).string(); }
+
+  void run(const std::function<void(int)>& finished) {
+    try {
+      make_gl(!p.headless);
+      const auto period = std::chrono::duration<double>(1.0 / p.fps);
+      auto next = std::chrono::steady_clock::now();
+      auto last = next, last_snapshot = next;
+      while (true) {
+        {
+          std::unique_lock lock(wake_mutex);
+          if (wake.wait_until(lock, next, [&] { return stop_requested; })) break;
+        }
+        const auto now = std::chrono::steady_clock::now();
+        next = std::max(next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period), now);
+        const double dt = std::chrono::duration<double>(now - last).count();
+        last = now;
+        std::string png;
+        if (p.headless && p.snapshot_every > 0 &&
+            std::chrono::duration<double>(now - last_snapshot).count() >= p.snapshot_every) {
+          last_snapshot = now;
+          png = out("snapshot-" + std::to_string(snapshot_index++) + ".png");
+        }
+        draw(png, dt);  // a frame that installs a new surface also writes surface-<revision>.png
+        if (gl.window && gl.window->should_close()) {
+          if (finished) finished(0);
+          break;
+        }
+      }
+      if (p.headless) draw(out("final.png"), 0);
+    } catch (const std::exception& e) {
+      std::lock_guard lock(error_mutex);
+      error = e.what();
+      if (finished) finished(1);
+    }
+    gl = Gl{};
+  }
+
+  Counts counts() const {
+    const r::LiveScene::Stats st = live.stats();
+    Counts c;
+    c.posted = st.posted + surface.posted() + pose.posted() + tool.posted();
+    c.skipped = st.replaced + surface.replaced() + pose.replaced() + tool.replaced();
+    c.events = st.events + diagnostics.pushed();
+    c.events_dropped = st.events_dropped + diagnostics.dropped();
+    c.frames = frames.load();
+    c.snapshots = snapshots.load();
+    c.curves_shown = curves_shown.load();
+    return c;
+  }
+};
+
+LiveView::LiveView(Params params) {
+  params.validate();
+  navigate_ = params.navigate;
+  impl_ = std::make_unique<Impl>(std::move(params));
+  impl_->navigator = r::PenNavigator([&] {
+    r::PenNavigationOptions o;
+    o.behind = impl_->p.navigate_behind;
+    return o;
+  }());
+  impl_->navigate = &navigate_;
+}
+
+LiveView::~LiveView() { stop(); }
+
+void LiveView::post_frame(const CameraImage& image) {
+  auto f = std::make_shared<r::FrameImage>();
+  f->width = image.width;
+  f->height = image.height;
+  f->channels = 1;
+  f->pixels = image.gray;
+  // Left at the bottom-left, right beside it; a quarter of the view wide, at the image's aspect.
+  const double aspect = double(impl_->p.width) / impl_->p.height;
+  f->w = 0.24f;
+  f->h = image.width > 0 ? static_cast<float>(f->w * aspect * image.height / image.width) : 0.2f;
+  f->x = image.camera == "right" ? 0.26f : 0.01f;
+  f->y = 0.99f - f->h;
+  for (const auto& b : image.blobs)
+    f->markers.push_back({static_cast<float>(b.x()), static_cast<float>(b.y()), std::max(3.0f, image.width / 80.0f)});
+  impl_->live.post_frame("camera-" + image.camera, std::move(f));
+}
+
+void LiveView::post_points(const std::vector<Eigen::Vector3d>& points) {
+  auto s = std::make_shared<r::PointSet>();
+  for (const auto& q : points) s->positions.push_back(q.cast<float>());
+  s->color = kYellow;
+  s->size_px = 5;
+  impl_->live.post_points("points", std::move(s));
+}
+
+void LiveView::post_pose(const Eigen::Vector3d& tip, const Eigen::Vector3d& direction, std::int64_t time_ns) {
+  if (!tip.allFinite() || !direction.allFinite() || direction.norm() < 1e-9) return;
+  auto pen = std::make_shared<r::PenGlyph>();
+  pen->tip = tip.cast<float>();
+  pen->direction = direction.normalized().cast<float>();
+  pen->color = kGreen;
+  impl_->live.post_pen("pen", std::move(pen));
+  auto trail = std::make_shared<r::PolylineSet>();
+  {
+    std::lock_guard lock(impl_->trail_mutex);
+    impl_->trail.push_back(tip.cast<float>());
+    while (impl_->trail.size() > static_cast<std::size_t>(impl_->p.trail)) impl_->trail.pop_front();
+    r::Polyline l;
+    l.points.assign(impl_->trail.begin(), impl_->trail.end());
+    l.color = kTrail;
+    trail->lines.push_back(std::move(l));
+  }
+  trail->width_px = 1;
+  impl_->live.post_polylines("trail", std::move(trail));
+  impl_->pose.post({tip, direction.normalized(), time_ns});
+}
+
+void LiveView::post_preview(const std::vector<Eigen::Vector3d>& points) {
+  auto s = std::make_shared<r::PolylineSet>();
+  s->lines.push_back(polyline({0, points, false, false}));
+  s->lines.back().color = kYellow;
+  s->width_px = 2;
+  impl_->live.post_polylines("preview", std::move(s));
+}
+
+void LiveView::post_network(const Network& network) {
+  auto s = std::make_shared<r::PolylineSet>();
+  for (const auto& c : network.curves) s->lines.push_back(polyline(c));
+  s->width_px = 3;
+  impl_->live.post_polylines("network", std::move(s));
+}
+
+void LiveView::post_surface(Surface surface) {
+  impl_->surface.post(std::make_shared<const Surface>(std::move(surface)));
+}
+
+void LiveView::post_truth(const Eigen::Vector3d& tip) {
+  auto s = std::make_shared<r::PointSet>();
+  s->positions.push_back(tip.cast<float>());
+  s->color = kWhite;
+  s->size_px = 4;
+  impl_->live.post_points("truth", std::move(s));
+}
+
+void LiveView::post_tool(const std::string& tool) { impl_->tool.post(tool); }
+
+bool LiveView::push_curve(Curve curve) { return impl_->live.push_polyline("curves", polyline(curve)); }
+
+bool LiveView::push_diagnostic(const std::string& text) { return impl_->diagnostics.push(text); }
+
+void LiveView::start() {
+  if (impl_->thread.joinable()) return;
+  impl_->stop_requested = false;
+  impl_->thread = std::thread([this] { impl_->run(finished_); });
+}
+
+void LiveView::stop() {
+  if (!impl_ || !impl_->thread.joinable()) return;
+  {
+    std::lock_guard lock(impl_->wake_mutex);
+    impl_->stop_requested = true;
+  }
+  impl_->wake.notify_all();
+  impl_->thread.join();
+}
+
+void LiveView::render_once(const std::string& png) {
+  if (!impl_->gl.headless) impl_->make_gl(false);
+  impl_->gl.headless->make_current();
+  impl_->draw(png, 0);
+}
+
+Counts LiveView::counts() const { return impl_->counts(); }
+
+std::string LiveView::error() const {
+  std::lock_guard lock(impl_->error_mutex);
+  return impl_->error;
+}
+
+}  // namespace fires::renderer

@@ -1,0 +1,224 @@
+// The renderer node's stage, headless (EGL): keep-last state and bounded events with their
+// counts, every finished curve in the image (sharp blue, others red), network colours, a PNG per
+// surface revision and at the end from the throttled render thread, and navigation by the pen's
+// view matrix.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "fires/render/camera.hpp"
+#include "fires/render/image.hpp"
+#include "fires/render/pen_navigation.hpp"
+#include "fires/renderer/live_view.hpp"
+#include "test_support.hpp"
+
+using namespace fires;
+using namespace fires::renderer;
+namespace fs = std::filesystem;
+
+namespace {
+
+Params small(const std::string& dir) {
+  Params p;
+  p.out_dir = dir;
+  p.width = 320;
+  p.height = 240;
+  return p;
+}
+
+nlohmann::json read_json(const std::string& path) {
+  std::ifstream f(path);
+  return nlohmann::json::parse(f);
+}
+
+render::ViewParams view_of(const nlohmann::json& j) {
+  render::ViewParams v;
+  for (int i = 0; i < 4; ++i)
+    for (int k = 0; k < 4; ++k) {
+      v.view(i, k) = j["view"][i][k].get<double>();
+      v.projection(i, k) = j["projection"][i][k].get<double>();
+    }
+  v.width = j["width"];
+  v.height = j["height"];
+  return v;
+}
+
+bool reddish(const std::array<int, 3>& c) { return c[0] > 150 && c[1] < 100 && c[2] < 100; }
+bool bluish(const std::array<int, 3>& c) { return c[2] > 150 && c[0] < 100; }
+
+/// Fraction of the points whose projection has a pixel of the predicate within 1 px.
+template <class Pred>
+double covered(const render::Image& im, const render::ViewParams& v, const nlohmann::json& box,
+               const std::vector<Eigen::Vector3d>& pts, Pred pred) {
+  int hit = 0, n = 0;
+  for (const auto& q : pts) {
+    const Eigen::Vector3d px = v.project(q);
+    const int x = static_cast<int>(std::floor(px.x())), y = static_cast<int>(std::floor(px.y()));
+    if (x < 2 || y < 2 || x >= im.width - 2 || y >= im.height - 2) continue;
+    // Under the status text box (x, y, w, h): hidden by design, not counted.
+    const double bx = box[0], by = box[1], bw = box[2], bh = box[3];
+    if (px.x() >= bx - 2 && px.x() < bx + bw + 2 && px.y() >= by - 2 && px.y() < by + bh + 2) continue;
+    ++n;
+    bool found = false;
+    for (int dy = -1; dy <= 1 && !found; ++dy)
+      for (int dx = -1; dx <= 1 && !found; ++dx) found = pred(im.rgb(x + dx, y + dy));
+    hit += found;
+  }
+  return n == 0 ? 0.0 : double(hit) / n;
+}
+
+std::vector<Eigen::Vector3d> arc(double z, double r, double phase) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 60; ++i) {
+    const double a = phase + i * 0.03;
+    pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+  }
+  return pts;
+}
+
+// A UV sphere of radius r at (0, 0, 0.6).
+Surface sphere(std::uint64_t revision, double r) {
+  Surface s;
+  s.revision = revision;
+  const int n = 24, m = 12;
+  s.vertices.emplace_back(0, 0, 0.6 + r);
+  for (int i = 1; i < m; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double t = M_PI * i / m, f = 2 * M_PI * j / n;
+      s.vertices.emplace_back(r * std::sin(t) * std::cos(f), r * std::sin(t) * std::sin(f), 0.6 + r * std::cos(t));
+    }
+  s.vertices.emplace_back(0, 0, 0.6 - r);
+  const auto ring = [&](int i, int j) { return static_cast<std::uint32_t>(1 + (i - 1) * n + (j % n)); };
+  const auto last = static_cast<std::uint32_t>(s.vertices.size() - 1);
+  for (int j = 0; j < n; ++j) {
+    s.triangles.insert(s.triangles.end(), {0, ring(1, j), ring(1, j + 1)});
+    s.triangles.insert(s.triangles.end(), {last, ring(m - 1, j + 1), ring(m - 1, j)});
+    for (int i = 1; i + 1 < m; ++i) {
+      s.triangles.insert(s.triangles.end(), {ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
+      s.triangles.insert(s.triangles.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("bad parameters are one sentence naming the parameter") {
+  Params p;
+  p.fps = 0;
+  CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("fps"), std::invalid_argument);
+  p = Params{};
+  p.view = "sideways";
+  CHECK_THROWS_WITH_AS(LiveView{p}, doctest::Contains("sideways"), std::invalid_argument);
+}
+
+TEST_CASE("state is keep-last and counted as skipped; events are queued up to the capacity, the rest counted") {
+  test::TempDir dir;
+  Params p = small(dir.path());
+  p.event_capacity = 4;
+  LiveView view(p);
+  for (int i = 0; i < 1000; ++i) view.post_pose({0.001 * i, 0, 0.6}, {0, -1, 0}, i * 10'000'000LL);
+  int accepted = 0;
+  for (int i = 0; i < 6; ++i) accepted += view.push_curve({std::uint64_t(i), arc(0.6, 0.05, i), false, false});
+  CHECK(accepted == 4);
+  Counts c = view.counts();
+  CHECK(c.events == 4);
+  CHECK(c.events_dropped == 2);
+  CHECK(c.skipped >= 3 * 999);  // pen, trail and navigation pose: all but the last of each replaced
+  view.render_once();
+  c = view.counts();
+  CHECK(c.curves_shown == 4);
+  CHECK(c.frames == 1);
+  // Room again after the frame took the queue.
+  CHECK(view.push_curve({7, arc(0.6, 0.05, 0), false, false}));
+}
+
+TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the others red; so is the network") {
+  test::TempDir dir;
+  LiveView view(small(dir.path()));
+  const auto a = arc(0.6, 0.05, 0.0), b = arc(0.62, 0.08, 2.0), c = arc(0.58, 0.03, 4.0);
+  REQUIRE(view.push_curve({1, a, false, false}));
+  REQUIRE(view.push_curve({2, b, true, false}));
+  Network net;
+  net.revision = 3;
+  net.curves.push_back({10, c, false, false});
+  view.post_network(net);
+  const std::string png = dir / "curves.png";
+  view.render_once(png);
+  const auto j = read_json(dir / "curves.json");
+  CHECK(j["curves"] == nlohmann::json::array({1, 2}));
+  const render::Image im = render::read_png(png);
+  if (const char* keep = std::getenv("FIRES_RENDER_TEST_OUT"))
+    fs::copy_file(png, std::string(keep) + "/renderer-curves.png", fs::copy_options::overwrite_existing);
+  const render::ViewParams v = view_of(j);
+  CHECK(covered(im, v, j["status_box"], a, reddish) > 0.9);
+  CHECK(covered(im, v, j["status_box"], b, bluish) > 0.9);
+  CHECK(covered(im, v, j["status_box"], c, reddish) > 0.9);
+  CHECK(covered(im, v, j["status_box"], a, bluish) < 0.1);
+  // Most of each curve is outside the text box, so the fractions above are over many points.
+  int outside = 0;
+  for (const auto& q : b)
+    outside += v.project(q).y() > j["status_box"][1].get<double>() + j["status_box"][3].get<double>() + 2;
+  CHECK(outside > 40);
+}
+
+TEST_CASE("the throttled render thread writes a PNG per new surface revision and one at the end") {
+  test::TempDir dir;
+  Params p = small(dir.path());
+  p.fps = 5;
+  LiveView view(p);
+  view.start();
+  view.post_surface(sphere(1, 0.05));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  view.post_surface(sphere(2, 0.08));
+  view.post_surface(sphere(3, 0.1));  // replaces revision 2 before a frame takes it
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  view.stop();
+  CHECK(view.error() == "");
+  CHECK(fs::exists(dir / "surface-1.png"));
+  CHECK_FALSE(fs::exists(dir / "surface-2.png"));
+  CHECK(fs::exists(dir / "surface-3.png"));
+  REQUIRE(fs::exists(dir / "final.png"));
+  const Counts c = view.counts();
+  CHECK(c.frames >= 4);
+  CHECK(c.frames <= 10);  // 1.4 s at 5 fps, plus the final frame
+  CHECK(c.skipped == 1);
+  // The sphere is drawn in its mean-curvature colour (one colour: H is constant) with a legend.
+  const render::Image im = render::read_png(dir / "final.png");
+  const auto centre = im.rgb(im.width / 2, im.height / 2);
+  CHECK(centre[0] + centre[1] + centre[2] > 150);
+  const auto j = read_json(dir / "final.json");
+  CHECK(j["surface_revision"] == 3);
+}
+
+TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose") {
+  test::TempDir dir;
+  Params p = small(dir.path());
+  p.navigate = true;
+  p.navigate_behind = 0.05;
+  LiveView view(p);
+  view.push_curve({1, arc(0.6, 0.05, 0), false, false});
+  const Eigen::Vector3d tip(0.01, 0.02, 0.4), dir_to_leds = Eigen::Vector3d(0.2, -0.3, -0.9).normalized();
+  view.post_pose(tip, dir_to_leds, 1'000'000'000);
+  view.render_once(dir / "nav.png");
+  render::PenNavigationOptions o;
+  o.behind = 0.05;
+  render::PenNavigator nav(o);
+  const Eigen::Matrix4d expected = nav.update(tip, dir_to_leds, 1'000'000'000);
+  const auto j = read_json(dir / "nav.json");
+  CHECK(j["navigating"] == true);
+  const render::ViewParams v = view_of(j);
+  CHECK((v.view - expected).norm() < 1e-6);
+  // The eye looks along −direction: a point ahead of the tip projects to the image centre.
+  const Eigen::Vector3d ahead = v.project(tip - 0.2 * dir_to_leds);
+  CHECK(ahead.x() == doctest::Approx(160).epsilon(0.01));
+  CHECK(ahead.y() == doctest::Approx(120).epsilon(0.01));
+  view.set_navigating(false);
+  view.render_once(dir / "free.png");
+  CHECK((view_of(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
+}
