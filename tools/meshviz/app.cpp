@@ -191,7 +191,14 @@ void App::report(const JobRunner::Finished& f) {
 void App::set_current_panel(int index) {
   if (index < 0 || index >= static_cast<int>(panels_.size()) || index == current_panel_) return;
   current_panel_ = index;
+  set_preview(nullptr);
   refresh_operator();
+}
+
+void App::set_preview(std::shared_ptr<const render::MeshData> display) {
+  if (display == preview_) return;
+  preview_ = std::move(display);
+  preview_changed_ = true;
 }
 
 OperatorSpec App::current_operator() const {
@@ -223,6 +230,8 @@ void App::sync_scene() {
     return;
   }
   if (shown_revision_ != document_->revision()) {
+    preview_.reset();  // a preview belongs to the state it was made from
+    preview_changed_ = false;
     scene_.set_mesh("mesh", document_->state()->display());
     shown_revision_ = document_->revision();
     caster_.reset();
@@ -230,6 +239,10 @@ void App::sync_scene() {
       camera_.set_preset(camera_.preset(), scene_.bounding_sphere(), aspect_);
       fit_pending_ = false;
     }
+  }
+  if (preview_changed_) {
+    scene_.set_mesh("mesh", preview_ ? preview_ : document_->state()->display());
+    preview_changed_ = false;
   }
   if (selection_) {
     auto p = std::make_shared<render::PointSet>();
@@ -244,7 +257,7 @@ void App::sync_scene() {
   }
 }
 
-std::optional<int> App::pick(double x, double y, int width, int height) {
+std::optional<int> App::vertex_at(double x, double y, int width, int height) {
   if (!state()) return std::nullopt;
   if (!caster_ || caster_revision_ != document_->revision()) {
     caster_ = std::make_unique<render::MeshRayCaster>(*state()->display());
@@ -252,12 +265,14 @@ std::optional<int> App::pick(double x, double y, int width, int height) {
   }
   const render::ViewParams view = camera_.view(width, height);
   const auto hit = caster_->intersect(view.ray(x, y));
-  if (!hit) {
-    select(std::nullopt);
-    return std::nullopt;
-  }
-  select(static_cast<int>(hit->vertex));
+  if (!hit) return std::nullopt;
   return static_cast<int>(hit->vertex);
+}
+
+std::optional<int> App::pick(double x, double y, int width, int height) {
+  const std::optional<int> v = vertex_at(x, y, width, height);
+  select(v);
+  return v;
 }
 
 void App::select(std::optional<int> vertex) {
@@ -313,7 +328,19 @@ void App::render_view(int width, int height, bool legend) {
 void App::handle_input(int width, int height) {
   ImGuiIO& io = ImGui::GetIO();
   const float sx = io.DisplayFramebufferScale.x, sy = io.DisplayFramebufferScale.y;
-  if (!io.WantCaptureMouse) {
+  bool panel_used = false;
+  if (!io.WantCaptureMouse && !panels_.empty()) {
+    // a panel's tool (e.g. painting regions, dragging a handle) has the left button first
+    Panel& p = *panels_[current_panel_];
+    const double x = io.MousePos.x * sx, y = io.MousePos.y * sy;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left))
+      panel_used = p.mouse(*this, MouseAction::Press, x, y, width, height);
+    else if (ImGui::IsMouseDown(ImGuiMouseButton_Left) && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+      panel_used = p.mouse(*this, MouseAction::Drag, x, y, width, height);
+    else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left))
+      panel_used = p.mouse(*this, MouseAction::Release, x, y, width, height);
+  }
+  if (!io.WantCaptureMouse && !panel_used) {
     if (ImGui::IsMouseDragging(ImGuiMouseButton_Left, 3.0f))
       camera_.rotate_drag(io.MouseDelta.x, io.MouseDelta.y);
     else if (ImGui::IsMouseReleased(ImGuiMouseButton_Left) && io.MouseDragMaxDistanceSqr[0] < 9.0f)

@@ -67,6 +67,8 @@ class App {
   // --- picking ---
   /// Picks the vertex under pixel (x, y) of a width × height view, selects it and returns it.
   std::optional<int> pick(double x, double y, int width, int height);
+  /// The vertex under pixel (x, y), without selecting it (a panel's tools).
+  std::optional<int> vertex_at(double x, double y, int width, int height);
   const std::optional<VertexInfo>& selection() const { return selection_; }
   /// Selects a vertex. The Selection Info needs the state's operators: when they are not
   /// assembled yet, that happens on a helper thread and the selection fills in a later frame
@@ -86,6 +88,11 @@ class App {
   OperatorSpec current_operator() const;
   /// Recomputes the Operator field after the current panel or its model changed.
   void refresh_operator();
+  /// Shows `display` instead of the current state's mesh until the state changes or the panel is
+  /// switched (a panel's live result, e.g. a deformation being dragged); nullptr: the state again.
+  /// It must have the state's vertices and faces.
+  void set_preview(std::shared_ptr<const render::MeshData> display);
+  bool has_preview() const { return preview_ != nullptr; }
 
   // --- state shared with the UI ---
   Log& log() { return log_; }
@@ -121,6 +128,8 @@ class App {
 
   std::unique_ptr<Document> document_;
   std::uint64_t shown_revision_ = 0;
+  std::shared_ptr<const render::MeshData> preview_;
+  bool preview_changed_ = false;
   render::Scene scene_;
   render::Camera camera_;
   render::RenderOptions options_;

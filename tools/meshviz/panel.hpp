@@ -19,6 +19,9 @@ namespace fires::meshviz {
 
 class App;
 
+/// The left button over the 3-D view, as a panel with a tool of its own receives it.
+enum class MouseAction { Press, Drag, Release };
+
 class Panel {
  public:
   virtual ~Panel() = default;
@@ -29,6 +32,13 @@ class Panel {
   virtual bool run(App& app) = 0;
   /// The operator of the current model (default: the cotangent Laplacian L X).
   virtual OperatorSpec current_operator() const { return default_operator(); }
+  /// The left button over the 3-D view (not over a window), offered to the current panel before
+  /// the camera: (x, y) framebuffer pixels from the top-left of a width × height view. Returns
+  /// true when the panel used it (the camera then ignores it; default: never).
+  virtual bool mouse(App& app, MouseAction action, double x, double y, int width, int height) {
+    (void)app, (void)action, (void)x, (void)y, (void)width, (void)height;
+    return false;
+  }
   /// Lower-case file extensions (".json") this panel opens instead of a mesh.
   virtual std::vector<std::string> file_extensions() const { return {}; }
   /// Opens such a file (called on the UI thread; may start a job).
