@@ -308,7 +308,8 @@ void App::finish_selection() {
 }
 
 bool App::animating() const {
-  return jobs_.active() || pending_vertex_.has_value() || camera_.preset() == render::ViewPreset::Rotating;
+  return jobs_.active() || pending_vertex_.has_value() || camera_.preset() == render::ViewPreset::Rotating ||
+         (!panels_.empty() && panels_[current_panel_]->animating());
 }
 
 void App::render_view(int width, int height, bool legend) {

@@ -39,6 +39,9 @@ class Panel {
     (void)app, (void)action, (void)x, (void)y, (void)width, (void)height;
     return false;
   }
+  /// True while the panel's result changes on its own (e.g. an iteration converging): the window
+  /// keeps drawing frames.
+  virtual bool animating() const { return false; }
   /// Lower-case file extensions (".json") this panel opens instead of a mesh.
   virtual std::vector<std::string> file_extensions() const { return {}; }
   /// Opens such a file (called on the UI thread; may start a job).

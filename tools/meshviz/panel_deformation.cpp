@@ -40,6 +40,12 @@ class DeformationPanel : public Panel {
   void draw(App& app) override {
     const MeshState* s = app.state();
     sync(app);
+    // a nonlinear method keeps iterating, one frame budget per frame, while the handle rests
+    if (converging() && !moved_this_frame_) {
+      positions_ = deformer_->drag(Eigen::Affine3d(Eigen::Translation3d(translation_)));
+      show(app);
+    }
+    moved_this_frame_ = false;
     if (ui::combo("Method", &method_, kMethods,
                   "The deformation model of thesis section 2.3. Linear ones are exact per frame; the nonlinear ones "
                   "iterate within the frame budget and keep converging while the handle rests."))
@@ -91,6 +97,8 @@ class DeformationPanel : public Panel {
     return ok;
   }
 
+  bool animating() const override { return converging(); }
+
   bool mouse(App& app, MouseAction action, double x, double y, int width, int height) override {
     if (tool_ == Tool::Camera || !app.state()) return false;
     sync(app);
@@ -110,6 +118,10 @@ class DeformationPanel : public Panel {
     return static_cast<std::size_t>(std::count(region_.begin(), region_.end(), label));
   }
   bool deformed() const { return shown_ && positions_.rows() > 0; }
+  bool converging() const {
+    return deformer_ && shown_ && !is_linear(deformer_->method()) && !deformer_->last_frame().converged &&
+           !deformer_->last_frame().stalled;
+  }
 
   // Follows the document: another mesh (open, undo, another panel's result) restarts the panel.
   void sync(App& app) {
@@ -177,6 +189,7 @@ class DeformationPanel : public Panel {
     if (const auto p = plane_point(view, x, y); p && press_) translation_ = start_ + (*p - *press_);
     positions_ = deformer_->drag(Eigen::Affine3d(Eigen::Translation3d(translation_)));
     shown_ = true;
+    moved_this_frame_ = true;
     show(app);
     if (action == MouseAction::Release) dragging_ = false;
   }
@@ -238,7 +251,7 @@ class DeformationPanel : public Panel {
 
   int method_ = 1;
   double budget_ms_ = 16, brush_ = 0.05, diagonal_ = 1;
-  bool erase_ = false, dragging_ = false, shown_ = false;
+  bool erase_ = false, dragging_ = false, shown_ = false, moved_this_frame_ = false;
   Tool tool_ = Tool::Camera;
   std::shared_ptr<const MeshState> state_;
   std::vector<char> region_;
