@@ -28,7 +28,7 @@ packages=(
   libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth libxwiimote-dev
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
-  clang libclang-rt-14-dev procps
+  clang libclang-rt-14-dev procps clang-format-14
 )
 missing=()
 for p in "${packages[@]}"; do
