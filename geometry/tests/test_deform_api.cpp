@@ -17,7 +17,7 @@
 #include "fires/geometry/mesh_measures.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

@@ -14,7 +14,7 @@
 #include "fires/render/mesh_fields.hpp"
 #include "fires/render/overlay.hpp"
 #include "fires/render/renderer.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::render;
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 #include "fires/geometry/deformation/figure_cases.hpp"
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_validation.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
 using fires::test::Running;

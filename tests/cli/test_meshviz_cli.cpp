@@ -20,7 +20,7 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/color_map.hpp"
 #include "fires/render/image.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
 using Eigen::Matrix4d;

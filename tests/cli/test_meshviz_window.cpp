@@ -12,7 +12,7 @@
 
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
 
 using fires::test::Running;
 using fires::test::TempDir;

@@ -15,7 +15,7 @@
 #include "fires/render/image.hpp"
 #include "fires/render/pen_navigation.hpp"
 #include "fires/renderer/live_view.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using namespace fires::renderer;

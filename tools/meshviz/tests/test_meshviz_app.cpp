@@ -18,7 +18,7 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/context.hpp"
 #include "fires/render/renderer.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 #include "widgets.hpp"
 
 using namespace fires;
