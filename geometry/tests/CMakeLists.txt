@@ -8,3 +8,6 @@ fires_doctest(test_simplify_core SOURCES test_simplify_core.cpp LIBS fires_geome
 fires_doctest(test_deform_linear SOURCES test_deform_linear.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_deform_nonlinear SOURCES test_deform_nonlinear.cpp LIBS fires_geometry TIMEOUT 120)
 fires_doctest(test_deform_api SOURCES test_deform_api.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_sizing SOURCES test_remesh_sizing.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_regularization SOURCES test_remesh_regularization.cpp LIBS fires_geometry TIMEOUT 120)
+fires_doctest(test_remesh_adaptive SOURCES test_remesh_adaptive.cpp LIBS fires_geometry TIMEOUT 300)

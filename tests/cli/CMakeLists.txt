@@ -17,3 +17,5 @@ fires_doctest(test_meshviz_window SOURCES test_meshviz_window.cpp LIBS fires_geo
 add_dependencies(test_meshviz_window meshviz)
 set_property(TEST test_meshviz_window APPEND PROPERTY ENVIRONMENT
              "LSAN_OPTIONS=suppressions=${FIRES_RENDER_LSAN_SUPPRESSIONS}:print_suppressions=0")
+fires_doctest(test_remesh_cli SOURCES test_remesh_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(test_remesh_cli meshproc)
