@@ -648,8 +648,17 @@ struct Renderer::Impl {
     set_matrix(lines, "u_view", view.view);
     set_matrix(lines, "u_projection", view.projection);
     glUniform1i(glGetUniformLocation(lines, "u_round"), 0);
-    for (const auto& [name, item] : scene.polylines()) {
-      if (!item.visible || !item.data) continue;
+    for (const bool top : {false, true}) {
+      if (top) glDisable(GL_DEPTH_TEST);
+      for (const auto& [name, item] : scene.polylines())
+        if (item.visible && item.data && item.data->on_top == top) draw_polyline_set(name, item);
+    }
+    glEnable(GL_DEPTH_TEST);
+    glBindVertexArray(0);
+  }
+
+  void draw_polyline_set(const std::string& name, const SceneItem<PolylineSet>& item) {
+    {
       GpuLines& g = polylines[name];
       if (g.revision != item.revision || !g.vao) {
         std::vector<const std::vector<Vec3f>*> strips;
@@ -668,7 +677,6 @@ struct Renderer::Impl {
         glDrawArrays(g.closed[s] ? GL_LINE_LOOP : GL_LINE_STRIP, g.first[s], g.count[s]);
       glLineWidth(1.0f);
     }
-    glBindVertexArray(0);
   }
 
   void draw_points(const Scene& scene, const ViewParams& view) {

@@ -303,6 +303,41 @@ TEST_CASE("normals mode shows (n + 1)/2; polylines, points, pen and frames land 
   CHECK(f[2] == 200);
 }
 
+TEST_CASE("a polyline set on top is drawn over nearer lines and behind a surface; others are hidden there") {
+  Scene scene;
+  auto plane = std::make_shared<MeshData>();
+  plane->positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  plane->add_face({0, 1, 2, 3});
+  scene.set_mesh("plane", plane);
+  // Both lines lie behind the plane (the front camera looks along −z); a green one in front at y = 0.
+  auto behind = std::make_shared<PolylineSet>();
+  behind->lines.push_back({1, {{-1, 0.5f, -0.2f}, {1, 0.5f, -0.2f}}, {1, 0, 0, 1}, false});
+  auto hidden = std::make_shared<PolylineSet>();
+  hidden->lines.push_back({2, {{-1, -0.5f, -0.2f}, {1, -0.5f, -0.2f}}, {0, 0, 1, 1}, false});
+  auto front = std::make_shared<PolylineSet>();
+  front->lines.push_back({3, {{-1, 0, 0.3f}, {1, 0, 0.3f}}, {0, 1, 0, 1}, false});
+  behind->on_top = true;
+  auto crossing = std::make_shared<PolylineSet>(*behind);
+  crossing->lines[0].points = {{0, -1, -0.3f}, {0, 1, -0.3f}};  // crosses the green line, behind it
+  scene.set_polylines("a-top", behind);
+  scene.set_polylines("b-top", crossing);
+  scene.set_polylines("hidden", hidden);
+  scene.set_polylines("z-front", front);
+  Camera camera;
+  camera.yaw = camera.pitch = 0;
+  camera.fit(plane->bounding_sphere());
+  Shot s = shoot(scene, RenderOptions{}, camera, 200, 200);
+  keep(s.image, "on-top.png");
+  const auto at = [&](double x, double y, double z) {
+    const Eigen::Vector3d p = s.view.project({x, y, z});
+    return s.image.rgb(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  };
+  CHECK(at(0.3, 0.5, -0.2) == std::array<int, 3>{255, 0, 0});   // on top: seen through the plane
+  CHECK(at(0.3, -0.5, -0.2) != std::array<int, 3>{0, 0, 255});  // not on top: hidden by the plane
+  CHECK(at(0, 0, -0.3) == std::array<int, 3>{255, 0, 0});       // on top of the nearer green line too
+  CHECK(at(0.5, 0, 0.3) == std::array<int, 3>{0, 255, 0});
+}
+
 TEST_CASE("the legend bar's rows have the colour map's colours of their values") {
   context().make_current();
   Framebuffer target(300, 200);

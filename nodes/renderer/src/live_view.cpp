@@ -132,6 +132,11 @@ struct LiveView::Impl {
       gl.target = std::make_unique<r::Framebuffer>(static_cast<int>(p.width), static_cast<int>(p.height));
     }
     gl.renderer = std::make_unique<r::Renderer>();
+    // Finished curves over the trail that runs along them and over a surface through them.
+    auto curves = std::make_shared<r::PolylineSet>();
+    curves->on_top = true;
+    curves->width_px = 3;
+    scene.set_polylines("curves", curves);
     gl.overlay = std::make_unique<r::ImGuiOverlay>();
     camera.set_preset(*r::parse_view_preset(p.view), scene.bounding_sphere(), double(p.width) / p.height);
   }
@@ -393,6 +398,7 @@ void LiveView::post_network(const Network& network) {
   auto s = std::make_shared<r::PolylineSet>();
   for (const auto& c : network.curves) s->lines.push_back(polyline(c));
   s->width_px = 3;
+  s->on_top = true;
   impl_->live.post_polylines("network", std::move(s));
 }
 
@@ -410,7 +416,10 @@ void LiveView::post_truth(const Eigen::Vector3d& tip) {
 
 void LiveView::post_tool(const std::string& tool) { impl_->tool.post(tool); }
 
-bool LiveView::push_curve(Curve curve) { return impl_->live.push_polyline("curves", polyline(curve)); }
+bool LiveView::push_curve(Curve curve) {
+  impl_->live.post_polylines("preview", nullptr);  // the stroke is finished: its preview goes
+  return impl_->live.push_polyline("curves", polyline(curve));
+}
 
 bool LiveView::push_diagnostic(const std::string& text) { return impl_->diagnostics.push(text); }
 

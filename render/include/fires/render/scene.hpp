@@ -63,6 +63,9 @@ struct Polyline {
 struct PolylineSet {
   std::vector<Polyline> lines;
   float width_px = 2;
+  /// Drawn after the other sets with no depth test: always visible (finished curves over the pen's
+  /// trail that runs along them, a network over the surface it lies on).
+  bool on_top = false;
 };
 
 struct PointSet {
