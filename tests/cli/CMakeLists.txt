@@ -15,3 +15,6 @@ fires_doctest(test_meshviz_window SOURCES test_meshviz_window.cpp LIBS fires_geo
 add_dependencies(test_meshviz_window meshviz)
 set_property(TEST test_meshviz_window APPEND PROPERTY ENVIRONMENT
              "LSAN_OPTIONS=suppressions=${FIRES_RENDER_LSAN_SUPPRESSIONS}:print_suppressions=0")
+# fires-iss: scripted sketching sessions and session files (issue 14).
+fires_doctest(test_iss_cli SOURCES test_iss_cli.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 120)
+add_dependencies(test_iss_cli fires-iss)
