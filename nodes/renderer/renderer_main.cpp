@@ -35,7 +35,10 @@ int main(int argc, char** argv) {
       .input<m::SurfaceMesh>("surface", "reconstructed surface, in mean curvature colours", false)
       .input<m::GroundTruth>("truth", "simulator ground truth of the tip", false)
       .input<m::PenEvent>("events", "pen events: the selected tool is shown", false)
-      .input<m::Diagnostic>("diagnostics", "diagnostics: the last one is shown (events)", false);
+      .input<m::Diagnostic>("diagnostics", "diagnostics: the last one is shown (events)", false)
+      .output<m::Command>("commands",
+                          "the panel's commands to the ISS editor: tools, confirm, cancel, undo, redo, "
+                          "save, select_near (a clicked curve), set_sharpness");
   renderer::Params defaults;
   defaults.visit([&](const char* name, const auto& field, const char* doc) { iface.param(name, field, doc); });
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
@@ -86,12 +89,16 @@ int main(int argc, char** argv) {
       });
     if (node.input_connected("events"))
       node.on_message<m::PenEvent>("events", [view](const Message<m::PenEvent>& msg) {
-        if (msg->kind() == m::PenEventKind::ToolSelected) view->post_tool(renderer::tool_name(msg->tool()));
+        if (msg->kind() == m::PenEventKind::ToolSelected) view->select_tool(msg->tool());
       });
     if (node.input_connected("diagnostics"))
       node.on_message<m::Diagnostic>(
           "diagnostics", [view](const auto& msg) { view->push_diagnostic(renderer::diagnostic_line(msg.msg)); });
     view->on_finished([&node](int code) { node.request_stop(code); });
+    auto commands = node.output<m::Command>("commands");
+    node.every(0.02, [view, commands]() mutable {
+      for (const auto& c : view->take_commands()) commands.publish(c, c.time_ns);
+    });
     node.on_start([view] { view->start(); });
     node.on_stop([view, &node] {
       view->stop();

@@ -190,6 +190,9 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
   CHECK(shot["curves"].size() == static_cast<std::size_t>(live_n));
   CHECK(shot["events_dropped"] == 0);
   CHECK(shot["frames"].get<int>() <= 5 * 30);  // throttled
+  if (const char* keep = std::getenv("FIRES_RENDER_TEST_OUT"))
+    fs::copy_file(fs::path(out) / "final.png", fs::path(keep) / "renderer-replay.png",
+                  fs::copy_options::overwrite_existing);
   const render::Image im = render::read_png((fs::path(out) / "final.png").string());
   const render::ViewParams v = view_of(shot);
   const auto& box = shot["status_box"];

@@ -1,6 +1,7 @@
 #include "fires/renderer/live_view.hpp"
 
 #include <GLFW/glfw3.h>
+#include <imgui.h>
 
 #include <chrono>
 #include <cmath>
@@ -8,7 +9,9 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +24,7 @@
 #include "fires/render/mesh_fields.hpp"
 #include "fires/render/overlay.hpp"
 #include "fires/render/pen_navigation.hpp"
+#include "fires/render/picking.hpp"
 #include "fires/render/renderer.hpp"
 
 namespace fires::renderer {
@@ -115,6 +119,19 @@ struct LiveView::Impl {
   std::atomic<std::uint64_t> frames{0}, snapshots{0}, curves_shown{0};
   bool user_camera = false, n_down = false, f_down = false;
   r::LegendLayout status_box;
+  // The command panel.
+  r::BoundedQueue<msgs::CommandT> commands{256};
+  std::mutex mouse_mutex;
+  struct Mouse {
+    double x = -1, y = -1;
+    bool down = false;
+  } mouse, mouse_prev;
+  bool mouse_injected = false, press_on_view = false;
+  double press_x = 0, press_y = 0;
+  std::optional<r::CurvePick> picked;
+  float sharpness = 1;
+  std::uint64_t command_id = 0;
+  std::map<std::string, std::array<float, 4>> buttons;  // label → x, y, w, h (the last frame's)
   double last_x = 0, last_y = 0;
 
   void make_gl(bool window) {
@@ -179,7 +196,12 @@ struct LiveView::Impl {
     const double dx = x - last_x, dy = y - last_y;
     last_x = x;
     last_y = y;
-    if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) camera.rotate_drag(dx, dy), user_camera = true;
+    const bool left = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    {
+      std::lock_guard lock(mouse_mutex);
+      if (!mouse_injected) mouse = {x, y, left};
+    }
+    if (left && press_on_view) camera.rotate_drag(dx, dy), user_camera = true;
     if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS) camera.zoom_drag(dy), user_camera = true;
     if (glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) camera.pan_drag(dx, dy, h), user_camera = true;
     (void)w;
@@ -236,6 +258,7 @@ struct LiveView::Impl {
         r::draw_legend(list, r::legend_layout(w, h), gl.renderer->color_map(), *range, "Mean curvature");
     }
     status_box = r::draw_status(list, lines);
+    draw_panel(view, w);
     gl.overlay->end();
     ++frames;
     if (gl.window) gl.window->swap_buffers();
@@ -244,6 +267,104 @@ struct LiveView::Impl {
       write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view);
     }
     if (gl.target && !png.empty()) write_snapshot(png, view);
+  }
+
+  void send(msgs::CommandT c) {
+    c.command_id = ++command_id;
+    c.time_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+            .count();  // CLOCK_MONOTONIC on Linux
+    if (c.name.empty()) c.name = msgs::EnumNameCommandKind(c.kind);
+    commands.push(std::move(c));
+  }
+
+  bool button(const char* label) {
+    const bool clicked = ImGui::Button(label);
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    buttons[label] = {a.x, a.y, b.x - a.x, b.y - a.y};
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", label);
+    return clicked;
+  }
+
+  /// The command panel (top-right, under the legend's space) and picking by click.
+  void draw_panel(const r::ViewParams& view, int w) {
+    Mouse m;
+    {
+      std::lock_guard lock(mouse_mutex);
+      m = mouse;
+    }
+    ImGuiIO& io = ImGui::GetIO();  // the overlay's context: read at its next frame
+    io.MousePos = ImVec2(static_cast<float>(m.x), static_cast<float>(m.y));
+    io.MouseDown[0] = m.down;
+    ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w) - 10, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    ImGui::Begin("Commands", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize |
+                     ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings);
+    const msgs::Tool tools[] = {msgs::Tool::Insert, msgs::Tool::Hole,    msgs::Tool::Glue,   msgs::Tool::Skin,
+                                msgs::Tool::Mirror, msgs::Tool::Align,   msgs::Tool::Delete, msgs::Tool::Sharpness,
+                                msgs::Tool::Select, msgs::Tool::Navigate};
+    int i = 0;
+    for (const msgs::Tool t : tools) {
+      if (i++ % 3 != 0) ImGui::SameLine();
+      if (button(msgs::EnumNameTool(t))) {
+        msgs::CommandT c;
+        c.kind = msgs::CommandKind::SelectTool;
+        c.tool = t;
+        send(std::move(c));
+        current_tool = msgs::EnumNameTool(t);
+        navigate->store(t == msgs::Tool::Navigate);
+      }
+    }
+    ImGui::Separator();
+    const std::pair<const char*, msgs::CommandKind> actions[] = {{"Confirm", msgs::CommandKind::Confirm},
+                                                                 {"Cancel", msgs::CommandKind::Cancel},
+                                                                 {"Undo", msgs::CommandKind::Undo},
+                                                                 {"Redo", msgs::CommandKind::Redo},
+                                                                 {"Save", msgs::CommandKind::Save}};
+    i = 0;
+    for (const auto& [label, kind] : actions) {
+      if (i++ % 3 != 0) ImGui::SameLine();
+      if (button(label)) {
+        msgs::CommandT c;
+        c.kind = kind;
+        send(std::move(c));
+      }
+    }
+    ImGui::Separator();
+    if (picked) {
+      ImGui::Text("picked curve %llu", static_cast<unsigned long long>(picked->id));
+      ImGui::SliderFloat("sharpness", &sharpness, 0, 1, "%.2f");
+      if (button("Apply sharpness")) {
+        msgs::CommandT c;
+        c.kind = msgs::CommandKind::SetSharpness;
+        c.value = sharpness;
+        c.point = std::make_unique<msgs::Vec3>(picked->point.x(), picked->point.y(), picked->point.z());
+        send(std::move(c));
+      }
+    } else {
+      ImGui::TextUnformatted("click a curve to pick it");
+    }
+    const bool over_panel =
+        ImGui::IsWindowHovered(ImGuiHoveredFlags_AllowWhenBlockedByActiveItem) || ImGui::IsAnyItemActive();
+    ImGui::End();
+    // A click (press and release within 3 px) on the view, not on the panel, picks a curve.
+    if (m.down && !mouse_prev.down) {
+      press_on_view = !over_panel;
+      press_x = m.x;
+      press_y = m.y;
+    }
+    if (!m.down && mouse_prev.down && press_on_view && std::hypot(m.x - press_x, m.y - press_y) <= 3) {
+      picked.reset();
+      if (auto p = r::pick_curve(scene, view, m.x, m.y); p && (p->set == "curves" || p->set == "network")) picked = p;
+      if (picked) {
+        msgs::CommandT c;
+        c.kind = msgs::CommandKind::SelectNear;
+        c.point = std::make_unique<msgs::Vec3>(picked->point.x(), picked->point.y(), picked->point.z());
+        send(std::move(c));
+      }
+    }
+    mouse_prev = m;
   }
 
   void write_snapshot(const std::string& path, const r::ViewParams& view) {
@@ -261,6 +382,8 @@ struct LiveView::Impl {
                                          {"view", matrix_json(view.view)},
                                          {"projection", matrix_json(view.projection)},
                                          {"curves", ids},
+                                         {"buttons", buttons},
+                                         {"picked", picked ? nlohmann::json(picked->id) : nlohmann::json()},
                                          {"status_box", {status_box.x, status_box.y, status_box.w, status_box.h}},
                                          {"surface_revision", surface_revision},
                                          {"navigating", navigate->load()},
@@ -446,6 +569,19 @@ void LiveView::render_once(const std::string& png) {
 }
 
 Counts LiveView::counts() const { return impl_->counts(); }
+
+std::vector<msgs::CommandT> LiveView::take_commands() { return impl_->commands.drain(); }
+
+void LiveView::inject_mouse(double x, double y, bool left_down) {
+  std::lock_guard lock(impl_->mouse_mutex);
+  impl_->mouse_injected = true;
+  impl_->mouse = {x, y, left_down};
+}
+
+void LiveView::select_tool(msgs::Tool tool) {
+  impl_->tool.post(msgs::EnumNameTool(tool));
+  navigate_.store(tool == msgs::Tool::Navigate);
+}
 
 std::string LiveView::error() const {
   std::lock_guard lock(impl_->error_mutex);

@@ -222,3 +222,78 @@ TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose")
   view.render_once(dir / "free.png");
   CHECK((view_of(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
 }
+
+TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sharpness become Commands") {
+  test::TempDir dir;
+  Params p = small(dir.path());
+  p.width = 640;
+  p.height = 480;
+  LiveView view(p);
+  const auto a = arc(0.6, 0.05, 0.0);
+  REQUIRE(view.push_curve({5, a, false, false}));
+  const auto frame = [&](const std::string& png = {}) { view.render_once(png.empty() ? png : dir / png); };
+  const auto click = [&](double x, double y) {
+    view.inject_mouse(x, y, false);
+    frame();
+    view.inject_mouse(x, y, true);
+    frame();
+    view.inject_mouse(x, y, false);
+    frame();
+    frame();
+  };
+  const auto centre = [&](const std::string& label) {
+    frame("layout.png");
+    const auto j = read_json(dir / "layout.json");
+    CAPTURE(j.dump());
+    REQUIRE(j["buttons"].contains(label));
+    const auto& b = j["buttons"][label];
+    return std::pair<double, double>{b[0].get<double>() + b[2].get<double>() / 2,
+                                     b[1].get<double>() + b[3].get<double>() / 2};
+  };
+  frame();
+  auto [hx, hy] = centre("Hole");
+  click(hx, hy);
+  auto cmds = view.take_commands();
+  REQUIRE(cmds.size() == 1);
+  CHECK(cmds[0].kind == msgs::CommandKind::SelectTool);
+  CHECK(cmds[0].tool == msgs::Tool::Hole);
+  CHECK(cmds[0].name == "SelectTool");
+  CHECK(cmds[0].command_id == 1);
+
+  auto [ux, uy] = centre("Undo");
+  click(ux, uy);
+  cmds = view.take_commands();
+  REQUIRE(cmds.size() == 1);
+  CHECK(cmds[0].kind == msgs::CommandKind::Undo);
+
+  // A click on the curve (where it projects, away from the panel) picks it: SelectNear there.
+  const auto j = read_json(dir / "layout.json");
+  const render::ViewParams v = view_of(j);
+  const Eigen::Vector3d px = v.project(a[10]);
+  click(px.x(), px.y());
+  cmds = view.take_commands();
+  REQUIRE(cmds.size() == 1);
+  CHECK(cmds[0].kind == msgs::CommandKind::SelectNear);
+  REQUIRE(cmds[0].point);
+  const Eigen::Vector3d at(cmds[0].point->x(), cmds[0].point->y(), cmds[0].point->z());
+  CHECK((at - a[10]).norm() < 0.003);
+  frame("picked.png");
+  CHECK(read_json(dir / "picked.json")["picked"] == 5);
+
+  auto [sx, sy] = centre("Apply sharpness");
+  click(sx, sy);
+  cmds = view.take_commands();
+  REQUIRE(cmds.size() == 1);
+  CHECK(cmds[0].kind == msgs::CommandKind::SetSharpness);
+  CHECK(cmds[0].value == doctest::Approx(1.0));
+  REQUIRE(cmds[0].point);
+
+  // Navigate is the Navigate action: it turns navigation by the pen on; another tool turns it off.
+  auto [nx, ny] = centre("Navigate");
+  click(nx, ny);
+  CHECK(view.navigating());
+  view.select_tool(msgs::Tool::Insert);
+  CHECK_FALSE(view.navigating());
+  view.select_tool(msgs::Tool::Navigate);
+  CHECK(view.navigating());
+}

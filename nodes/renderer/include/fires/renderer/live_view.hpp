@@ -14,6 +14,9 @@
 // stroke yellow; the pen green with its tip's trail; ground truth white; the surface in mean
 // curvature colours with a legend. Navigation by the pen: the camera behind the tip looking where
 // the tip points (fires/render/pen_navigation.hpp for the up-vector rule and the smoothing).
+// Commands (the mouse path to the ISS editor, docs/interaction.md): a panel of tool buttons,
+// Confirm, Cancel, Undo, Redo, Save, and the sharpness of the picked curve (a click on a curve
+// picks it: SelectNear at the clicked point) — each a msgs::CommandT the node publishes.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +27,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "fires/msgs/messages.hpp"
 
 namespace fires::renderer {
 
@@ -120,6 +125,16 @@ class LiveView {
   /// Draws one frame now on the calling thread's own headless context (tests), writing `png`
   /// (and its .json) if not empty.
   void render_once(const std::string& png = {});
+
+  /// Commands the panel produced since the last call (bounded: at most event_capacity wait).
+  std::vector<msgs::CommandT> take_commands();
+  /// Mouse input of the panel and the view in pixels (top-left origin): what the window feeds it
+  /// each frame, and what a headless caller (a test) feeds it instead. A press and release
+  /// without motion over the view picks the curve there.
+  void inject_mouse(double x, double y, bool left_down);
+  /// A tool selected elsewhere (PenEvent ToolSelected): shown, and Navigate turns navigation by
+  /// the pen on, any other tool off.
+  void select_tool(msgs::Tool tool);
 
   bool navigating() const { return navigate_.load(); }
   void set_navigating(bool on) { navigate_.store(on); }
