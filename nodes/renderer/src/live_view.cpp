@@ -258,7 +258,12 @@ struct LiveView::Impl {
         r::draw_legend(list, r::legend_layout(w, h), gl.renderer->color_map(), *range, "Mean curvature");
     }
     status_box = r::draw_status(list, lines);
-    draw_panel(view, w);
+    bool panel = gl.window != nullptr;  // headless only when a caller feeds it mouse input
+    {
+      std::lock_guard lock(mouse_mutex);
+      panel = panel || mouse_injected;
+    }
+    if (panel) draw_panel(view, w);
     gl.overlay->end();
     ++frames;
     if (gl.window) gl.window->swap_buffers();

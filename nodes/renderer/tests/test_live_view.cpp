@@ -250,6 +250,9 @@ TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sha
     return std::pair<double, double>{b[0].get<double>() + b[2].get<double>() / 2,
                                      b[1].get<double>() + b[3].get<double>() / 2};
   };
+  frame("none.png");
+  CHECK(read_json(dir / "none.json")["buttons"].empty());  // headless: no panel until mouse input is fed
+  view.inject_mouse(0, 0, false);
   frame();
   auto [hx, hy] = centre("Hole");
   click(hx, hy);
