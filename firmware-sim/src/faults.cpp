@@ -1,10 +1,10 @@
-#include "fires/pen/faults.hpp"
+#include "fires/firmware_sim/faults.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 FaultInjector::FaultInjector(FaultConfig cfg)
     : cfg_(cfg),
@@ -109,4 +109,4 @@ PacketFate FaultInjector::apply(std::uint64_t index, const Packet& p) {
   return f;
 }
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

@@ -1,12 +1,12 @@
-#include "fires/pen/firmware.hpp"
+#include "fires/firmware_sim/firmware.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 const char* to_string(PowerState s) {
   switch (s) {
@@ -109,4 +109,4 @@ void Firmware::host_connected(double t, bool connected) {
   if (!connected && state_ == PowerState::Streaming) go(t, PowerState::Idle, "host disconnected");
 }
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

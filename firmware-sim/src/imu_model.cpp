@@ -1,10 +1,10 @@
-#include "fires/pen/imu_model.hpp"
+#include "fires/firmware_sim/imu_model.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 AxisMap AxisMap::parse(const std::string& text) {
   AxisMap m;
@@ -38,7 +38,7 @@ ImuModel::ImuModel(ImuModelConfig config) : cfg_(std::move(config)), rng_(cfg_.s
     throw std::invalid_argument("imu model: non-finite gravity, field or sensor position");
 }
 
-ImuTruth ImuModel::truth(const PenState& s) const {
+ImuTruth ImuModel::truth(const motion::PenState& s) const {
   const Eigen::Quaterniond to_pen = s.orientation.conjugate();
   ImuTruth t;
   t.specific_force = to_pen * (s.point_acceleration(cfg_.imu_position) - cfg_.gravity);
@@ -72,4 +72,4 @@ ImuCounts ImuModel::measure(const ImuTruth& t) {
   return c;
 }
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

@@ -14,10 +14,12 @@
 
 #include "fires/graph/clock.hpp"
 #include "fires/graph/node.hpp"
-#include "simulator.hpp"
+#include "fires/pen_sim/simulator.hpp"
 
 using namespace fires;
-using namespace fires::pen;
+using namespace fires::firmware_sim;
+using namespace fires::motion;
+using namespace fires::pen_sim;
 
 namespace {
 

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 
-#include "fires/pen/faults.hpp"
+#include "fires/firmware_sim/faults.hpp"
 
-using namespace fires::pen;
+using namespace fires::firmware_sim;
 
 namespace {
 Packet sample_packet(std::uint64_t i) {

@@ -5,10 +5,10 @@
 #include <stdexcept>
 #include <vector>
 
-#include "fires/pen/firmware.hpp"
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/firmware.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-using namespace fires::pen;
+using namespace fires::firmware_sim;
 
 namespace {
 struct Recorder {

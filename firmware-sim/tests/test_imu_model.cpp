@@ -6,10 +6,11 @@
 
 #include <cmath>
 
-#include "fires/pen/imu_model.hpp"
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/imu_model.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-using namespace fires::pen;
+using namespace fires::firmware_sim;
+using namespace fires::motion;
 using Eigen::Vector3d;
 
 namespace {

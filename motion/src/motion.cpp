@@ -1,5 +1,5 @@
 // The pen-motion model: segment generators, evaluation, numeric angular rates.
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include "spline.hpp"
 
-namespace fires::pen {
+namespace fires::motion {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -545,4 +545,4 @@ PenMotion MotionBuilder::build() const {
   return PenMotion(std::move(impl));
 }
 
-}  // namespace fires::pen
+}  // namespace fires::motion

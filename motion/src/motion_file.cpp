@@ -12,9 +12,9 @@
 
 #include "fires/yaml_context.hpp"
 
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 
-namespace fires::pen {
+namespace fires::motion {
 
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -371,4 +371,4 @@ PenMotion PenMotion::from_spec(const std::string& spec) {
   return load(spec);
 }
 
-}  // namespace fires::pen
+}  // namespace fires::motion

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace fires::pen::detail {
+namespace fires::motion::detail {
 
 template <std::size_t N>
 class NaturalSpline {
@@ -67,4 +67,4 @@ class NaturalSpline {
   std::vector<Value> m_;
 };
 
-}  // namespace fires::pen::detail
+}  // namespace fires::motion::detail

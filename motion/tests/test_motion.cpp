@@ -5,10 +5,10 @@
 
 #include <cmath>
 
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "test_support.hpp"
 
-using namespace fires::pen;
+using namespace fires::motion;
 using Eigen::Vector3d;
 
 namespace {

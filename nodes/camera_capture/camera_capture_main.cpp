@@ -92,7 +92,8 @@ m::GroundTruthT truth_of(const SyntheticCamera::Frame& f, const Rig& rig, std::s
   t.exposure_start_ns = f.exposure_start_ns;
   t.exposure_s = f.exposure_s;
   auto tip_px = [&](std::size_t c) {
-    return c < rig.cameras.size() ? rig.cameras[c].model.project(f.state.tip) : std::nullopt;
+    return c < rig.cameras.size() ? rig.cameras[c].model.project(rig.cameras[c].pose.to_camera(f.state.tip), 1e-3)
+                                  : std::nullopt;
   };
   t.tip_left = std::make_unique<m::Vec2>(vec2(tip_px(0)));
   t.tip_right = std::make_unique<m::Vec2>(vec2(tip_px(1)));
@@ -104,7 +105,7 @@ struct SimSettings {
   std::size_t camera = 0;
   std::string camera_id;
   Scene scene;
-  pen::PenMotion motion;
+  motion::PenMotion motion;
   double time_scale = 1;
   bool noise = true;
   int blur_samples = 1;
@@ -129,7 +130,7 @@ SimSettings sim_settings(Node& node) {
   s.camera_id = node.param<std::string>("camera");
   s.camera = s.rig.camera_index(s.camera_id);
   if (const auto scene = node.param<std::string>("scene"); !scene.empty()) s.scene = Scene::load(scene);
-  s.motion = pen::PenMotion::from_spec(node.param<std::string>("motion"));
+  s.motion = motion::PenMotion::from_spec(node.param<std::string>("motion"));
   s.time_scale = node.param<double>("time_scale");
   if (!(s.time_scale > 0)) throw std::invalid_argument("time_scale must be > 0");
   s.noise = node.param<bool>("noise");
@@ -179,19 +180,19 @@ void setup_synthetic(Node& node) {
   if (s->rig.is_wiimote())
     throw std::invalid_argument("rig '" + s->rig.name + "' is a wiimote rig: use source wiimote-sim");
   auto cam = std::make_shared<SyntheticCamera>(s->rig, s->camera, s->scene, s->motion,
-                                               pen::MotionClock{0, s->time_scale}, s->blur_samples);
+                                               motion::MotionClock{0, s->time_scale}, s->blur_samples);
   auto frames = node.output<m::CameraFrame>("frames");
   auto truth = node.output<m::GroundTruth>("truth");
-  auto pixels = std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(cam->model().intr.width) *
-                                                            cam->model().intr.height);
+  auto pixels =
+      std::make_shared<std::vector<std::uint8_t>>(static_cast<std::size_t>(cam->model().width) * cam->model().height);
   auto pump = std::make_shared<FramePump>(FramePump{node, {}, s->max_frames, {}});
   node.on_start([&node, s, cam, frames, truth, pixels, pump]() mutable {
     // The common epoch of every simulator in this launch (the firmware simulator uses it too).
     const std::int64_t epoch = node.graph_start_ns();
     cam = std::make_shared<SyntheticCamera>(s->rig, s->camera, s->scene, s->motion,
-                                            pen::MotionClock{epoch, s->time_scale}, s->blur_samples);
+                                            motion::MotionClock{epoch, s->time_scale}, s->blur_samples);
     pump->clock = cam->clock();
-    const int w = cam->model().intr.width, h = cam->model().intr.height;
+    const int w = cam->model().width, h = cam->model().height;
     pump->emit = [s, cam, frames, truth, pixels, w, h](std::uint64_t k, std::uint32_t dropped) mutable {
       const auto f = cam->render(k, pixels->data(), w, s->noise);
       publish_frame(frames, s->camera_id, k, pixels->data(), w, h, w, f.exposure_start_ns, f.exposure_s, 1.0, dropped);
@@ -216,7 +217,7 @@ void setup_wiimote_sim(Node& node) {
   node.on_start([&node, s, wm, blobs, truth, pump, sigma]() mutable {
     const std::int64_t epoch = node.graph_start_ns();
     auto cam = std::make_shared<SyntheticCamera>(s->rig, s->camera, s->scene, s->motion,
-                                                 pen::MotionClock{epoch, s->time_scale}, s->blur_samples);
+                                                 motion::MotionClock{epoch, s->time_scale}, s->blur_samples);
     pump->clock = cam->clock();
     pump->emit = [s, cam, wm, blobs, truth, sigma](std::uint64_t k, std::uint32_t) mutable {
       const auto f = cam->frame(k);
@@ -224,8 +225,8 @@ void setup_wiimote_sim(Node& node) {
       m::BlobListT bl;
       bl.camera_id = s->camera_id;
       bl.frame_index = k;
-      bl.width = static_cast<std::uint32_t>(cam->model().intr.width);
-      bl.height = static_cast<std::uint32_t>(cam->model().intr.height);
+      bl.width = static_cast<std::uint32_t>(cam->model().width);
+      bl.height = static_cast<std::uint32_t>(cam->model().height);
       bl.threshold = s->rig.sensor.background_dn + s->rig.wiimote.threshold_dn;
       // Covariance: the emulation's measured error (test_synthetic: ≈ 1.25 report px RMS).
       for (const auto& r : reports)

@@ -1,13 +1,14 @@
-# Curve smoother (thesis §4.1.3): lib/ holds the Gaussian smoothing (final and causal preview),
-# distance sampling, the constrained weighted B-spline fit and arc-length resampling, and the
-# stroke bracketing (no ZeroMQ); the node maps PenPose + PenEvent → Stroke / SmoothedCurve.
-add_library(fires_curve_smoother STATIC lib/gaussian.cpp lib/bspline.cpp lib/stroke.cpp)
-target_include_directories(fires_curve_smoother PUBLIC lib)
+# curve_smoother (thesis §4.1.3): the stage fires_curve_smoother (Gaussian smoothing, final and
+# causal preview, distance sampling, the constrained weighted B-spline fit, arc-length resampling,
+# stroke bracketing) and the nodes fires-curve-smoother (PenPose + PenEvent → Stroke /
+# SmoothedCurve) and fires-curve-recorder.
+add_library(fires_curve_smoother STATIC src/gaussian.cpp src/bspline.cpp src/stroke.cpp)
+target_include_directories(fires_curve_smoother PUBLIC include)
 target_link_libraries(fires_curve_smoother PUBLIC Eigen3::Eigen)
 
-fires_doctest(test_curve_smoother_lib SOURCES tests/test_smoother.cpp LIBS fires_curve_smoother TIMEOUT 60 LABELS tracking)
+fires_doctest(test_curve_smoother SOURCES tests/test_smoother.cpp LIBS fires_curve_smoother TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-curve-smoother curve_smoother_main.cpp)
-target_link_libraries(fires-curve-smoother PRIVATE fires_graph fires_curve_smoother fires_tracking_msgs)
+target_link_libraries(fires-curve-smoother PRIVATE fires_graph fires_curve_smoother)
 add_executable(fires-curve-recorder curve_recorder_main.cpp)
 target_link_libraries(fires-curve-recorder PRIVATE fires_graph nlohmann_json::nlohmann_json)

@@ -5,13 +5,13 @@
 #include "fires/curve_smoother/stroke.hpp"
 #include "fires/graph/clock.hpp"
 #include "fires/graph/node.hpp"
-#include "fires/tracking/msg_eigen.hpp"
+#include "fires/msgs/eigen.hpp"
 
 namespace {
 using namespace fires;
 namespace m = fires::msgs;
-using tracking::to_eigen;
-using tracking::to_msg;
+using msgs::to_eigen;
+using msgs::to_msg;
 
 class Smoother {
  public:

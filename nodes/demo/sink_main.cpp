@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "fires/graph/node.hpp"
-#include "lib/sequence_checker.hpp"
+#include "fires/demo/sequence_checker.hpp"
 
 namespace {
 bool write_atomically(const std::string& path, const std::string& text) {

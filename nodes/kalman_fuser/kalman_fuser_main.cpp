@@ -5,13 +5,13 @@
 
 #include "fires/graph/node.hpp"
 #include "fires/kalman_fuser/pen_fuser.hpp"
-#include "fires/tracking/msg_eigen.hpp"
+#include "fires/msgs/eigen.hpp"
 
 namespace {
 using namespace fires;
 namespace m = fires::msgs;
-using tracking::to_eigen;
-using tracking::to_msg;
+using msgs::to_eigen;
+using msgs::to_msg;
 
 Eigen::Vector3d vec3_param(const Node& node, const std::string& name) {
   const auto v = node.param<std::vector<double>>(name);
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
       const auto vleds = b.CreateVectorOfStructs(leds);
       m::PenPoseBuilder pb(b);
       const m::Vec3 tip = to_msg(f.tip), dir = to_msg(f.direction), vel = to_msg(f.velocity);
-      const m::Cov3 tc = tracking::to_cov3(f.tip_cov);
+      const m::Cov3 tc = msgs::to_cov3(f.tip_cov);
       if (f.valid) {
         pb.add_tip(&tip);
         pb.add_direction(&dir);

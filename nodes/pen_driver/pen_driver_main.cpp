@@ -10,7 +10,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "device.hpp"
+#include "fires/pen_driver/device.hpp"
 #include "fires/graph/clock.hpp"
 #include "fires/graph/node.hpp"
 #include "fires/pen_driver/buttons.hpp"

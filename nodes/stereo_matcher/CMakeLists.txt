@@ -1,11 +1,11 @@
-# Stereo matcher (thesis §4): lib/ pairs left/right blobs by the epipolar constraint with the
-# centroid covariances, orders them along the pen and brings both cameras to one instant along
-# the blob tracks (no ZeroMQ); the node maps two BlobLists → StereoMatches.
-add_library(fires_stereo_matcher STATIC lib/match.cpp lib/blob_tracker.cpp)
-target_include_directories(fires_stereo_matcher PUBLIC lib)
-target_link_libraries(fires_stereo_matcher PUBLIC fires_triangulator Eigen3::Eigen)
+# stereo_matcher (thesis §4, §4.1.3): the stage fires_stereo_matcher (Params, blob tracks and
+# desynchronisation compensation, frame pairing, ordering prior; the epipolar matching itself is
+# fires::vision's) and the node, two BlobLists → StereoMatches.
+add_library(fires_stereo_matcher STATIC src/stereo_matcher.cpp src/blob_tracker.cpp)
+target_include_directories(fires_stereo_matcher PUBLIC include)
+target_link_libraries(fires_stereo_matcher PUBLIC fires_vision Eigen3::Eigen)
 
-fires_doctest(test_stereo_matcher_lib SOURCES tests/test_matcher.cpp LIBS fires_stereo_matcher TIMEOUT 60 LABELS tracking)
+fires_doctest(test_stereo_matcher SOURCES tests/test_stereo_matcher.cpp LIBS fires_stereo_matcher TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-stereo-matcher stereo_matcher_main.cpp)
-target_link_libraries(fires-stereo-matcher PRIVATE fires_graph fires_stereo_matcher fires_tracking_calibration fires_tracking_msgs)
+target_link_libraries(fires-stereo-matcher PRIVATE fires_graph fires_stereo_matcher)

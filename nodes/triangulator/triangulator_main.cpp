@@ -1,46 +1,43 @@
 // fires-triangulator: triangulates every candidate pair of the stereo matcher (thesis §4.1.1,
-// eqs. 4.3–4.10; method selectable) on undistorted normalised coordinates and publishes the 3D
-// points with their reprojection error and covariance. Wiring only; the algorithms are in lib/.
+// eqs. 4.3–4.10; method selectable) and publishes the 3D points with their reprojection error and
+// covariance. Message ↔ struct conversion and wiring only; the stage is fires/triangulator/triangulator.hpp.
+#include <algorithm>
 #include <cmath>
 
 #include "fires/graph/node.hpp"
-#include "fires/tracking/msg_eigen.hpp"
-#include "fires/triangulator/calibration_io.hpp"
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/msgs/eigen.hpp"
+#include "fires/triangulator/triangulator.hpp"
 
 namespace {
 using namespace fires;
 namespace m = fires::msgs;
-using tracking::to_eigen;
-using tracking::to_msg;
+
+m::TriangulationMethod to_msg(vision::TriangulationMethod x) {
+  switch (x) {
+    case vision::TriangulationMethod::DepthLeastSquares: return m::TriangulationMethod::DepthLeastSquares;
+    case vision::TriangulationMethod::Linear: return m::TriangulationMethod::Linear;
+    case vision::TriangulationMethod::Midpoint: break;
+  }
+  return m::TriangulationMethod::Midpoint;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   NodeInterface iface("triangulator",
                       "3D LED points from the matched blob pairs: depth least squares, linear or midpoint");
   iface.input<m::StereoMatches>("matches", "candidate left/right pairs (stereo matcher)")
-      .output<m::LedPoints3D>("points", "one point per candidate pair, world (left camera) frame; source_ns copied")
-      .param("calibration", "",
-             "stereo calibration file (OpenCV YAML from calibrate); empty = the rig's ideal calibration")
-      .param("rig", "minoru-sim", "rig name in config/rigs/ or path (used when calibration is empty)")
-      .param("method", "midpoint", "depth-ls (eqs. 4.3-4.5) | linear (eq. 4.6) | midpoint (eqs. 4.7-4.10)")
-      .param("min_depth", 0.05, "points nearer than this to either camera are dropped, m")
-      .param("max_reprojection_px", 3.0, "points whose RMS reprojection error exceeds this are dropped, px");
+      .output<m::LedPoints3D>("points", "one point per candidate pair, world (left camera) frame; source_ns copied");
+  triangulator::Params defaults;
+  defaults.visit([&](const char* name, const auto& field, const char* doc) { iface.param(name, field, doc); });
   return run_node(argc, argv, iface, [](Node& node) {
-    const auto geom =
-        triangulator::load_stereo_geometry(node.param<std::string>("calibration"), node.param<std::string>("rig"));
-    const auto method = triangulator::parse_method(node.param<std::string>("method"));
-    const double min_depth = node.param<double>("min_depth");
-    const double max_reproj = node.param<double>("max_reprojection_px");
-    if (!(max_reproj > 0)) throw std::invalid_argument("max_reprojection_px must be > 0");
-    const m::TriangulationMethod mm = method == triangulator::Method::DepthLeastSquares
-                                          ? m::TriangulationMethod::DepthLeastSquares
-                                      : method == triangulator::Method::Linear ? m::TriangulationMethod::Linear
-                                                                               : m::TriangulationMethod::Midpoint;
+    triangulator::Params p;
+    p.visit([&](const char* name, auto& field, const char*) {
+      field = node.param<std::remove_reference_t<decltype(field)>>(name);
+    });
+    const auto stage = std::make_shared<triangulator::Triangulator>(p);
     auto out = node.output<m::LedPoints3D>("points");
-    node.on_message<m::StereoMatches>("matches", [=](const Message<m::StereoMatches>& msg) mutable {
-      std::vector<m::LedPoint> pts;
-      std::vector<double> cost;
+    node.on_message<m::StereoMatches>("matches", [stage, out](const Message<m::StereoMatches>& msg) mutable {
+      std::vector<triangulator::Pair> pairs;
       std::uint32_t rejected = 0;
       const auto* lb = msg->left_blobs();
       const auto* rb = msg->right_blobs();
@@ -52,31 +49,34 @@ int main(int argc, char** argv) {
           }
           const auto* bl = lb->Get(x->left_index());
           const auto* br = rb->Get(x->right_index());
-          triangulator::PixelPair pp{to_eigen(bl->centroid()), to_eigen(br->centroid()), to_eigen(bl->covariance()),
-                                     to_eigen(br->covariance())};
-          const auto t = triangulator::triangulate(geom, method, pp);
-          if (!t || t->depth_left < min_depth || t->depth_right < min_depth ||
-              !(t->reprojection_error_px <= max_reproj) || !t->covariance.allFinite()) {
-            ++rejected;
-            continue;
-          }
-          pts.emplace_back(to_msg(t->position), tracking::to_cov3(t->covariance), t->reprojection_error_px,
-                           x->left_index(), x->right_index(), std::uint8_t{0});
-          const double s = std::clamp(x->score(), 1e-300, 1.0);
-          cost.push_back(-2.0 * std::log(s));
+          // The message carries the score exp(−cost/2); the identifier wants the cost.
+          pairs.push_back({{m::to_eigen(bl->centroid()), m::to_eigen(br->centroid()), m::to_eigen(bl->covariance()),
+                            m::to_eigen(br->covariance())},
+                           x->left_index(),
+                           x->right_index(),
+                           -2.0 * std::log(std::clamp(x->score(), 1e-300, 1.0))});
         }
+      const auto r = stage->process(pairs);
+      std::vector<m::LedPoint> pts;
+      std::vector<double> cost;
+      for (const auto& q : r.points) {
+        pts.emplace_back(m::to_msg(q.point.position), m::to_cov3(q.point.covariance), q.point.reprojection_error_px,
+                         static_cast<std::uint16_t>(q.left_index), static_cast<std::uint16_t>(q.right_index),
+                         std::uint8_t{0});
+        cost.push_back(q.cost);
+      }
       auto& b = out.builder();
       const auto vp = b.CreateVectorOfStructs(pts);
       const auto vc = b.CreateVector(cost);
       m::LedPoints3DBuilder pb(b);
-      pb.add_method(mm);
+      pb.add_method(to_msg(stage->method()));
       pb.add_points(vp);
       pb.add_time_ns(msg->time_ns() != 0 ? msg->time_ns() : msg.info.source_ns);
       pb.add_left_frame_index(msg->left_frame_index());
       pb.add_right_frame_index(msg->right_frame_index());
       pb.add_pairing_cost(vc);
       if (msg->direction_prior()) pb.add_direction_prior(msg->direction_prior());
-      pb.add_rejected(rejected);
+      pb.add_rejected(rejected + r.rejected);
       out.publish(pb.Finish(), msg.info.source_ns);
     });
   });

@@ -5,7 +5,7 @@ target_link_libraries(fires_pen_test_harness PUBLIC fires_test_main fires_graph 
 fires_doctest(test_pen_link SOURCES test_pen_link.cpp LIBS fires_pen_test_harness fires_pen_driver TIMEOUT 120 LABELS pen)
 add_dependencies(test_pen_link fires-pen-sim fires-pen-driver)
 foreach(t pen_sim_states pen_errors pen_graph)
-  fires_doctest(test_${t} SOURCES test_${t}.cpp LIBS fires_pen_test_harness fires_pen_motion TIMEOUT 120 LABELS pen)
+  fires_doctest(test_${t} SOURCES test_${t}.cpp LIBS fires_pen_test_harness fires_motion TIMEOUT 120 LABELS pen)
   add_dependencies(test_${t} fires-pen-sim fires-pen-driver fires)
 endforeach()
 
@@ -26,12 +26,13 @@ endif()
 if(FIRES_LIBFUZZER)
   set(fuzz_dir ${CMAKE_BINARY_DIR}/bin/fuzz)
   set(fuzz_bin ${fuzz_dir}/fuzz_pen_parser)
-  set(parser_dir ${CMAKE_SOURCE_DIR}/nodes/pen_driver/lib)
+  set(parser_dir ${CMAKE_SOURCE_DIR}/nodes/pen_driver)
   add_custom_command(OUTPUT ${fuzz_bin}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${fuzz_dir}
     COMMAND ${FIRES_CLANGXX} -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
-            -I${parser_dir} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_pen_parser.cpp ${parser_dir}/packet_parser.cpp -o ${fuzz_bin}
-    DEPENDS fuzz/fuzz_pen_parser.cpp ${parser_dir}/packet_parser.cpp ${parser_dir}/fires/pen_driver/packet_parser.hpp
+            -I${parser_dir}/include ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_pen_parser.cpp ${parser_dir}/src/packet_parser.cpp
+            -o ${fuzz_bin}
+    DEPENDS fuzz/fuzz_pen_parser.cpp ${parser_dir}/src/packet_parser.cpp ${parser_dir}/include/fires/pen_driver/packet_parser.hpp
     COMMENT "clang: libFuzzer target fuzz_pen_parser"
     VERBATIM)
   add_custom_target(fuzz_pen_parser ALL DEPENDS ${fuzz_bin})

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/graph/process.hpp"
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "test_support.hpp"
 
 using namespace fires;
@@ -47,7 +47,7 @@ TEST_CASE("config/pen-sim.yaml validates, runs, publishes decoded samples and gr
   const auto truth = json::parse(r.out)["data"];
   CHECK(truth["camera_id"] == "imu");
   const double t = static_cast<double>(truth["time_ns"].get<std::int64_t>() - epoch) * 1e-9 * 4;
-  const auto want = fires::pen::PenMotion::builtin("figure-eight").at(t);
+  const auto want = fires::motion::PenMotion::builtin("figure-eight").at(t);
   const Eigen::Vector3d tip(truth["tip"]["x"].get<double>(), truth["tip"]["y"].get<double>(),
                             truth["tip"]["z"].get<double>());
   CHECK((tip - want.tip).norm() < 1e-6);  // ns rounding of the stamps only

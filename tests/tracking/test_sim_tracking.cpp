@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/graph/clock.hpp"
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "test_support.hpp"
 
 using namespace fires;
@@ -77,7 +77,7 @@ TEST_CASE("sim-tracking: a scripted stroke becomes a smoothed curve within 2 mm 
   lines = read_lines(curves);
 
   // The true tip path: the motion while the draw button is held.
-  const pen::PenMotion m = pen::PenMotion::load(motion);
+  const motion::PenMotion m = motion::PenMotion::load(motion);
   std::vector<Eigen::Vector3d> path;
   for (double t = 0; t <= m.duration(); t += 0.001)
     if (m.buttons_at(t) & 1) path.push_back(m.at(t).tip);

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <random>
 
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "fires/vision/blob_detector.hpp"
 #include "fires/vision/rig.hpp"
 #include "fires/vision/spot_renderer.hpp"
@@ -38,15 +38,15 @@ struct Stats {
 
 /// Random poses with the tip 0.5–0.84 m deep and the pen across the view, so every LED lies at
 /// 0.5–1 m and LEDs are ≥ ~20 px apart.
-pen::PenMotion random_motion(int poses, std::uint64_t seed) {
+motion::PenMotion random_motion(int poses, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> ux(-0.12, 0.02), uy(-0.08, 0.08), uz(0.5, 0.84), ua(-0.5, 0.5);
   auto pose = [&] {
     const Eigen::Vector3d tip(ux(rng), uy(rng), uz(rng));
     const Eigen::Vector3d axis(1.0, ua(rng), ua(rng));
-    return pen::pose_from_axis(tip, axis, ua(rng));
+    return motion::pose_from_axis(tip, axis, ua(rng));
   };
-  pen::MotionBuilder b(pose());
+  motion::MotionBuilder b(pose());
   for (int i = 0; i < poses; ++i) b.move_to(pose(), 0.2);
   return b.build();
 }
@@ -75,7 +75,7 @@ TEST_CASE("minoru-sim: blob centroids match the projected LED centres (RMS ≤ 0
         if (!truth) continue;
         // Keep LEDs fully inside the image (a clipped spot has a clipped centroid).
         if (!sc.model().in_image(*truth, 6)) continue;
-        const double depth = sc.model().to_camera(view.leds[static_cast<std::size_t>(i)]).z();
+        const double depth = sc.pose().to_camera(view.leds[static_cast<std::size_t>(i)]).z();
         REQUIRE(depth > 0.45);
         REQUIRE(depth < 1.05);
         const DetectedBlob* best = nullptr;

@@ -21,7 +21,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "fires/graph/clock.hpp"
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "fires/vision/wiimote_device.hpp"
 #include "test_support.hpp"
 
@@ -513,7 +513,7 @@ TEST_CASE("shipped graphs: config/sim-cameras.yaml, minoru.yaml and wiimote-sim.
   const auto pen_truth = json::parse(r.out)["data"];
   const auto epoch =
       cam_truth["time_ns"].get<std::int64_t>() - std::llround(cam_truth["motion_time_s"].get<double>() * 1e9);
-  const auto motion = pen::PenMotion::from_spec("figure-eight");
+  const auto motion = motion::PenMotion::from_spec("figure-eight");
   const auto s = motion.at(static_cast<double>(pen_truth["time_ns"].get<std::int64_t>() - epoch) * 1e-9);
   const Eigen::Vector3d pen_tip(pen_truth["tip"]["x"], pen_truth["tip"]["y"], pen_truth["tip"]["z"]);
   const double mm = (pen_tip - s.tip).norm() * 1000;

@@ -2,7 +2,7 @@
 // OpenCV, from image pairs of a chessboard or circle grid: rendered from a known rig
 // (--synthetic), read from files (--left/--right), or captured live from two V4L2 devices
 // (--devices). Writes the OpenCV FileStorage YAML every downstream node reads
-// (fires/vision/calibration.hpp).
+// (fires/vision/stereo_rig.hpp).
 #include <poll.h>
 #include <unistd.h>
 
@@ -210,17 +210,17 @@ int main(int argc, char** argv) {
               {"rms_left", cal.rms_left},
               {"rms_right", cal.rms_right},
               {"rms_stereo", cal.rms_stereo},
-              {"fx_left", cal.left.intr.fx},
-              {"fy_left", cal.left.intr.fy},
-              {"cx_left", cal.left.intr.cx},
-              {"cy_left", cal.left.intr.cy},
-              {"fx_right", cal.right.intr.fx},
-              {"fy_right", cal.right.intr.fy},
-              {"cx_right", cal.right.intr.cx},
-              {"cy_right", cal.right.intr.cy},
-              {"k1_left", cal.left.intr.dist.k1},
-              {"k1_right", cal.right.intr.dist.k1},
-              {"T", {cal.right.t.x(), cal.right.t.y(), cal.right.t.z()}},
+              {"fx_left", cal.left.fx},
+              {"fy_left", cal.left.fy},
+              {"cx_left", cal.left.cx},
+              {"cy_left", cal.left.cy},
+              {"fx_right", cal.right.fx},
+              {"fy_right", cal.right.fy},
+              {"cx_right", cal.right.cx},
+              {"cy_right", cal.right.cy},
+              {"k1_left", cal.left.dist.k1},
+              {"k1_right", cal.right.dist.k1},
+              {"T", {cal.T.x(), cal.T.y(), cal.T.z()}},
               {"baseline_m", cal.baseline()}};
     for (const auto& r : res.rejected) j["views_rejected"].push_back({{"name", r.name}, {"reason", r.reason}});
     if (rig) {
@@ -228,13 +228,13 @@ int main(int argc, char** argv) {
       const auto ideal = rig->ideal_calibration();
       double focal = 0, pp = 0;
       for (const auto& [est, tru] : {std::pair{&cal.left, &ideal.left}, std::pair{&cal.right, &ideal.right}}) {
-        focal = std::max({focal, std::abs(est->intr.fx / tru->intr.fx - 1), std::abs(est->intr.fy / tru->intr.fy - 1)});
-        pp = std::max({pp, std::abs(est->intr.cx - tru->intr.cx), std::abs(est->intr.cy - tru->intr.cy)});
+        focal = std::max({focal, std::abs(est->fx / tru->fx - 1), std::abs(est->fy / tru->fy - 1)});
+        pp = std::max({pp, std::abs(est->cx - tru->cx), std::abs(est->cy - tru->cy)});
       }
       j["truth"] = {{"focal_rel_error_max", focal},
                     {"principal_point_error_px_max", pp},
                     {"baseline_error_mm", (cal.baseline() - ideal.baseline()) * 1000},
-                    {"T_error_mm", (cal.right.t - ideal.right.t).norm() * 1000}};
+                    {"T_error_mm", (cal.T - ideal.T).norm() * 1000}};
       std::cerr << "calibrate: vs the rig: focal within " << focal * 100 << " %, principal point within " << pp
                 << " px, baseline off by " << (cal.baseline() - ideal.baseline()) * 1000 << " mm\n";
     }

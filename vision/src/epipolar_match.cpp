@@ -1,4 +1,4 @@
-#include "fires/stereo_matcher/match.hpp"
+#include "fires/vision/epipolar_match.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/vision/triangulation.hpp"
 
-namespace fires::stereo_matcher {
+namespace fires::vision {
 
 void MatcherParams::validate() const {
   auto pos = [](double v, const char* n) {
@@ -35,7 +35,7 @@ std::vector<int> rank_along(const std::vector<Eigen::Vector2d>& pts, const Eigen
   return rank;
 }
 
-std::optional<Eigen::Vector2d> image_direction(const triangulator::CameraModel& cam, const Eigen::Matrix3d& R,
+std::optional<Eigen::Vector2d> image_direction(const CameraModel& cam, const Eigen::Matrix3d& R,
                                                const Eigen::Vector3d& T, const OrderPrior& prior) {
   const Eigen::Vector3d a = R * prior.point + T;
   const Eigen::Vector3d b = R * (prior.point + 0.05 * prior.direction.normalized()) + T;
@@ -53,7 +53,7 @@ struct Normalised {
   Eigen::Matrix2d cov;
 };
 
-Normalised normalise(const triangulator::CameraModel& cam, const BlobObs& b, double floor_px) {
+Normalised normalise(const CameraModel& cam, const BlobObs& b, double floor_px) {
   Normalised n;
   const auto m = cam.undistort(b.px);
   if (!m) return n;
@@ -66,9 +66,8 @@ Normalised normalise(const triangulator::CameraModel& cam, const BlobObs& b, dou
 }
 }  // namespace
 
-std::vector<Match> match(const triangulator::StereoGeometry& g, const std::vector<BlobObs>& left,
-                         const std::vector<BlobObs>& right, const MatcherParams& p,
-                         const std::optional<OrderPrior>& prior) {
+std::vector<Match> match(const StereoRig& g, const std::vector<BlobObs>& left, const std::vector<BlobObs>& right,
+                         const MatcherParams& p, const std::optional<OrderPrior>& prior) {
   std::vector<Normalised> nl, nr;
   for (const auto& b : left) nl.push_back(normalise(g.left, b, p.sigma_floor_px));
   for (const auto& b : right) nr.push_back(normalise(g.right, b, p.sigma_floor_px));
@@ -87,7 +86,7 @@ std::vector<Match> match(const triangulator::StereoGeometry& g, const std::vecto
   }
 
   const Eigen::Matrix3d E = g.essential();
-  const double fl = 0.5 * (g.left.fx() + g.left.fy()), fr = 0.5 * (g.right.fx() + g.right.fy());
+  const double fl = 0.5 * (g.left.fx + g.left.fy), fr = 0.5 * (g.right.fx + g.right.fy);
   std::vector<Match> out;
   for (std::size_t i = 0; i < left.size(); ++i) {
     if (!nl[i].ok) continue;
@@ -102,8 +101,8 @@ std::vector<Match> match(const triangulator::StereoGeometry& g, const std::vecto
       const double var = ar.dot(nr[j].cov * ar) + al.dot(nl[i].cov * al);
       const double chi2 = var > 0 ? r * r / var : std::numeric_limits<double>::infinity();
       if (dist_px > p.max_epipolar_px || chi2 > p.chi2_gate) continue;
-      const auto X = triangulator::triangulate_normalised(triangulator::Method::Midpoint, nl[i].m.head<2>(),
-                                                          nr[j].m.head<2>(), g.R, g.T);
+      const auto X =
+          triangulate_normalised(TriangulationMethod::Midpoint, nl[i].m.head<2>(), nr[j].m.head<2>(), g.R, g.T);
       if (!X) continue;
       const double zl = X->z(), zr = g.to_right(*X).z();
       if (zl < p.min_depth || zl > p.max_depth || zr < p.min_depth || zr > p.max_depth) continue;
@@ -127,4 +126,4 @@ std::vector<Match> match(const triangulator::StereoGeometry& g, const std::vecto
   return out;
 }
 
-}  // namespace fires::stereo_matcher
+}  // namespace fires::vision

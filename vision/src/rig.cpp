@@ -81,25 +81,24 @@ RigCamera parse_camera(const Ctx& c, const YAML::Node& n, std::size_t index) {
   } else {
     if (!n["fx"]) c.fail(n, "camera '" + name + "' needs hfov_deg or fx (and fy, cx, cy)");
     rc.model.name = name;
-    rc.model.intr.width = w;
-    rc.model.intr.height = h;
-    rc.model.intr.fx = c.num(n, "fx", 0, 1e-3, 1e7);
-    rc.model.intr.fy = c.num(n, "fy", rc.model.intr.fx, 1e-3, 1e7);
+    rc.model.width = w;
+    rc.model.height = h;
+    rc.model.fx = c.num(n, "fx", 0, 1e-3, 1e7);
+    rc.model.fy = c.num(n, "fy", rc.model.fx, 1e-3, 1e7);
   }
-  rc.model.intr.cx = c.num(n, "cx", 0.5 * (w - 1), -1e5, 1e5);
-  rc.model.intr.cy = c.num(n, "cy", 0.5 * (h - 1), -1e5, 1e5);
+  rc.model.cx = c.num(n, "cx", 0.5 * (w - 1), -1e5, 1e5);
+  rc.model.cy = c.num(n, "cy", 0.5 * (h - 1), -1e5, 1e5);
   if (const auto d = n["distortion"]) {
     if (!d.IsSequence() || d.size() < 1 || d.size() > 5)
       c.fail(d, "distortion must be a list of 1 to 5 numbers [k1, k2, p1, p2, k3]");
     double v[5] = {0, 0, 0, 0, 0};
     for (std::size_t i = 0; i < d.size(); ++i) v[i] = c.num(d[i], "distortion");
-    rc.model.intr.dist = {v[0], v[1], v[2], v[3], v[4]};
+    rc.model.dist = {v[0], v[1], v[2], v[3], v[4]};
   }
   if (const auto r = n["rotation"]) {
     const auto v = c.list(r, "rotation (row-major world → camera)", 9);
-    rc.model.R << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
-    if ((rc.model.R * rc.model.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
-        rc.model.R.determinant() < 0)
+    rc.pose.R << v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8];
+    if ((rc.pose.R * rc.pose.R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 || rc.pose.R.determinant() < 0)
       c.fail(r, "rotation of camera '" + name + "' is not a rotation matrix");
   }
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
@@ -107,11 +106,12 @@ RigCamera parse_camera(const Ctx& c, const YAML::Node& n, std::size_t index) {
     const auto v = c.list(p, "position", 3);
     pos = {v[0], v[1], v[2]};
   }
-  rc.model.t = -rc.model.R * pos;
+  rc.pose.t = -rc.pose.R * pos;
   rc.exposure_offset_frames = c.num(n, "exposure_offset_frames", 0, -1, 1);
   rc.seed = static_cast<std::uint64_t>(c.integer(n, "seed", static_cast<int>(index + 1), 0, 1 << 30));
   try {
     rc.model.validate();
+    rc.pose.validate("camera '" + name + "'");
   } catch (const std::invalid_argument& e) {
     c.fail(n, e.what());
   }
@@ -129,21 +129,19 @@ std::size_t Rig::camera_index(const std::string& cam) const {
   throw std::invalid_argument("rig '" + name + "' has no camera '" + cam + "' (cameras: " + names + ")");
 }
 
-StereoCalibration Rig::ideal_calibration() const {
+StereoRig Rig::ideal_calibration() const {
   if (cameras.size() < 2) throw std::invalid_argument("rig '" + name + "' needs two cameras for a stereo calibration");
-  StereoCalibration c;
-  c.rig = name;
-  c.left = cameras[0].model;
-  c.right = cameras[1].model;
-  // Express both in the left camera frame.
-  const Eigen::Matrix3d Rl = c.left.R;
-  const Eigen::Vector3d tl = c.left.t;
-  c.right.R = c.right.R * Rl.transpose();
-  c.right.t = cameras[1].model.t - c.right.R * tl;
-  c.left.R.setIdentity();
-  c.left.t.setZero();
-  c.update_derived();
-  return c;
+  StereoRig s;
+  s.name = name;
+  s.left = cameras[0].model;
+  s.right = cameras[1].model;
+  // The right camera relative to the left one (the left camera's frame is the world).
+  const Pose& l = cameras[0].pose;
+  const Pose& r = cameras[1].pose;
+  s.R = r.R * l.R.transpose();
+  s.T = r.t - s.R * l.t;
+  s.update_rectification();
+  return s;
 }
 
 Rig Rig::parse(const std::string& text, const std::string& name) {
@@ -195,10 +193,10 @@ Rig Rig::parse(const std::string& text, const std::string& name) {
   }
   if (rig.is_wiimote())
     for (const auto& rc : rig.cameras)
-      if (rc.model.intr.width % rig.wiimote.sensor_width || rc.model.intr.height % rig.wiimote.sensor_height ||
-          rc.model.intr.width / rig.wiimote.sensor_width != rc.model.intr.height / rig.wiimote.sensor_height)
-        c.fail(cams, "wiimote camera '" + rc.model.name + "': the report grid " + std::to_string(rc.model.intr.width) +
-                         "x" + std::to_string(rc.model.intr.height) + " must be an integer multiple of the sensor " +
+      if (rc.model.width % rig.wiimote.sensor_width || rc.model.height % rig.wiimote.sensor_height ||
+          rc.model.width / rig.wiimote.sensor_width != rc.model.height / rig.wiimote.sensor_height)
+        c.fail(cams, "wiimote camera '" + rc.model.name + "': the report grid " + std::to_string(rc.model.width) + "x" +
+                         std::to_string(rc.model.height) + " must be an integer multiple of the sensor " +
                          std::to_string(rig.wiimote.sensor_width) + "x" + std::to_string(rig.wiimote.sensor_height));
   return rig;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -18,9 +19,10 @@ constexpr int kSub = 3;             // sub-samples per pixel and axis
 constexpr double kLensSigma = 0.6;  // px, lens PSF of the synthetic views
 constexpr double kDarkDn = 30, kWhiteDn = 200, kSceneDn = 70;
 
-/// Undistorted normalised coordinates of each sub-sample of each pixel of a camera.
+/// Ideal normalised coordinates of each sub-sample of each pixel of a camera (NaN where a pixel
+/// cannot be undistorted: it sees the background).
 std::vector<Eigen::Vector2f> subsample_rays(const CameraModel& cam) {
-  const int w = cam.intr.width, h = cam.intr.height;
+  const int w = cam.width, h = cam.height;
   std::vector<Eigen::Vector2f> rays(static_cast<std::size_t>(w) * h * kSub * kSub);
   std::size_t i = 0;
   for (int y = 0; y < h; ++y)
@@ -28,17 +30,19 @@ std::vector<Eigen::Vector2f> subsample_rays(const CameraModel& cam) {
       for (int sy = 0; sy < kSub; ++sy)
         for (int sx = 0; sx < kSub; ++sx) {
           const Eigen::Vector2d px(x + (sx + 0.5) / kSub - 0.5, y + (sy + 0.5) / kSub - 0.5);
-          rays[i++] = cam.undistort(cam.pixel_to_normalized(px)).cast<float>();
+          const auto xn = cam.undistort(px);
+          rays[i++] = xn ? Eigen::Vector2f(xn->cast<float>())
+                         : Eigen::Vector2f::Constant(std::numeric_limits<float>::quiet_NaN());
         }
   return rays;
 }
 
-cv::Mat render_with_rays(const CameraModel& cam, const std::vector<Eigen::Vector2f>& rays, const SensorModel& sensor,
+cv::Mat render_with_rays(const RigCamera& cam, const std::vector<Eigen::Vector2f>& rays, const SensorModel& sensor,
                          const CalibrationPattern& p, const BoardPose& pose, std::uint64_t seed, bool noise) {
-  const int w = cam.intr.width, h = cam.intr.height;
+  const int w = cam.model.width, h = cam.model.height;
   // Board plane in camera coordinates: X = Rcb·P + tcb; normal n, offset d = n·tcb.
-  const Eigen::Matrix3d Rcb = cam.R * pose.R;
-  const Eigen::Vector3d tcb = cam.R * pose.t + cam.t;
+  const Eigen::Matrix3d Rcb = cam.pose.R * pose.R;
+  const Eigen::Vector3d tcb = cam.pose.R * pose.t + cam.pose.t;
   const Eigen::Vector3d n = Rcb.col(2);
   const double d = n.dot(tcb);
   cv::Mat img(h, w, CV_32F);
@@ -165,10 +169,10 @@ double CalibrationPattern::reflectance(double x, double y) const {
 std::vector<BoardPose> synthetic_board_poses(const Rig& rig, const CalibrationPattern& p, int count,
                                              std::uint64_t seed) {
   if (rig.cameras.size() < 2) throw std::invalid_argument("rig '" + rig.name + "' needs two cameras");
-  const auto& cl = rig.cameras[0].model;
-  const auto& cr = rig.cameras[1].model;
-  const double half_fov = std::atan(0.5 * cl.intr.width / cl.intr.fx);
-  const Eigen::Vector3d mid = 0.5 * (cl.centre() + cr.centre());
+  const auto& cl = rig.cameras[0];
+  const auto& cr = rig.cameras[1];
+  const double half_fov = std::atan(0.5 * cl.model.width / cl.model.fx);
+  const Eigen::Vector3d mid = 0.5 * (cl.pose.centre() + cr.pose.centre());
   const auto [lo, hi] = p.extent();
   const Eigen::Vector2d centre2 = 0.5 * (lo + hi);
   std::mt19937_64 rng(seed);
@@ -185,11 +189,12 @@ std::vector<BoardPose> synthetic_board_poses(const Rig& rig, const CalibrationPa
     bool ok = true;
     for (const auto* cam : {&cl, &cr}) {
       // Facing the camera: the camera is on the board's −z side, not too oblique.
-      const Eigen::Vector3d to_cam = (cam->centre() - c).normalized();
+      const Eigen::Vector3d to_cam = (cam->pose.centre() - c).normalized();
       if (!(-(R.col(2)).dot(to_cam) > std::cos(60 * M_PI / 180))) ok = false;
       for (const Eigen::Vector2d& corner : {lo, hi, Eigen::Vector2d(lo.x(), hi.y()), Eigen::Vector2d(hi.x(), lo.y())}) {
-        const auto px = cam->project(pose.R * Eigen::Vector3d(corner.x(), corner.y(), 0) + pose.t, 0.05);
-        if (!px || !cam->in_image(*px, 8)) ok = false;
+        const Eigen::Vector3d X = pose.R * Eigen::Vector3d(corner.x(), corner.y(), 0) + pose.t;
+        const auto px = cam->model.project(cam->pose.to_camera(X), 0.05);
+        if (!px || !cam->model.in_image(*px, 8)) ok = false;
       }
     }
     if (ok) poses.push_back(pose);
@@ -199,9 +204,9 @@ std::vector<BoardPose> synthetic_board_poses(const Rig& rig, const CalibrationPa
   return poses;
 }
 
-cv::Mat render_board(const CameraModel& cam, const SensorModel& sensor, const CalibrationPattern& p,
+cv::Mat render_board(const RigCamera& cam, const SensorModel& sensor, const CalibrationPattern& p,
                      const BoardPose& pose, std::uint64_t seed, bool noise) {
-  return render_with_rays(cam, subsample_rays(cam), sensor, p, pose, seed, noise);
+  return render_with_rays(cam, subsample_rays(cam.model), sensor, p, pose, seed, noise);
 }
 
 std::vector<CalibrationView> render_synthetic_views(const Rig& rig, const CalibrationPattern& p, int count,
@@ -214,8 +219,8 @@ std::vector<CalibrationView> render_synthetic_views(const Rig& rig, const Calibr
     char name[32];
     std::snprintf(name, sizeof name, "view_%02zu", i);
     v.name = v.left_source = v.right_source = name;
-    v.left = render_with_rays(rig.cameras[0].model, rays_l, rig.sensor, p, poses[i], seed * 7919 + 2 * i, noise);
-    v.right = render_with_rays(rig.cameras[1].model, rays_r, rig.sensor, p, poses[i], seed * 7919 + 2 * i + 1, noise);
+    v.left = render_with_rays(rig.cameras[0], rays_l, rig.sensor, p, poses[i], seed * 7919 + 2 * i, noise);
+    v.right = render_with_rays(rig.cameras[1], rays_r, rig.sensor, p, poses[i], seed * 7919 + 2 * i + 1, noise);
     views.push_back(std::move(v));
   }
   return views;
@@ -300,30 +305,23 @@ StereoCalibrationResult calibrate_stereo(const std::vector<CalibrationView>& vie
   const double rms = cv::stereoCalibrate(obj, img_l, img_r, K1, D1, K2, D2, size, R, T, E, F, per_view,
                                          flags | cv::CALIB_USE_INTRINSIC_GUESS, crit);
   auto model = [&](const std::string& name, const cv::Mat& K, const cv::Mat& D) {
-    CameraModel c;
-    c.name = name;
-    c.intr.width = size.width;
-    c.intr.height = size.height;
-    c.intr.fx = K.at<double>(0, 0);
-    c.intr.fy = K.at<double>(1, 1);
-    c.intr.cx = K.at<double>(0, 2);
-    c.intr.cy = K.at<double>(1, 2);
+    Eigen::Matrix3d Ke;
+    cv::cv2eigen(K, Ke);
     const cv::Mat d = D.reshape(1, 1);
     auto at = [&](int i) { return i < d.cols ? d.at<double>(0, i) : 0.0; };
-    c.intr.dist = {at(0), at(1), at(2), at(3), at(4)};
-    return c;
+    return CameraModel::from_K(name, Ke, {at(0), at(1), at(2), at(3), at(4)}, size.width, size.height);
   };
-  StereoCalibration& cal = res.cal;
-  cal.rig = opt.rig_name;
+  StereoRig& cal = res.cal;
+  cal.name = opt.rig_name;
   cal.left = model(opt.left_name, K1, D1);
   cal.right = model(opt.right_name, K2, D2);
   Eigen::Matrix3d Re;
   Eigen::Vector3d Te;
   cv::cv2eigen(R, Re);
   cv::cv2eigen(T, Te);
-  cal.right.R = Re;
-  cal.right.t = Te;
-  cal.update_derived();
+  cal.R = Re;
+  cal.T = Te;
+  cal.update_rectification();
   cal.rms_left = rms_l;
   cal.rms_right = rms_r;
   cal.rms_stereo = rms;

@@ -17,16 +17,16 @@ std::int64_t FrameClock::latest_complete(std::int64_t now_ns) const {
   return static_cast<std::int64_t>(idx);
 }
 
-SyntheticCamera::SyntheticCamera(const Rig& rig, std::size_t camera, Scene scene, pen::PenMotion motion,
-                                 pen::MotionClock clock, int blur_samples)
+SyntheticCamera::SyntheticCamera(const Rig& rig, std::size_t camera, Scene scene, motion::PenMotion motion,
+                                 motion::MotionClock clock, int blur_samples)
     : rig_(rig),
       camera_(camera),
       scene_(std::move(scene)),
       motion_(std::move(motion)),
       motion_clock_(clock),
       blur_samples_(blur_samples),
-      renderer_(camera < rig.cameras.size() ? rig.cameras[camera].model.intr.width : 1,
-                camera < rig.cameras.size() ? rig.cameras[camera].model.intr.height : 1, rig.sensor,
+      renderer_(camera < rig.cameras.size() ? rig.cameras[camera].model.width : 1,
+                camera < rig.cameras.size() ? rig.cameras[camera].model.height : 1, rig.sensor,
                 camera < rig.cameras.size() ? rig.cameras[camera].seed : 1) {
   if (camera >= rig.cameras.size())
     throw std::invalid_argument("rig '" + rig.name + "' has no camera #" + std::to_string(camera));
@@ -43,7 +43,7 @@ SyntheticCamera::Frame SyntheticCamera::frame(std::uint64_t k) const {
   f.exposure_s = frame_clock_.exposure_s;
   f.state = motion_.at(motion_clock_.at(f.mid_ns));
   f.views.reserve(rig_.cameras.size());
-  for (const auto& rc : rig_.cameras) f.views.push_back(view_scene(rc.model, rig_.spot, scene_, f.state));
+  for (const auto& rc : rig_.cameras) f.views.push_back(view_scene(rc.model, rc.pose, rig_.spot, scene_, f.state));
   return f;
 }
 
@@ -56,7 +56,7 @@ std::vector<Spot> SyntheticCamera::spots(const Frame& f) const {
   for (int i = 0; i < blur_samples_; ++i) {
     const double dt = ((i + 0.5) / blur_samples_ - 0.5) * f.exposure_s;
     const auto ns = f.mid_ns + static_cast<std::int64_t>(dt * 1e9);
-    const auto v = view_scene(model(), rig_.spot, scene_, motion_.at(motion_clock_.at(ns)));
+    const auto v = view_scene(model(), pose(), rig_.spot, scene_, motion_.at(motion_clock_.at(ns)));
     for (auto s : v.spots) {
       s.spot.flux /= blur_samples_;
       out.push_back(s.spot);

@@ -123,7 +123,7 @@ bool occluded(const Scene& scene, const Eigen::Vector3d& from, const Eigen::Vect
 }
 
 namespace {
-bool emits_toward(const Scene& scene, const pen::PenState& state, const Eigen::Vector3d& led,
+bool emits_toward(const Scene& scene, const motion::PenState& state, const Eigen::Vector3d& led,
                   const Eigen::Vector3d& target) {
   if (!(scene.emission.axis_pen.norm() > 0)) return true;
   const Eigen::Vector3d axis = state.orientation * scene.emission.axis_pen;
@@ -132,25 +132,25 @@ bool emits_toward(const Scene& scene, const pen::PenState& state, const Eigen::V
 }
 
 /// Spot of a (virtual) emitter at world point p with flux `flux_ref` at the reference range.
-std::optional<Spot> spot_of(const CameraModel& cam, const SpotModel& sm, const Eigen::Vector3d& p, double flux_ref,
-                            double size_scale) {
-  const Eigen::Vector3d c = cam.to_camera(p);
-  if (!(c.z() > kMinDepth)) return std::nullopt;
-  const Eigen::Vector2d px = cam.project_camera(c);
-  if (!cam.in_image(px)) return std::nullopt;
+std::optional<Spot> spot_of(const CameraModel& cam, const Pose& pose, const SpotModel& sm, const Eigen::Vector3d& p,
+                            double flux_ref, double size_scale) {
+  const Eigen::Vector3d c = pose.to_camera(p);
+  const auto px = cam.project(c, kMinDepth);
+  if (!px || !cam.in_image(*px)) return std::nullopt;
   const double range = c.norm();
-  return Spot{px, sm.sigma_at(c.z()) * size_scale, flux_ref * (sm.ref_depth_m * sm.ref_depth_m) / (range * range)};
+  return Spot{*px, sm.sigma_at(c.z()) * size_scale, flux_ref * (sm.ref_depth_m * sm.ref_depth_m) / (range * range)};
 }
 }  // namespace
 
-CameraView view_scene(const CameraModel& cam, const SpotModel& sm, const Scene& scene, const pen::PenState& state) {
+CameraView view_scene(const CameraModel& cam, const Pose& pose, const SpotModel& sm, const Scene& scene,
+                      const motion::PenState& state) {
   CameraView v;
   v.leds = state.leds(scene.pen);
-  const Eigen::Vector3d C = cam.centre();
+  const Eigen::Vector3d C = pose.centre();
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector3d& L = v.leds[static_cast<std::size_t>(i)];
     if (!emits_toward(scene, state, L, C) || occluded(scene, C, L)) continue;
-    const auto s = spot_of(cam, sm, L, sm.flux_dn, 1.0);
+    const auto s = spot_of(cam, pose, sm, L, sm.flux_dn, 1.0);
     if (!s) continue;
     v.led_pixels[static_cast<std::size_t>(i)] = s->centre;
     v.visible |= static_cast<std::uint8_t>(1u << i);
@@ -166,14 +166,14 @@ CameraView view_scene(const CameraModel& cam, const SpotModel& sm, const Scene& 
       // Where the line of sight meets the mirror.
       const Eigen::Vector3d M = C + (Lm - C) * (hc / (hc + hl));
       if (!emits_toward(scene, state, L, M) || occluded(scene, C, M) || occluded(scene, M, L)) continue;
-      if (const auto s = spot_of(cam, sm, Lm, sm.flux_dn * r.reflectivity, 1.0))
+      if (const auto s = spot_of(cam, pose, sm, Lm, sm.flux_dn * r.reflectivity, 1.0))
         v.spots.push_back({*s, SpotSource::Reflection, i, Lm});
     }
   }
   for (std::size_t k = 0; k < scene.lamps.size(); ++k) {
     const auto& lamp = scene.lamps[k];
     if (occluded(scene, C, lamp.position)) continue;
-    if (const auto s = spot_of(cam, sm, lamp.position, lamp.flux_dn, lamp.size_scale))
+    if (const auto s = spot_of(cam, pose, sm, lamp.position, lamp.flux_dn, lamp.size_scale))
       v.spots.push_back({*s, SpotSource::Lamp, static_cast<int>(k), lamp.position});
   }
   return v;

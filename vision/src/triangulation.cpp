@@ -1,4 +1,4 @@
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/vision/triangulation.hpp"
 
 #include <cmath>
 #include <limits>
@@ -9,21 +9,21 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-namespace fires::triangulator {
+namespace fires::vision {
 
-Method parse_method(std::string_view name) {
-  if (name == "depth-ls") return Method::DepthLeastSquares;
-  if (name == "linear") return Method::Linear;
-  if (name == "midpoint") return Method::Midpoint;
+TriangulationMethod parse_triangulation_method(std::string_view name) {
+  if (name == "depth-ls") return TriangulationMethod::DepthLeastSquares;
+  if (name == "linear") return TriangulationMethod::Linear;
+  if (name == "midpoint") return TriangulationMethod::Midpoint;
   throw std::invalid_argument("unknown triangulation method '" + std::string(name) +
                               "' (expected depth-ls, linear or midpoint)");
 }
 
-const char* method_name(Method m) {
+const char* triangulation_method_name(TriangulationMethod m) {
   switch (m) {
-    case Method::DepthLeastSquares: return "depth-ls";
-    case Method::Linear: return "linear";
-    case Method::Midpoint: return "midpoint";
+    case TriangulationMethod::DepthLeastSquares: return "depth-ls";
+    case TriangulationMethod::Linear: return "linear";
+    case TriangulationMethod::Midpoint: return "midpoint";
   }
   return "?";
 }
@@ -78,7 +78,7 @@ std::optional<Eigen::Vector3d> midpoint(const Eigen::Vector3d& ml, const Eigen::
   return Eigen::Vector3d(0.5 * (p1 + p2));
 }
 
-std::optional<Eigen::Vector3d> from_pixels(const StereoGeometry& g, Method method, const Eigen::Vector2d& pl,
+std::optional<Eigen::Vector3d> from_pixels(const StereoRig& g, TriangulationMethod method, const Eigen::Vector2d& pl,
                                            const Eigen::Vector2d& pr) {
   const auto ml = g.left.undistort(pl);
   const auto mr = g.right.undistort(pr);
@@ -88,21 +88,21 @@ std::optional<Eigen::Vector3d> from_pixels(const StereoGeometry& g, Method metho
 
 }  // namespace
 
-std::optional<Eigen::Vector3d> triangulate_normalised(Method method, const Eigen::Vector2d& ml,
+std::optional<Eigen::Vector3d> triangulate_normalised(TriangulationMethod method, const Eigen::Vector2d& ml,
                                                       const Eigen::Vector2d& mr, const Eigen::Matrix3d& R,
                                                       const Eigen::Vector3d& T) {
   const Eigen::Vector3d hl(ml.x(), ml.y(), 1.0), hr(mr.x(), mr.y(), 1.0);
   std::optional<Eigen::Vector3d> p;
   switch (method) {
-    case Method::DepthLeastSquares: p = depth_least_squares(hl, hr, R, T); break;
-    case Method::Linear: p = linear(hl, hr, R, T); break;
-    case Method::Midpoint: p = midpoint(hl, hr, R, T); break;
+    case TriangulationMethod::DepthLeastSquares: p = depth_least_squares(hl, hr, R, T); break;
+    case TriangulationMethod::Linear: p = linear(hl, hr, R, T); break;
+    case TriangulationMethod::Midpoint: p = midpoint(hl, hr, R, T); break;
   }
   if (p && !p->allFinite()) return std::nullopt;
   return p;
 }
 
-std::optional<TriangulatedPoint> triangulate(const StereoGeometry& g, Method method, const PixelPair& obs) {
+std::optional<TriangulatedPoint> triangulate(const StereoRig& g, TriangulationMethod method, const PixelPair& obs) {
   const auto p = from_pixels(g, method, obs.left, obs.right);
   if (!p) return std::nullopt;
   TriangulatedPoint out;
@@ -141,4 +141,4 @@ std::optional<TriangulatedPoint> triangulate(const StereoGeometry& g, Method met
   return out;
 }
 
-}  // namespace fires::triangulator
+}  // namespace fires::vision

@@ -21,9 +21,9 @@ const CameraModel& checked_camera(const Rig& rig, std::size_t camera) {
 WiimoteCamera::WiimoteCamera(const Rig& rig, std::size_t camera, std::uint64_t seed)
     : model_(rig.wiimote),
       sensor_(rig.sensor),
-      scale_(checked_camera(rig, camera).intr.width / rig.wiimote.sensor_width),
-      report_w_(rig.cameras[camera].model.intr.width),
-      report_h_(rig.cameras[camera].model.intr.height),
+      scale_(checked_camera(rig, camera).width / rig.wiimote.sensor_width),
+      report_w_(rig.cameras[camera].model.width),
+      report_h_(rig.cameras[camera].model.height),
       renderer_(rig.wiimote.sensor_width, rig.wiimote.sensor_height, rig.sensor, seed),
       image_(static_cast<std::size_t>(rig.wiimote.sensor_width) * rig.wiimote.sensor_height),
       labels_(image_.size()),

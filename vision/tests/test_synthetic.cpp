@@ -20,9 +20,9 @@ Rig minoru() { return Rig::load(test::source("config/rigs/minoru-sim.yaml")); }
 Rig wiimote() { return Rig::load(test::source("config/rigs/wiimote-sim.yaml")); }
 
 /// A pen lying across the view at depth z (axis mostly +x): all four LEDs visible, well apart.
-pen::PenState pen_at(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis = {1, -0.2, 0.1}) {
-  pen::PenState s;
-  const auto pose = pen::pose_from_axis(tip, axis, 0.0);
+motion::PenState pen_at(const Eigen::Vector3d& tip, const Eigen::Vector3d& axis = {1, -0.2, 0.1}) {
+  motion::PenState s;
+  const auto pose = motion::pose_from_axis(tip, axis, 0.0);
   s.tip = pose.tip;
   s.orientation = pose.orientation;
   return s;
@@ -111,8 +111,8 @@ TEST_CASE("frame clock: exposure offsets desynchronise the cameras on the common
   CHECK(early.exposure_start_ns(1) == 6'000'000);
 
   const Rig rig = minoru();
-  const auto motion = pen::PenMotion::builtin("circle");
-  const pen::MotionClock mc{5'000'000'000, 2.0};
+  const auto motion = motion::PenMotion::builtin("circle");
+  const motion::MotionClock mc{5'000'000'000, 2.0};
   SyntheticCamera left(rig, 0, Scene{}, motion, mc), right(rig, 1, Scene{}, motion, mc);
   const auto fl = left.frame(12), fr = right.frame(12);
   const double period = 1.0 / rig.fps;
@@ -126,30 +126,31 @@ TEST_CASE("frame clock: exposure offsets desynchronise the cameras on the common
   for (int i = 0; i < 4; ++i)
     if (fl.views[0].led_pixels[static_cast<std::size_t>(i)])
       CHECK((*fl.views[0].led_pixels[static_cast<std::size_t>(i)] -
-             *left.model().project(fl.state.leds()[static_cast<std::size_t>(i)]))
+             *left.model().project(left.pose().to_camera(fl.state.leds()[static_cast<std::size_t>(i)])))
                 .norm() < 1e-12);
 }
 
 TEST_CASE("scene: occluders, emission cone, reflections and lamps") {
   const Rig rig = minoru();
   const auto& cam = rig.cameras[0].model;
+  const auto& pose = rig.cameras[0].pose;
   const auto state = pen_at({-0.08, 0.0, 0.6});
   const auto leds = state.leds();
   Scene scene;
-  auto v = view_scene(cam, rig.spot, scene, state);
+  auto v = view_scene(cam, pose, rig.spot, scene, state);
   CHECK(v.visible == 0xF);
   CHECK(v.spots.size() == 4);
   // σ ∝ 1/depth, flux ∝ 1/range².
-  const double z = cam.to_camera(leds[0]).z();
+  const double z = pose.to_camera(leds[0]).z();
   CHECK(v.spots[0].spot.sigma == doctest::Approx(1.2 * 0.5 / z));
   CHECK(v.spots[0].spot.flux == doctest::Approx(2000 * 0.25 / leds[0].squaredNorm()));
 
   // An occluder on the left camera's line of sight to LED 2, near the pen.
   scene.occluders.push_back({leds[1] * 0.9, 0.005});
-  v = view_scene(cam, rig.spot, scene, state);
+  v = view_scene(cam, pose, rig.spot, scene, state);
   CHECK(v.visible == 0b1101);
   CHECK_FALSE(v.led_pixels[1]);
-  const auto vr = view_scene(rig.cameras[1].model, rig.spot, scene, state);
+  const auto vr = view_scene(rig.cameras[1].model, rig.cameras[1].pose, rig.spot, scene, state);
   CHECK(vr.visible == 0xF);  // the right camera looks past it
   scene.occluders.clear();
 
@@ -158,21 +159,21 @@ TEST_CASE("scene: occluders, emission cone, reflections and lamps") {
   scene.emission = {{0, 0, 1}, 60};
   const auto away = pen_at({-0.08, 0, 0.6}, {1, 0, 0});
   CHECK((away.orientation * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, -1, 0)).norm() < 1e-9);
-  v = view_scene(cam, rig.spot, scene, away);
+  v = view_scene(cam, pose, rig.spot, scene, away);
   CHECK(v.visible == 0);
   scene.emission = {{0, 0, 0}, 90};
 
   // A mirror below the pen (a table at y = +0.1, normal up = −y) reflects LED 1 only.
   scene.reflections.push_back({{0, 0.1, 0}, {0, -1, 0}, 0.4, {0}});
   scene.lamps.push_back({{0.15, -0.1, 1.2}, 3000, 1.5});
-  v = view_scene(cam, rig.spot, scene, state);
+  v = view_scene(cam, pose, rig.spot, scene, state);
   REQUIRE(v.spots.size() == 6);
   const auto& refl = v.spots[4];
   CHECK(refl.source == SpotSource::Reflection);
   CHECK(refl.index == 0);
   const Eigen::Vector3d mirror(leds[0].x(), 0.2 - leds[0].y(), leds[0].z());
   CHECK((refl.world - mirror).norm() < 1e-12);
-  CHECK((refl.spot.centre - *cam.project(mirror)).norm() < 1e-9);
+  CHECK((refl.spot.centre - *cam.project(pose.to_camera(mirror))).norm() < 1e-9);
   CHECK(refl.spot.flux == doctest::Approx(0.4 * 2000 * 0.25 / mirror.squaredNorm()));
   CHECK(v.spots[5].source == SpotSource::Lamp);
   CHECK(v.spots[5].spot.sigma == doctest::Approx(1.5 * 1.2 * 0.5 / 1.2));
@@ -190,6 +191,7 @@ TEST_CASE("wiimote-sim: 4 LEDs give 4 blob reports quantised like the real camer
   const Rig rig = wiimote();
   REQUIRE(rig.is_wiimote());
   const auto& cam = rig.cameras[0].model;
+  const auto& pose = rig.cameras[0].pose;
   WiimoteCamera wm(rig, 0, 3);
   CHECK(wm.scale() == 8);
   std::mt19937 rng(2);
@@ -198,7 +200,7 @@ TEST_CASE("wiimote-sim: 4 LEDs give 4 blob reports quantised like the real camer
   int n = 0, frames = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const auto state = pen_at({ux(rng), uy(rng), uz(rng)});
-    const auto view = view_scene(cam, rig.spot, Scene{}, state);
+    const auto view = view_scene(cam, pose, rig.spot, Scene{}, state);
     if (view.visible != 0xF) continue;
     std::vector<Spot> spots;
     for (const auto& s : view.spots) spots.push_back(s.spot);
@@ -226,8 +228,8 @@ TEST_CASE("wiimote-sim: 4 LEDs give 4 blob reports quantised like the real camer
       }
       CHECK(best < 8.0);  // within one sensor pixel
       sq += best * best;
-      const double depth = cam.to_camera(view.leds[static_cast<std::size_t>(bi)]).z();
-      const double mm = best / cam.intr.fx * depth * 1000;
+      const double depth = pose.to_camera(view.leds[static_cast<std::size_t>(bi)]).z();
+      const double mm = best / cam.fx * depth * 1000;
       sq_mm += mm * mm;
       ++n;
     }
@@ -242,7 +244,7 @@ TEST_CASE("wiimote-sim: 4 LEDs give 4 blob reports quantised like the real camer
   // Slots: a blob keeps its slot when another one disappears; a fifth source is not reported.
   WiimoteCamera w2(rig, 0, 4);
   const auto state = pen_at({-0.1, 0, 0.7});
-  auto view = view_scene(cam, rig.spot, Scene{}, state);
+  auto view = view_scene(cam, pose, rig.spot, Scene{}, state);
   std::vector<Spot> spots;
   for (const auto& s : view.spots) spots.push_back(s.spot);
   const auto first = w2.observe(spots);

@@ -8,28 +8,24 @@
 
 #include <Eigen/Geometry>
 
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/vision/triangulation.hpp"
 
-using namespace fires::triangulator;
+using namespace fires::vision;
 
 namespace {
 
 // The Minoru-like rig of docs/architecture.md §7: 640×480, 60° horizontal FOV, 60 mm baseline, k1 = −0.05.
-StereoGeometry minoru() {
-  return StereoGeometry::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05);
-}
+StereoRig minoru() { return StereoRig::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05); }
 
 // A converging rig with every distortion coefficient and a skewless but anisotropic K, so no
 // code path relies on the parallel special case.
-StereoGeometry converging() {
-  StereoGeometry g;
-  g.left.K << 800, 0, 512, 0, 790, 380, 0, 0, 1;
-  g.left.distortion = {-0.08, 0.01, 0.0005, -0.0003, 0.001};
-  g.left.width = 1024;
-  g.left.height = 768;
-  g.right = g.left;
-  g.right.K(0, 2) = 500;
-  g.right.distortion = {-0.06, 0.02, -0.0004, 0.0002, 0.0};
+StereoRig converging() {
+  StereoRig g;
+  Eigen::Matrix3d K;
+  K << 800, 0, 512, 0, 790, 380, 0, 0, 1;
+  g.left = CameraModel::from_K("left", K, {-0.08, 0.01, 0.0005, -0.0003, 0.001}, 1024, 768);
+  K(0, 2) = 500;
+  g.right = CameraModel::from_K("right", K, {-0.06, 0.02, -0.0004, 0.0002, 0.0}, 1024, 768);
   g.R = Eigen::AngleAxisd(-0.12, Eigen::Vector3d::UnitY()).toRotationMatrix() *
         Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix();
   g.T = Eigen::Vector3d(-0.20, 0.004, 0.01);
@@ -43,33 +39,13 @@ Eigen::Vector3d volume_point(std::mt19937_64& rng) {
   return {0.3 * z * u(rng), 0.2 * z * u(rng), z};
 }
 
-constexpr Method kMethods[] = {Method::DepthLeastSquares, Method::Linear, Method::Midpoint};
+constexpr TriangulationMethod kMethods[] = {TriangulationMethod::DepthLeastSquares, TriangulationMethod::Linear,
+                                            TriangulationMethod::Midpoint};
 
 }  // namespace
 
-TEST_CASE("camera model: undistort inverts distort; Jacobians match finite differences") {
-  const StereoGeometry g = converging();
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  for (int i = 0; i < 200; ++i) {
-    const Eigen::Vector2d xn(u(rng), 0.75 * u(rng));
-    const Eigen::Vector2d px = g.left.normalised_to_pixel(xn);
-    const auto back = g.left.undistort(px);
-    REQUIRE(back);
-    CHECK((*back - xn).norm() < 1e-12);
-    // d(undistorted)/d(pixel) against central differences.
-    const Eigen::Matrix2d J = g.left.undistort_jacobian(xn);
-    for (int k = 0; k < 2; ++k) {
-      Eigen::Vector2d dp = Eigen::Vector2d::Zero();
-      dp(k) = 1e-4;
-      const Eigen::Vector2d num = (*g.left.undistort(px + dp) - *g.left.undistort(px - dp)) / 2e-4;
-      CHECK((num - J.col(k)).norm() < 1e-9);
-    }
-  }
-}
-
 TEST_CASE("the three methods agree with the truth to 1e-9 m on noise-free data") {
-  for (const StereoGeometry& g : {minoru(), converging()}) {
+  for (const StereoRig& g : {minoru(), converging()}) {
     std::mt19937_64 rng(11);
     double worst = 0;
     for (int i = 0; i < 2000; ++i) {
@@ -77,7 +53,7 @@ TEST_CASE("the three methods agree with the truth to 1e-9 m on noise-free data")
       const auto pl = g.project_left(p), pr = g.project_right(p);
       REQUIRE(pl);
       REQUIRE(pr);
-      for (Method m : kMethods) {
+      for (TriangulationMethod m : kMethods) {
         const auto t = triangulate(g, m, PixelPair{*pl, *pr});
         REQUIRE(t);
         worst = std::max(worst, (t->position - p).norm());
@@ -92,7 +68,7 @@ TEST_CASE("the three methods agree with the truth to 1e-9 m on noise-free data")
 }
 
 TEST_CASE("under centroid noise: methods compared, covariance consistent with the errors") {
-  const StereoGeometry g = minoru();
+  const StereoRig g = minoru();
   const double sigma = 0.05;  // px, the centroid noise the issue's bounds assume
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n(0, sigma);
@@ -121,8 +97,9 @@ TEST_CASE("under centroid noise: methods compared, covariance consistent with th
     rmse[k] = std::sqrt(se[k] / N);
     nees[k] /= N;
     reproj[k] /= N;
-    MESSAGE(std::string(method_name(kMethods[k])) << ": RMSE " << rmse[k] * 1e3 << " mm, NEES " << nees[k]
-                                                  << " (3 expected), mean reprojection " << reproj[k] << " px");
+    MESSAGE(std::string(triangulation_method_name(kMethods[k]))
+            << ": RMSE " << rmse[k] * 1e3 << " mm, NEES " << nees[k] << " (3 expected), mean reprojection " << reproj[k]
+            << " px");
   }
   // All three are first-order equivalent on a rectified-like rig: same RMSE within 5 %.
   CHECK(rmse[0] == doctest::Approx(rmse[2]).epsilon(0.05));
@@ -140,8 +117,8 @@ TEST_CASE("under centroid noise: methods compared, covariance consistent with th
 }
 
 TEST_CASE("depth error grows as z²·σ_d/(f·b) on the parallel rig") {
-  const StereoGeometry g = minoru();
-  const double sigma = 0.05, f = g.left.fx(), b = g.baseline();
+  const StereoRig g = minoru();
+  const double sigma = 0.05, f = g.left.fx, b = g.baseline();
   for (double z : {0.5, 1.0, 1.5}) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(z * 100));
     std::normal_distribution<double> n(0, sigma);
@@ -151,7 +128,7 @@ TEST_CASE("depth error grows as z²·σ_d/(f·b) on the parallel rig") {
       const Eigen::Vector3d p(0.02, -0.01, z);
       PixelPair obs{*g.project_left(p) + Eigen::Vector2d(n(rng), n(rng)),
                     *g.project_right(p) + Eigen::Vector2d(n(rng), n(rng))};
-      se += std::pow(triangulate(g, Method::Midpoint, obs)->position.z() - z, 2);
+      se += std::pow(triangulate(g, TriangulationMethod::Midpoint, obs)->position.z() - z, 2);
     }
     const double predicted = z * z * std::sqrt(2.0) * sigma / (f * b);
     CAPTURE(z);
@@ -160,14 +137,14 @@ TEST_CASE("depth error grows as z²·σ_d/(f·b) on the parallel rig") {
 }
 
 TEST_CASE("degenerate input: parallel rays and pixels that cannot be undistorted") {
-  const StereoGeometry g = minoru();
-  for (Method m : kMethods) CHECK_FALSE(triangulate_normalised(m, {0.1, 0.1}, {0.1, 0.1}, g.R, g.T));
-  StereoGeometry bad = g;
-  bad.left.distortion = {-2.0, 0, 0, 0, 0};  // not invertible far out
-  CHECK_FALSE(triangulate(bad, Method::Linear, PixelPair{{-4000, -4000}, {100, 100}}));
-  CHECK(parse_method("midpoint") == Method::Midpoint);
-  CHECK_THROWS_AS(parse_method("optimal"), std::invalid_argument);
-  StereoGeometry zero = g;
+  const StereoRig g = minoru();
+  for (TriangulationMethod m : kMethods) CHECK_FALSE(triangulate_normalised(m, {0.1, 0.1}, {0.1, 0.1}, g.R, g.T));
+  StereoRig bad = g;
+  bad.left.dist = {-2.0, 0, 0, 0, 0};  // not invertible far out
+  CHECK_FALSE(triangulate(bad, TriangulationMethod::Linear, PixelPair{{-4000, -4000}, {100, 100}}));
+  CHECK(parse_triangulation_method("midpoint") == TriangulationMethod::Midpoint);
+  CHECK_THROWS_AS(parse_triangulation_method("optimal"), std::invalid_argument);
+  StereoRig zero = g;
   zero.T.setZero();
   CHECK_THROWS_AS(zero.validate(), std::invalid_argument);
 }

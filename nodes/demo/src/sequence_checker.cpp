@@ -1,4 +1,4 @@
-#include "sequence_checker.hpp"
+#include "fires/demo/sequence_checker.hpp"
 
 #include <sstream>
 

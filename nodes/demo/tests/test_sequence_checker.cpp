@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "lib/sequence_checker.hpp"
+#include "fires/demo/sequence_checker.hpp"
 
 using fires::demo::SequenceChecker;
 

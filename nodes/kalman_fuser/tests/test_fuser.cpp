@@ -7,7 +7,7 @@
 #include <random>
 
 #include "fires/kalman_fuser/pen_fuser.hpp"
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 
 using namespace fires::kalman_fuser;
 
@@ -38,14 +38,14 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 }  // namespace
 
-TEST_CASE("orientation_from_axis follows fires::pen::pose_from_axis and the tilt convention") {
+TEST_CASE("orientation_from_axis follows fires::motion::pose_from_axis and the tilt convention") {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
     const double roll = 3 * u(rng);
     const Eigen::Quaterniond mine = orientation_from_axis(axis, roll, kUp);
-    const Eigen::Quaterniond theirs = fires::pen::pose_from_axis({0, 0, 0.5}, axis, roll, kUp).orientation;
+    const Eigen::Quaterniond theirs = fires::motion::pose_from_axis({0, 0, 0.5}, axis, roll, kUp).orientation;
     CHECK(mine.angularDistance(theirs) < 1e-9);
     const Tilt t = tilt_of(mine);
     CHECK(t.pitch == doctest::Approx(pitch_of_axis(axis, kUp)).epsilon(1e-9));
@@ -146,7 +146,7 @@ TEST_CASE("orientation filter: converges on a synthetic rotation and beats each 
 namespace {
 
 // Ideal IMU of a pen motion (the physics of fires-pen-sim's model, without quantisation).
-ImuInput ideal_imu(const fires::pen::PenState& s, const Eigen::Vector3d& imu_pos, double t) {
+ImuInput ideal_imu(const fires::motion::PenState& s, const Eigen::Vector3d& imu_pos, double t) {
   ImuInput i;
   i.t = t;
   const Eigen::Vector3d a = s.point_acceleration(imu_pos);
@@ -163,7 +163,7 @@ struct RunResult {
 // A pen drawing a figure-eight at 0.7 m, vision 30 Hz with 1 mm noise, IMU 100 Hz; vision is
 // lost for `gap_s` from t = 3 s.
 RunResult run_pen(double gap_s, std::uint64_t seed, double noise = 1.0) {
-  using namespace fires::pen;
+  using namespace fires::motion;
   const PenMotion m =
       MotionBuilder(pose_from_axis({0, 0, 0.7}, {0.2, -0.9, -0.4}, 0.3))
           .hold(0.5)

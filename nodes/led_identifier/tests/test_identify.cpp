@@ -16,8 +16,8 @@
 #include <Eigen/Geometry>
 
 #include "fires/led_identifier/identify.hpp"
-#include "fires/stereo_matcher/match.hpp"
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/vision/epipolar_match.hpp"
+#include "fires/vision/triangulation.hpp"
 
 using namespace fires;
 using led_identifier::Candidate;
@@ -25,8 +25,8 @@ using led_identifier::PenGeometry;
 
 namespace {
 
-triangulator::StereoGeometry minoru() {
-  return triangulator::StereoGeometry::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05);
+vision::StereoRig minoru() {
+  return vision::StereoRig::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05);
 }
 
 struct Pen {
@@ -61,7 +61,7 @@ struct Scene {
 };
 
 // Blobs of the LEDs in `mask_l` / `mask_r`, optionally with interference, in shuffled order.
-Scene render(const triangulator::StereoGeometry& g, const Pen& pen, unsigned mask_l, unsigned mask_r, double sigma,
+Scene render(const vision::StereoRig& g, const Pen& pen, unsigned mask_l, unsigned mask_r, double sigma,
              int spots_per_image, int reflections, std::mt19937_64& rng, const PenGeometry& pg) {
   std::normal_distribution<double> n(0, sigma);
   Scene s;
@@ -111,17 +111,17 @@ bool shares_epipolar_line(const std::vector<Blob>& left, const std::vector<Blob>
 }
 
 // The stereo matcher's candidate pairs, triangulated.
-std::vector<Candidate> candidates(const triangulator::StereoGeometry& g, const Scene& s, double sigma,
-                                  const std::optional<stereo_matcher::OrderPrior>& prior = std::nullopt) {
+std::vector<Candidate> candidates(const vision::StereoRig& g, const Scene& s, double sigma,
+                                  const std::optional<vision::OrderPrior>& prior = std::nullopt) {
   const double var = std::max(sigma * sigma, 1e-6);
-  std::vector<stereo_matcher::BlobObs> bl, br;
+  std::vector<vision::BlobObs> bl, br;
   for (const auto& b : s.left) bl.push_back({b.px, Eigen::Matrix2d::Identity() * var});
   for (const auto& b : s.right) br.push_back({b.px, Eigen::Matrix2d::Identity() * var});
   std::vector<Candidate> out;
-  for (const auto& m : stereo_matcher::match(g, bl, br, {}, prior)) {
-    triangulator::PixelPair pp{s.left[m.left].px, s.right[m.right].px};
+  for (const auto& m : vision::match(g, bl, br, {}, prior)) {
+    vision::PixelPair pp{s.left[m.left].px, s.right[m.right].px};
     pp.left_cov = pp.right_cov = Eigen::Matrix2d::Identity() * var;
-    const auto t = triangulator::triangulate(g, triangulator::Method::Midpoint, pp);
+    const auto t = vision::triangulate(g, vision::TriangulationMethod::Midpoint, pp);
     if (!t) continue;
     out.push_back({t->position, t->covariance, m.left, m.right, m.cost});
   }
@@ -317,7 +317,7 @@ TEST_CASE("identification: a pen along the baseline (every LED on one epipolar l
     pen.tip = Eigen::Vector3d(0.05 * u(rng), 0.05 * u(rng), z) - 0.08 * pen.dir;
     for (int i = 0; i < 4; ++i) pen.leds[i] = pen.tip + pg.l()[i] * pen.dir;
     const Scene s = render(g, pen, 0b1111, 0b1111, 0.0, 0, 0, rng, pg);
-    const auto prior = stereo_matcher::OrderPrior{pen.dir, pen.tip};
+    const auto prior = vision::OrderPrior{pen.dir, pen.tip};
     const auto c = candidates(g, s, 0.0, prior);
     total_candidates += c.size();
     const auto id = led_identifier::identify(c, pg, {}, pen.dir);

@@ -1,4 +1,4 @@
-#include "device.hpp"
+#include "fires/pen_driver/device.hpp"
 
 #include <bluetooth/bluetooth.h>
 #include <bluetooth/hci.h>

@@ -5,12 +5,12 @@
 
 #include <random>
 
-#include "fires/pen/faults.hpp"
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/faults.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 #include "fires/pen_driver/packet_parser.hpp"
 
 using namespace fires::pen_driver;
-namespace sim = fires::pen;
+namespace sim = fires::firmware_sim;
 
 namespace {
 

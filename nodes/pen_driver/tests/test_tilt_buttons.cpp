@@ -5,14 +5,14 @@
 
 #include <cmath>
 
-#include "fires/pen/imu_model.hpp"
+#include "fires/firmware_sim/imu_model.hpp"
 #include "fires/pen_driver/buttons.hpp"
 #include "fires/pen_driver/imu_convert.hpp"
 #include "fires/pen_driver/tilt.hpp"
 
 using namespace fires::pen_driver;
 using Eigen::Vector3d;
-namespace sim = fires::pen;
+namespace sim = fires::firmware_sim;
 
 namespace {
 double angle_diff(double a, double b) { return std::remainder(a - b, 2 * 3.141592653589793); }
@@ -30,8 +30,8 @@ TEST_CASE("pitch/roll from accelerometer counts match the true pose (static pose
       const double p = pitch_deg * 3.141592653589793 / 180, r = roll_deg * 3.141592653589793 / 180;
       // An axis with elevation p above the horizontal (world up = −y) and some heading.
       const Vector3d axis(std::cos(p) * 0.6, -std::sin(p), std::cos(p) * 0.8);
-      sim::PenState s;
-      s.orientation = sim::pose_from_axis({0, 0, 0.5}, axis, r).orientation;
+      fires::motion::PenState s;
+      s.orientation = fires::motion::pose_from_axis({0, 0, 0.5}, axis, r).orientation;
       const auto truth = pitch_roll_from_orientation(s.orientation, Vector3d(0, -1, 0));
       CHECK(truth.pitch == doctest::Approx(p).epsilon(1e-9));
       if (std::abs(pitch_deg) < 89) CHECK(std::abs(angle_diff(truth.roll, r)) < 1e-9);

@@ -1,4 +1,4 @@
-#include "pty_port.hpp"
+#include "fires/pen_sim/pty_port.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace fires::pen {
+namespace fires::pen_sim {
 
 namespace {
 long baud_of(speed_t s) {
@@ -119,4 +119,4 @@ void PtyPort::flush_output() const {
   if (fd_ >= 0) tcflush(fd_, TCIFLUSH);  // the slave's input queue = what we wrote
 }
 
-}  // namespace fires::pen
+}  // namespace fires::pen_sim

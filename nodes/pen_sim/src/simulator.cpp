@@ -1,4 +1,4 @@
-#include "simulator.hpp"
+#include "fires/pen_sim/simulator.hpp"
 
 #include <unistd.h>
 
@@ -10,9 +10,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-namespace fires::pen {
+namespace fires::pen_sim {
+
+using namespace fires::firmware_sim;
+using namespace fires::motion;
 
 namespace {
 
@@ -588,4 +591,4 @@ std::string Simulator::summary_json() const {
       .done();
 }
 
-}  // namespace fires::pen
+}  // namespace fires::pen_sim

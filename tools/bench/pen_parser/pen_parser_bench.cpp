@@ -14,7 +14,7 @@
 #include <iostream>
 #include <vector>
 
-#include "device.hpp"
+#include "fires/pen_driver/device.hpp"
 #include "fires/pen_driver/packet_parser.hpp"
 
 using namespace fires::pen_driver;

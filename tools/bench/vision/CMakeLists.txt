@@ -1,2 +1,2 @@
 add_executable(bench-vision bench_vision.cpp)
-target_link_libraries(bench-vision PRIVATE fires_blob_detector fires_camera_sim opencv_imgproc opencv_features2d)
+target_link_libraries(bench-vision PRIVATE fires_vision opencv_imgproc opencv_features2d)

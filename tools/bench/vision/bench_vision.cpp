@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     const double z = uz(rng);
     const Eigen::Vector2d start(ux(rng) * 0.6, uy(rng));
     const Eigen::Vector2d dir = Eigen::Vector2d(1, 0.3 * (u01(rng) - 0.5)).normalized();
-    const double px_per_m = rig.cameras[0].model.intr.fx / z;
+    const double px_per_m = rig.cameras[0].model.fx / z;
     for (double l : {0.0, 0.07, 0.11, 0.16})
       spots.push_back({start + dir * l * px_per_m, rig.spot.sigma_at(z), rig.spot.flux_at(z)});
     spots.push_back(
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
       rate(std::min(seconds, 1.0), frames.size(), [&](std::size_t i) { sbd->detect(frames[i].img, kps); });
 
   // Synthetic stereo rendering: both cameras of minoru-sim, pen on the figure-eight.
-  const auto motion = fires::pen::PenMotion::builtin("figure-eight");
+  const auto motion = fires::motion::PenMotion::builtin("figure-eight");
   SyntheticCamera left(rig, 0, Scene{}, motion, {0, 1.0}), right(rig, 1, Scene{}, motion, {0, 1.0});
   std::vector<std::uint8_t> pl(640 * 480), pr(640 * 480);
   std::uint64_t k = 0;

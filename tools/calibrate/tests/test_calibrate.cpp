@@ -37,14 +37,14 @@ json last_json(const std::string& out) {
   return json::parse(last);
 }
 
-void check_against_rig(const StereoCalibration& cal, const Rig& rig) {
+void check_against_rig(const StereoRig& cal, const Rig& rig) {
   const auto ideal = rig.ideal_calibration();
   for (const auto& [est, tru] : {std::pair{&cal.left, &ideal.left}, std::pair{&cal.right, &ideal.right}}) {
-    CHECK(std::abs(est->intr.fx / tru->intr.fx - 1) < 0.005);
-    CHECK(std::abs(est->intr.fy / tru->intr.fy - 1) < 0.005);
-    CHECK(std::abs(est->intr.cx - tru->intr.cx) < 1.0);
-    CHECK(std::abs(est->intr.cy - tru->intr.cy) < 1.0);
-    CHECK(est->intr.dist.k1 == doctest::Approx(-0.05).epsilon(0.2));
+    CHECK(std::abs(est->fx / tru->fx - 1) < 0.005);
+    CHECK(std::abs(est->fy / tru->fy - 1) < 0.005);
+    CHECK(std::abs(est->cx - tru->cx) < 1.0);
+    CHECK(std::abs(est->cy - tru->cy) < 1.0);
+    CHECK(est->dist.k1 == doctest::Approx(-0.05).epsilon(0.2));
   }
   CHECK(std::abs(cal.baseline() - ideal.baseline()) < 0.0005);
   CHECK(cal.rms_stereo < 0.3);
@@ -52,9 +52,9 @@ void check_against_rig(const StereoCalibration& cal, const Rig& rig) {
       "calibration vs minoru-sim: fx %.3f/%.3f (true %.3f), cx %.3f cy %.3f (true %.1f %.1f), k1 %.4f, baseline %.3f "
       "mm "
       "(true 60), T (%.3f, %.3f, %.3f) mm, RMS left %.3f right %.3f stereo %.3f px\n",
-      cal.left.intr.fx, cal.right.intr.fx, ideal.left.intr.fx, cal.left.intr.cx, cal.left.intr.cy, ideal.left.intr.cx,
-      ideal.left.intr.cy, cal.left.intr.dist.k1, cal.baseline() * 1000, cal.right.t.x() * 1000, cal.right.t.y() * 1000,
-      cal.right.t.z() * 1000, cal.rms_left, cal.rms_right, cal.rms_stereo);
+      cal.left.fx, cal.right.fx, ideal.left.fx, cal.left.cx, cal.left.cy, ideal.left.cx, ideal.left.cy,
+      cal.left.dist.k1, cal.baseline() * 1000, cal.T.x() * 1000, cal.T.y() * 1000, cal.T.z() * 1000, cal.rms_left,
+      cal.rms_right, cal.rms_stereo);
 }
 }  // namespace
 
@@ -73,8 +73,8 @@ TEST_CASE("calibrate --synthetic minoru-sim recovers the rig; a pair without the
   CHECK(j["truth"]["focal_rel_error_max"].get<double>() < 0.005);
   CHECK(j["truth"]["principal_point_error_px_max"].get<double>() < 1.0);
   CHECK(std::abs(j["truth"]["baseline_error_mm"].get<double>()) < 0.5);
-  const auto cal = StereoCalibration::load(tmp / "cal.yaml");
-  CHECK(cal.rig == "minoru-sim");
+  const auto cal = StereoRig::load(tmp / "cal.yaml");
+  CHECK(cal.name == "minoru-sim");
   CHECK(cal.views == kViews);
   check_against_rig(cal, rig);
   CHECK(test::read_file(tmp / "cal.yaml").rfind("%YAML:1.0", 0) == 0);
@@ -96,7 +96,7 @@ TEST_CASE("calibrate --synthetic minoru-sim recovers the rig; a pair without the
   CHECK(j["views_used"] == kViews);
   REQUIRE(j["views_rejected"].size() == 1);
   CHECK(j["views_rejected"][0]["name"] == "left_99.png + right_99.png");
-  check_against_rig(StereoCalibration::load(tmp / "cal2.yaml"), rig);
+  check_against_rig(StereoRig::load(tmp / "cal2.yaml"), rig);
 
   // The RMS gate: refuses to write unless forced (on the first 10 views, to keep the test short).
   r = run_capture({test::bin("calibrate"), "--left", views + "/left_0*.png", "--right", views + "/right_0*.png", "-o",

@@ -33,20 +33,15 @@ int main(int argc, char** argv) {
     return rc;
   try {
     const vision::Rig rig = load_rig(o);
-    const auto method = triangulator::parse_method(o.method);
-    StereoRig srig(rig, o.seed, o.fps);
+    const auto method = vision::parse_triangulation_method(o.method);
+    SimulatedRig srig(rig, o.seed, o.fps);
     const double fps = srig.fps();
-    const pen::PenMotion motion = o.trajectory.empty()
-                                      ? volume_motion(o.seed, static_cast<double>(o.frames) / fps + 2.0, 0.5 * kBar)
-                                      : pen::PenMotion::from_spec(o.trajectory);
-    stereo_matcher::MatcherParams mp;
-    if (rig.is_wiimote()) {
-      mp.max_epipolar_px = 6;
-      mp.sigma_floor_px = 0.5;
-    }
-    FrontEnd fe(srig.geometry(), method, mp, o.align);
+    const motion::PenMotion motion = o.trajectory.empty()
+                                         ? volume_motion(o.seed, static_cast<double>(o.frames) / fps + 2.0, 0.5 * kBar)
+                                         : motion::PenMotion::from_spec(o.trajectory);
+    FrontEnd fe(srig.geometry(), matcher_params(o, rig), triangulator_params(o));
     // Ordering prior for the bar: image x (ghost pairings on a shared epipolar line cross over).
-    const stereo_matcher::OrderPrior x_order{{1, 0, 0}, {0, 0, 1}};
+    const vision::OrderPrior x_order{{1, 0, 0}, {0, 0, 1}};
 
     auto groups = depth_groups();
     CentroidNoise noise;
@@ -62,7 +57,7 @@ int main(int argc, char** argv) {
       prog.tick(k);
       std::array<std::vector<Eigen::Vector3d>, 2> em;
       for (int c = 0; c < 2; ++c) {
-        const pen::PenState s = motion.at(ns_to_s(srig.mid_ns(c, static_cast<std::uint64_t>(k)) - 1'000'000'000));
+        const motion::PenState s = motion.at(ns_to_s(srig.mid_ns(c, static_cast<std::uint64_t>(k)) - 1'000'000'000));
         em[static_cast<std::size_t>(c)] = {s.point(a_pen), s.point(b_pen)};
       }
       const CameraBlobs bl = srig.observe(0, static_cast<std::uint64_t>(k), em[0]);
@@ -78,7 +73,7 @@ int main(int argc, char** argv) {
       // Centroid errors against the ideal projections (each camera at its own exposure).
       add_centroid_errors(noise, srig, em, bl, br);
       // The truth at the instant the chain reports (the earlier exposure).
-      const pen::PenState s_ref = motion.at(ns_to_s(res.t_ref_ns - 1'000'000'000));
+      const motion::PenState s_ref = motion.at(ns_to_s(res.t_ref_ns - 1'000'000'000));
       const std::array<Eigen::Vector3d, 2> truth{s_ref.point(a_pen), s_ref.point(b_pen)};
       const int g = group_of(groups, 0.5 * (truth[0].z() + truth[1].z()));
       if (g < 0) continue;

@@ -10,7 +10,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "fires/graph/clock.hpp"
-#include "fires/triangulator/calibration_io.hpp"
 #include "fires/vision/synthetic_camera.hpp"
 
 namespace fires::experiments {
@@ -29,14 +28,14 @@ VolumePose random_volume_pose(std::mt19937_64& rng) {
   return p;
 }
 
-pen::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centre_offset, double speed,
-                             double min_move_s) {
+motion::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centre_offset, double speed,
+                                double min_move_s) {
   std::mt19937_64 rng(seed);
   auto to_pose = [&](const VolumePose& v) {
-    return pen::pose_from_axis(v.centre - centre_offset * v.axis, v.axis, v.roll);
+    return motion::pose_from_axis(v.centre - centre_offset * v.axis, v.axis, v.roll);
   };
   VolumePose cur = random_volume_pose(rng);
-  pen::MotionBuilder b(to_pose(cur));
+  motion::MotionBuilder b(to_pose(cur));
   b.transit(0.5);
   while (b.end_time() < duration_s) {
     const VolumePose next = random_volume_pose(rng);
@@ -50,8 +49,8 @@ pen::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centr
 
 // ---- the rig --------------------------------------------------------------------------------
 
-StereoRig::StereoRig(const vision::Rig& rig, std::uint64_t seed, double fps)
-    : rig_(rig), geom_(triangulator::to_geometry(rig.ideal_calibration())), fps_(fps > 0 ? fps : rig.fps) {
+SimulatedRig::SimulatedRig(const vision::Rig& rig, std::uint64_t seed, double fps)
+    : rig_(rig), geom_(rig.ideal_calibration()), fps_(fps > 0 ? fps : rig.fps) {
   if (rig_.cameras.size() < 2) throw std::invalid_argument("rig '" + rig_.name + "' needs two cameras");
   for (int c = 0; c < 2; ++c) {
     const auto& m = rig_.cameras[static_cast<std::size_t>(c)];
@@ -59,7 +58,7 @@ StereoRig::StereoRig(const vision::Rig& rig, std::uint64_t seed, double fps)
     if (rig_.is_wiimote()) {
       wiimotes_.emplace_back(rig_, static_cast<std::size_t>(c), s);
     } else {
-      renderers_.emplace_back(m.model.intr.width, m.model.intr.height, rig_.sensor, s);
+      renderers_.emplace_back(m.model.width, m.model.height, rig_.sensor, s);
       vision::BlobDetectorParams bp;
       bp.electrons_per_dn = rig_.sensor.electrons_per_dn;
       detectors_.emplace_back(bp);
@@ -67,28 +66,30 @@ StereoRig::StereoRig(const vision::Rig& rig, std::uint64_t seed, double fps)
   }
 }
 
-std::int64_t StereoRig::mid_ns(int camera, std::uint64_t k) const {
+std::int64_t SimulatedRig::mid_ns(int camera, std::uint64_t k) const {
   const vision::FrameClock fc{0, fps_, rig_.sensor.exposure_s,
                               rig_.cameras[static_cast<std::size_t>(camera)].exposure_offset_frames};
   return fc.exposure_mid_ns(k) + 1'000'000'000;  // one second in, so offsets never go negative
 }
 
-std::optional<Eigen::Vector2d> StereoRig::project(int camera, const Eigen::Vector3d& p) const {
-  return rig_.cameras[static_cast<std::size_t>(camera)].model.project(p, 0.02);
+std::optional<Eigen::Vector2d> SimulatedRig::project(int camera, const Eigen::Vector3d& p) const {
+  const auto& c = rig_.cameras[static_cast<std::size_t>(camera)];
+  return c.model.project(c.pose.to_camera(p), 0.02);
 }
 
-bool StereoRig::visible(int camera, const Eigen::Vector3d& p, double margin) const {
+bool SimulatedRig::visible(int camera, const Eigen::Vector3d& p, double margin) const {
   const auto px = project(camera, p);
   return px && rig_.cameras[static_cast<std::size_t>(camera)].model.in_image(*px, margin);
 }
 
-CameraBlobs StereoRig::observe(int camera, std::uint64_t k, const std::vector<Eigen::Vector3d>& emitters) {
+CameraBlobs SimulatedRig::observe(int camera, std::uint64_t k, const std::vector<Eigen::Vector3d>& emitters) {
   const auto& cam = rig_.cameras[static_cast<std::size_t>(camera)].model;
+  const auto& pose = rig_.cameras[static_cast<std::size_t>(camera)].pose;
   std::vector<vision::Spot> spots;
   for (const auto& p : emitters) {
-    const Eigen::Vector3d pc = cam.to_camera(p);
+    const Eigen::Vector3d pc = pose.to_camera(p);
     if (pc.z() < 0.02) continue;
-    const auto px = cam.project(p, 0.02);
+    const auto px = cam.project(pc, 0.02);
     if (!px || !cam.in_image(*px, 2)) continue;
     spots.push_back({*px, rig_.spot.sigma_at(pc.z()), rig_.spot.flux_at(pc.norm())});
   }
@@ -100,7 +101,7 @@ CameraBlobs StereoRig::observe(int camera, std::uint64_t k, const std::vector<Ei
       out.blobs.push_back({Eigen::Vector2d(r.x, r.y), Eigen::Matrix2d::Identity()});
     return out;
   }
-  const int w = cam.intr.width, h = cam.intr.height;
+  const int w = cam.width, h = cam.height;
   image_.resize(static_cast<std::size_t>(w * h));
   renderers_[static_cast<std::size_t>(camera)].render(spots, image_.data(), w);
   const auto d = detectors_[static_cast<std::size_t>(camera)].detect(image_.data(), w, h, w);
@@ -110,65 +111,32 @@ CameraBlobs StereoRig::observe(int camera, std::uint64_t k, const std::vector<Ei
 
 // ---- the chain's front half ---------------------------------------------------------------
 
-FrontEnd::FrontEnd(const triangulator::StereoGeometry& g, triangulator::Method method, stereo_matcher::MatcherParams mp,
-                   bool align, double untracked_speed_px_s, double max_untracked_shift_px)
-    : g_(g),
-      method_(method),
-      mp_(mp),
-      align_(align),
-      untracked_speed_px_s_(untracked_speed_px_s),
-      max_untracked_shift_px_(max_untracked_shift_px) {}
+FrontEnd::FrontEnd(const vision::StereoRig& rig, const stereo_matcher::Params& mp, const triangulator::Params& tp)
+    // The experiments' clock starts at 1 s: the tracks run on seconds since 0.
+    : matcher_(rig, mp, std::int64_t{0}), triangulator_(rig, tp) {}
 
 FrontEnd::Result FrontEnd::process(const CameraBlobs& left, const CameraBlobs& right,
-                                   const std::optional<stereo_matcher::OrderPrior>& prior) {
-  std::vector<Eigen::Vector2d> pl, pr;
-  for (const auto& b : left.blobs) pl.push_back(b.px);
-  for (const auto& b : right.blobs) pr.push_back(b.px);
-  tl_.update(ns_to_s(left.mid_ns), pl);
-  tr_.update(ns_to_s(right.mid_ns), pr);
+                                   const std::optional<vision::OrderPrior>& prior) {
+  const stereo_matcher::BlobFrame fl{frame_, left.mid_ns, left.mid_ns, left.blobs};
+  const stereo_matcher::BlobFrame fr{frame_, right.mid_ns, right.mid_ns, right.blobs};
+  ++frame_;
+  matcher_.track(stereo_matcher::Side::Left, fl);
+  matcher_.track(stereo_matcher::Side::Right, fr);
+  const auto m = matcher_.match_pair(fl, fr, prior);
+  std::vector<triangulator::Pair> pairs;
+  for (const auto& x : m.matches) {
+    const auto& bl = m.left[static_cast<std::size_t>(x.left)];
+    const auto& br = m.right[static_cast<std::size_t>(x.right)];
+    pairs.push_back({{bl.px, br.px, bl.cov, br.cov}, x.left, x.right, x.cost});
+  }
   Result r;
-  r.left = left.blobs;
-  r.right = right.blobs;
-  const bool right_later = right.mid_ns >= left.mid_ns;
-  r.t_ref_ns = right_later ? left.mid_ns : right.mid_ns;
-  if (align_) {
-    const auto& later = right_later ? tr_ : tl_;
-    const auto moved = later.at(ns_to_s(r.t_ref_ns));
-    auto& v = right_later ? r.right : r.left;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      v[i].px = moved[i];
-      v[i].cov += Eigen::Matrix2d::Identity() * later.untracked_variance(i, ns_to_s(r.t_ref_ns), untracked_speed_px_s_);
-      if (!later.tracked()[i]) ++r.unaligned;
-    }
-  }
-  // Blobs of the later camera that could not be moved to t_ref and may have moved more than
-  // max_untracked_shift_px in the meantime are left out of the matching (the matcher's rule).
-  std::vector<int> lmap, rmap;
-  std::vector<stereo_matcher::BlobObs> ml, mr;
-  const auto& later = right_later ? tr_ : tl_;
-  for (int side = 0; side < 2; ++side) {
-    const auto& v = side == 0 ? r.left : r.right;
-    auto& map = side == 0 ? lmap : rmap;
-    auto& use = side == 0 ? ml : mr;
-    const bool is_later = (side == 1) == right_later;
-    if (align_ && is_later) {
-      map = stereo_matcher::matchable_later_blobs(later, v.size(), ns_to_s(r.t_ref_ns), untracked_speed_px_s_,
-                                                  max_untracked_shift_px_);
-      r.dropped += static_cast<int>(v.size() - map.size());
-    } else {
-      map.resize(v.size());
-      for (std::size_t i = 0; i < v.size(); ++i) map[i] = static_cast<int>(i);
-    }
-    for (int i : map) use.push_back(v[static_cast<std::size_t>(i)]);
-  }
-  for (const auto& m : stereo_matcher::match(g_, ml, mr, mp_, prior)) {
-    const int li = lmap[static_cast<std::size_t>(m.left)], ri = rmap[static_cast<std::size_t>(m.right)];
-    triangulator::PixelPair pp{r.left[static_cast<std::size_t>(li)].px, r.right[static_cast<std::size_t>(ri)].px,
-                               r.left[static_cast<std::size_t>(li)].cov, r.right[static_cast<std::size_t>(ri)].cov};
-    const auto t = triangulator::triangulate(g_, method_, pp);
-    if (!t || t->depth_left < 0.05 || t->depth_right < 0.05 || !(t->reprojection_error_px <= 3.0)) continue;
-    r.candidates.push_back({t->position, t->covariance, li, ri, m.cost});
-  }
+  for (const auto& p : triangulator_.process(pairs).points)
+    r.candidates.push_back({p.point.position, p.point.covariance, p.left_index, p.right_index, p.cost});
+  r.left = m.left;
+  r.right = m.right;
+  r.t_ref_ns = m.t_ref_ns;
+  r.unaligned = static_cast<int>(m.unaligned);
+  r.dropped = static_cast<int>(m.dropped);
   return r;
 }
 
@@ -230,7 +198,7 @@ nlohmann::json CentroidNoise::to_json() const {
           {"by_depth", bins}};
 }
 
-std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangulator::Method method,
+std::vector<Eigen::Vector3d> ideal_triangulation(const SimulatedRig& rig, vision::TriangulationMethod method,
                                                  const std::vector<Eigen::Vector3d>& truth, const CentroidNoise& noise,
                                                  std::mt19937_64& rng) {
   std::vector<Eigen::Vector3d> out;
@@ -242,10 +210,10 @@ std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangula
       continue;
     }
     const Eigen::Vector2d sl = noise.sigma(p.z()), sr = noise.sigma(g.to_right(p).z());
-    triangulator::PixelPair pp{*pl + noise.draw(p.z(), rng), *pr + noise.draw(g.to_right(p).z(), rng),
-                               Eigen::Matrix2d(sl.cwiseProduct(sl).asDiagonal()),
-                               Eigen::Matrix2d(sr.cwiseProduct(sr).asDiagonal())};
-    const auto t = triangulator::triangulate(g, method, pp);
+    vision::PixelPair pp{*pl + noise.draw(p.z(), rng), *pr + noise.draw(g.to_right(p).z(), rng),
+                         Eigen::Matrix2d(sl.cwiseProduct(sl).asDiagonal()),
+                         Eigen::Matrix2d(sr.cwiseProduct(sr).asDiagonal())};
+    const auto t = vision::triangulate(g, method, pp);
     out.push_back(t ? t->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   }
   return out;
@@ -347,6 +315,33 @@ vision::Rig load_rig(const Options& o) {
   return r;
 }
 
+stereo_matcher::Params matcher_params(const Options& o, const vision::Rig& rig) {
+  stereo_matcher::Params p;
+  p.align = o.align;
+  if (rig.is_wiimote()) {
+    p.match.max_epipolar_px = 6;
+    p.match.sigma_floor_px = 0.5;
+  }
+  return p;
+}
+
+triangulator::Params triangulator_params(const Options& o) {
+  triangulator::Params p;
+  p.method = o.method;
+  return p;
+}
+
+led_identifier::Params identifier_params(const motion::PenGeometry& pen, const std::string& fit) {
+  led_identifier::Params p;
+  p.pen.tip_led_offset = pen.tip_led_offset;
+  p.pen.d1 = pen.d1;
+  p.pen.d2 = pen.d2;
+  p.pen.d3 = pen.d3;
+  p.direction_fit = fit;
+  p.track_prior = 0;
+  return p;
+}
+
 // ---- command line and progress --------------------------------------------------------------
 
 int parse_options(int argc, char** argv, const std::string& name, const std::string& description, Options& o,
@@ -398,7 +393,7 @@ void Progress::tick(long done) {
 
 void Progress::done() { std::fprintf(stderr, "%s: %ld/%ld done\n", name_.c_str(), total_, total_); }
 
-void add_centroid_errors(CentroidNoise& noise, const StereoRig& rig,
+void add_centroid_errors(CentroidNoise& noise, const SimulatedRig& rig,
                          const std::array<std::vector<Eigen::Vector3d>, 2>& emitters, const CameraBlobs& left,
                          const CameraBlobs& right) {
   constexpr double kMatchPx = 2.0;
@@ -407,7 +402,7 @@ void add_centroid_errors(CentroidNoise& noise, const StereoRig& rig,
     for (const auto& p : emitters[static_cast<std::size_t>(c)]) {
       const auto ideal = rig.project(c, p);
       if (!ideal) continue;
-      const stereo_matcher::BlobObs* nearest = nullptr;
+      const vision::BlobObs* nearest = nullptr;
       double best = kMatchPx;
       for (const auto& b : blobs)
         if ((b.px - *ideal).norm() < best) {

@@ -1,8 +1,9 @@
 // tracking_experiment.hpp — shared parts of the thesis §7.1 accuracy experiments (bar-test,
 // tip-test, fusion-test): the working volume of issue 8, an in-process stereo rig that renders
 // emitters with the vision side's sensor model and detects them with its blob detector (or
-// emulates the Wiimote's on-board tracking), the tracking chain's libraries applied exactly as
-// the nodes apply them, the ideal single-frame bound, statistics and histogram plots.
+// emulates the Wiimote's on-board tracking), the front half of the tracking chain built from the
+// nodes' own stages (stereo matcher, triangulator) with their default Params, the ideal
+// single-frame bound, statistics and histogram plots.
 //
 // Working volume (issue 8): depth z uniform in [0.2, 1.5] m, x within ±0.3 z, y within ±0.2 z
 // (left camera frame), the bar / pen axis at an angle to the image plane uniform in [−45°, 45°]
@@ -21,14 +22,16 @@
 #include <nlohmann/json.hpp>
 
 #include "fires/led_identifier/identify.hpp"
-#include "fires/pen/motion.hpp"
-#include "fires/stereo_matcher/blob_tracker.hpp"
-#include "fires/stereo_matcher/match.hpp"
-#include "fires/triangulator/stereo_geometry.hpp"
-#include "fires/triangulator/triangulate.hpp"
+#include "fires/led_identifier/led_identifier.hpp"
+#include "fires/motion/motion.hpp"
+#include "fires/stereo_matcher/stereo_matcher.hpp"
+#include "fires/triangulator/triangulator.hpp"
 #include "fires/vision/blob_detector.hpp"
+#include "fires/vision/epipolar_match.hpp"
 #include "fires/vision/rig.hpp"
 #include "fires/vision/spot_renderer.hpp"
+#include "fires/vision/stereo_rig.hpp"
+#include "fires/vision/triangulation.hpp"
 #include "fires/vision/wiimote.hpp"
 
 namespace fires::experiments {
@@ -45,22 +48,23 @@ VolumePose random_volume_pose(std::mt19937_64& rng);
 /// A motion through `poses` random volume poses: minimum-jerk moves at a mean speed of
 /// `speed` m/s (at least `min_move_s` each), the pen frame's origin placed so that the point
 /// `centre_offset` along the axis is the sampled centre. Long enough for `duration_s`.
-pen::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centre_offset, double speed = 0.25,
-                             double min_move_s = 0.6);
+motion::PenMotion volume_motion(std::uint64_t seed, double duration_s, double centre_offset, double speed = 0.25,
+                                double min_move_s = 0.6);
 
 /// One camera frame's blobs.
 struct CameraBlobs {
-  std::vector<stereo_matcher::BlobObs> blobs;
+  std::vector<vision::BlobObs> blobs;
   std::int64_t mid_ns = 0;
 };
 
 /// The simulated rig in process: per camera the frame clock with its exposure offset, the spot
 /// model, and either the image renderer + blob detector (images rigs) or the Wiimote emulation.
-class StereoRig {
+class SimulatedRig {
  public:
-  StereoRig(const vision::Rig& rig, std::uint64_t seed, double fps = 0);
+  SimulatedRig(const vision::Rig& rig, std::uint64_t seed, double fps = 0);
   const vision::Rig& rig() const { return rig_; }
-  const triangulator::StereoGeometry& geometry() const { return geom_; }
+  /// The rig's ideal calibration (what the tracking nodes load for it).
+  const vision::StereoRig& geometry() const { return geom_; }
   double fps() const { return fps_; }
   /// Exposure mid-point of frame k of camera c, ns (frame clock origin 0).
   std::int64_t mid_ns(int camera, std::uint64_t k) const;
@@ -75,7 +79,7 @@ class StereoRig {
 
  private:
   vision::Rig rig_;
-  triangulator::StereoGeometry geom_;
+  vision::StereoRig geom_;
   double fps_;
   std::vector<vision::SpotRenderer> renderers_;
   std::vector<vision::BlobDetector> detectors_;
@@ -83,32 +87,28 @@ class StereoRig {
   std::vector<std::uint8_t> image_;
 };
 
-/// The chain's front half as the nodes run it: blob tracks, desynchronisation compensation,
-/// epipolar matching, triangulation. Feed consecutive frame pairs.
+/// The chain's front half, the nodes' own stages: the stereo matcher (blob tracks,
+/// desynchronisation compensation, epipolar matching; every frame pair of an experiment is a pair,
+/// so its frame-pairing policy is not used and the experiment gives the ordering prior) and the
+/// triangulator. Feed consecutive frame pairs.
 class FrontEnd {
  public:
-  /// untracked_speed_px_s, max_untracked_shift_px: the matcher's params of the same names.
-  FrontEnd(const triangulator::StereoGeometry& g, triangulator::Method method, stereo_matcher::MatcherParams mp = {},
-           bool align = true, double untracked_speed_px_s = 300.0, double max_untracked_shift_px = 0.5);
+  FrontEnd(const vision::StereoRig& rig, const stereo_matcher::Params& mp, const triangulator::Params& tp);
   struct Result {
     std::vector<led_identifier::Candidate> candidates;
-    std::vector<stereo_matcher::BlobObs> left, right;  // after alignment
+    std::vector<vision::BlobObs> left, right;  // after alignment
     std::int64_t t_ref_ns = 0;
     /// Blobs of the later camera without a track (not moved to t_ref), and those of them left out
     /// of the matching.
     int unaligned = 0;
     int dropped = 0;
   };
-  Result process(const CameraBlobs& left, const CameraBlobs& right,
-                 const std::optional<stereo_matcher::OrderPrior>& prior);
+  Result process(const CameraBlobs& left, const CameraBlobs& right, const std::optional<vision::OrderPrior>& prior);
 
  private:
-  const triangulator::StereoGeometry& g_;
-  triangulator::Method method_;
-  stereo_matcher::MatcherParams mp_;
-  bool align_;
-  double untracked_speed_px_s_, max_untracked_shift_px_;
-  stereo_matcher::BlobTracker tl_, tr_;
+  stereo_matcher::StereoMatcher matcher_;
+  triangulator::Triangulator triangulator_;
+  std::uint64_t frame_ = 0;
 };
 
 /// Measured blob-centroid errors by depth (bins of 0.1 m), for the ideal bound. The bound's
@@ -129,7 +129,12 @@ class CentroidNoise {
 
  private:
   static constexpr int kBins = 40;
-  std::array<Eigen::Vector2d, kBins> sum2_{};
+  // Eigen vectors are not zeroed by value-initialisation: filled explicitly.
+  std::array<Eigen::Vector2d, kBins> sum2_ = [] {
+    std::array<Eigen::Vector2d, kBins> a;
+    a.fill(Eigen::Vector2d::Zero());
+    return a;
+  }();
   std::array<std::size_t, kBins> cnt_{};
   std::array<std::vector<Eigen::Vector2d>, kBins> errors_;
   Eigen::Vector2d all2_ = Eigen::Vector2d::Zero();
@@ -141,14 +146,14 @@ class CentroidNoise {
 /// projection in camera c (at that camera's own exposure, `emitters[c]`) against the nearest
 /// detected blob within 2 px; emitters without such a blob add nothing. Depth is the emitter's z
 /// in that camera's frame.
-void add_centroid_errors(CentroidNoise& noise, const StereoRig& rig,
+void add_centroid_errors(CentroidNoise& noise, const SimulatedRig& rig,
                          const std::array<std::vector<Eigen::Vector3d>, 2>& emitters, const CameraBlobs& left,
                          const CameraBlobs& right);
 
 /// Monte Carlo of the ideal single-frame bound: projections of the true points (both cameras at
 /// one instant) perturbed only by the measured centroid errors (CentroidNoise::draw), perfect
 /// matching; triangulated like the chain. Non-finite when a point does not project.
-std::vector<Eigen::Vector3d> ideal_triangulation(const StereoRig& rig, triangulator::Method method,
+std::vector<Eigen::Vector3d> ideal_triangulation(const SimulatedRig& rig, vision::TriangulationMethod method,
                                                  const std::vector<Eigen::Vector3d>& truth, const CentroidNoise& noise,
                                                  std::mt19937_64& rng);
 
@@ -190,6 +195,15 @@ struct Options {
 };
 /// The rig file with the options applied (desync scale).
 vision::Rig load_rig(const Options& o);
+/// The stages' Params{} with the options applied: the matcher's `align`, the triangulator's
+/// `method`, and for a Wiimote rig the matcher gates of config/wiimote-sim-tracking.yaml
+/// (max_epipolar_px 6, sigma_floor_px 0.5: 1/8-pixel reports of 8× larger sensor pixels).
+stereo_matcher::Params matcher_params(const Options& o, const vision::Rig& rig);
+triangulator::Params triangulator_params(const Options& o);
+/// The LED identifier's Params{} for the simulated pen `pen` and the direction fit `fit`. The
+/// experiments give the prior themselves (the previous frame's direction, else up) with every
+/// frame, so the stage's own tracking prior is off (track_prior 0).
+led_identifier::Params identifier_params(const motion::PenGeometry& pen, const std::string& fit);
 /// Parses argv (CLI11). Returns the exit code to use when parsing ended the program (help: 0,
 /// bad usage: 2), or -1 to continue.
 int parse_options(int argc, char** argv, const std::string& name, const std::string& description, Options& o,

@@ -1,2 +1,2 @@
 add_executable(fusion-test fusion_test.cpp)
-target_link_libraries(fusion-test PRIVATE fires_tracking_experiment fires_kalman_fuser fires_pen_sim fires_pen_driver fires_curve_smoother)
+target_link_libraries(fusion-test PRIVATE fires_tracking_experiment fires_kalman_fuser fires_firmware_sim fires_pen_driver fires_curve_smoother)

@@ -25,8 +25,8 @@
 
 #include "fires/curve_smoother/stroke.hpp"
 #include "fires/graph/clock.hpp"
-#include "fires/kalman_fuser/pen_fuser.hpp"
-#include "fires/pen/imu_model.hpp"
+#include "fires/kalman_fuser/kalman_fuser.hpp"
+#include "fires/firmware_sim/imu_model.hpp"
 #include "fires/pen_driver/imu_convert.hpp"
 #include "tracking_experiment.hpp"
 
@@ -37,8 +37,8 @@ using nlohmann::json;
 namespace {
 
 // A drawing session at 0.5–1 m: figure-eights, circles and lines, pen tilted like a pen.
-pen::PenMotion drawing_motion(double duration_s) {
-  using namespace fires::pen;
+motion::PenMotion drawing_motion(double duration_s) {
+  using namespace fires::motion;
   MotionBuilder b(pose_from_axis({0, 0.02, 0.7}, {0.2, -0.9, -0.4}, 0.2));
   b.hold(1.0);
   int k = 0;
@@ -156,32 +156,22 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--occlusion-every must exceed 1 s (0 = no occlusions)");
     if (!(imu_rate >= 10)) throw std::invalid_argument("--imu-rate must be at least 10 Hz");
     const vision::Rig rig = load_rig(o);
-    const auto method = triangulator::parse_method(o.method);
-    StereoRig srig(rig, o.seed, o.fps);
+    SimulatedRig srig(rig, o.seed, o.fps);
     const double fps = srig.fps();
     const double duration = static_cast<double>(o.frames) / fps + 1.0;
-    const pen::PenMotion motion =
-        o.trajectory.empty() ? drawing_motion(duration) : pen::PenMotion::from_spec(o.trajectory);
-    const pen::PenGeometry pg;
-    led_identifier::PenGeometry lg;
-    lg.tip_led_offset = pg.tip_led_offset;
-    lg.d1 = pg.d1;
-    lg.d2 = pg.d2;
-    lg.d3 = pg.d3;
-    const led_identifier::TipTable table(lg);
-    stereo_matcher::MatcherParams mp;
-    if (rig.is_wiimote()) {
-      mp.max_epipolar_px = 6;
-      mp.sigma_floor_px = 0.5;
-    }
-    FrontEnd fe(srig.geometry(), method, mp, o.align);
+    const motion::PenMotion motion =
+        o.trajectory.empty() ? drawing_motion(duration) : motion::PenMotion::from_spec(o.trajectory);
+    const motion::PenGeometry pg;
+    led_identifier::LedIdentifier identifier(identifier_params(pg, fit_name));
+    FrontEnd fe(srig.geometry(), matcher_params(o, rig), triangulator_params(o));
 
-    pen::ImuModelConfig ic;
+    firmware_sim::ImuModelConfig ic;
     ic.seed = o.seed;
-    pen::ImuModel imu(ic);
+    firmware_sim::ImuModel imu(ic);
     const pen_driver::ImuScales scales;
-    kalman_fuser::FuserParams fp;
-    fp.imu_position = ic.imu_position;
+    kalman_fuser::Params kp;
+    kp.filter.imu_position = ic.imu_position;
+    const kalman_fuser::FuserParams& fp = kp.filter;
     kalman_fuser::PenFuser fuser(fp);
 
     const double spans[] = {0.1, 0.2, 0.3, 0.45};
@@ -202,7 +192,7 @@ int main(int argc, char** argv) {
     std::optional<Eigen::Vector3d> last_dir, last_tip;
     std::uint64_t imu_k = 0;
     // Strokes (draw button of the scripted motion) through the curve smoother.
-    curve_smoother::SmootherParams sp;
+    curve_smoother::SmootherParams sp;  // the node's defaults, with the flags applied
     sp.window_s = window;
     sp.span_length = span;
     sp.min_confidence = min_confidence;
@@ -232,7 +222,7 @@ int main(int argc, char** argv) {
       const CameraBlobs br = srig.observe(1, static_cast<std::uint64_t>(k), em[1]);
       const Eigen::Vector3d prior_dir = last_dir ? *last_dir : Eigen::Vector3d(0, -1, 0);
       const auto res =
-          fe.process(bl, br, stereo_matcher::OrderPrior{prior_dir, last_tip ? *last_tip : Eigen::Vector3d(0, 0, 0.7)});
+          fe.process(bl, br, vision::OrderPrior{prior_dir, last_tip ? *last_tip : Eigen::Vector3d(0, 0, 0.7)});
       const double t_ref = ns_to_s(res.t_ref_ns - 1'000'000'000);
       // The IMU samples up to the frame instant (the fuser orders them itself).
       while (imu_k * imu_dt <= t_ref + 0.02) {
@@ -245,21 +235,15 @@ int main(int argc, char** argv) {
         fuser.add_imu(in);
         ++imu_k;
       }
-      const auto id = led_identifier::identify(res.candidates, lg, {}, prior_dir);
+      const led_identifier::Pose pose = identifier.process({res.t_ref_ns, res.candidates, prior_dir});
+      const auto& id = pose.id;
       kalman_fuser::VisionInput v;
       v.t = t_ref;
-      v.valid = id.visible >= 2;
+      v.valid = pose.valid;
+      // v.confidence stays 1 as this experiment always had it (the node chain passes the identifier's
+      // confidence, which the fuser hands on to the curve fit's weights).
       if (v.valid) {
-        std::array<std::optional<Eigen::Vector3d>, 4> pos;
-        std::array<Eigen::Matrix3d, 4> cov;
-        for (int a = 0; a < 4; ++a) {
-          cov[static_cast<std::size_t>(a)] = Eigen::Matrix3d::Identity() * 1e-6;
-          const int ci = id.candidate[static_cast<std::size_t>(a)];
-          if (ci < 0) continue;
-          pos[static_cast<std::size_t>(a)] = res.candidates[static_cast<std::size_t>(ci)].position;
-          cov[static_cast<std::size_t>(a)] = res.candidates[static_cast<std::size_t>(ci)].covariance;
-        }
-        const auto est = led_identifier::estimate_tip(pos, cov, table, led_identifier::parse_direction_fit(fit_name));
+        const auto& est = pose.tip;
         v.tip = est.tip;
         v.direction = est.direction;
         v.tip_cov = est.covariance;

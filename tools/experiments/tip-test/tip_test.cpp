@@ -29,28 +29,18 @@ int main(int argc, char** argv) {
     return rc;
   try {
     const vision::Rig rig = load_rig(o);
-    const auto method = triangulator::parse_method(o.method);
+    const auto method = vision::parse_triangulation_method(o.method);
     const auto fit = led_identifier::parse_direction_fit(fit_name);
-    StereoRig srig(rig, o.seed, o.fps);
+    SimulatedRig srig(rig, o.seed, o.fps);
     const double fps = srig.fps();
-    const pen::PenGeometry pg;  // tip LED at the tip (§7.1)
-    led_identifier::PenGeometry lg;
-    lg.tip_led_offset = pg.tip_led_offset;
-    lg.d1 = pg.d1;
-    lg.d2 = pg.d2;
-    lg.d3 = pg.d3;
-    const led_identifier::TipTable table(lg);
+    const motion::PenGeometry pg;  // tip LED at the tip (§7.1)
+    led_identifier::LedIdentifier identifier(identifier_params(pg, fit_name));
+    const led_identifier::TipTable& table = identifier.table();
     const double centre = 0.25 * (0 + pg.d1 + (pg.d1 + pg.d2) + (pg.d1 + pg.d2 + pg.d3));
-    const pen::PenMotion motion = o.trajectory.empty()
-                                      ? volume_motion(o.seed, static_cast<double>(o.frames) / fps + 2.0, centre)
-                                      : pen::PenMotion::from_spec(o.trajectory);
-    stereo_matcher::MatcherParams mp;
-    if (rig.is_wiimote()) {
-      mp.max_epipolar_px = 6;
-      mp.sigma_floor_px = 0.5;
-    }
-    FrontEnd fe(srig.geometry(), method, mp, o.align);
-    led_identifier::IdentifierParams ip;
+    const motion::PenMotion motion = o.trajectory.empty()
+                                         ? volume_motion(o.seed, static_cast<double>(o.frames) / fps + 2.0, centre)
+                                         : motion::PenMotion::from_spec(o.trajectory);
+    FrontEnd fe(srig.geometry(), matcher_params(o, rig), triangulator_params(o));
 
     auto groups = depth_groups();
     auto groups_led = depth_groups();  // thesis-style: against the triangulated tip LED
@@ -67,7 +57,7 @@ int main(int argc, char** argv) {
       prog.tick(k);
       std::array<std::vector<Eigen::Vector3d>, 2> em;
       for (int c = 0; c < 2; ++c) {
-        const pen::PenState s = motion.at(ns_to_s(srig.mid_ns(c, static_cast<std::uint64_t>(k)) - 1'000'000'000));
+        const motion::PenState s = motion.at(ns_to_s(srig.mid_ns(c, static_cast<std::uint64_t>(k)) - 1'000'000'000));
         const auto L = s.leds(pg);
         em[static_cast<std::size_t>(c)].assign(L.begin(), L.end());
       }
@@ -76,8 +66,9 @@ int main(int argc, char** argv) {
       const Eigen::Vector3d up(0, -1, 0);
       const auto prior_dir = last_dir ? *last_dir : up;
       const auto res =
-          fe.process(bl, br, stereo_matcher::OrderPrior{prior_dir, last_tip ? *last_tip : Eigen::Vector3d(0, 0, 0.8)});
-      const auto id = led_identifier::identify(res.candidates, lg, ip, prior_dir);
+          fe.process(bl, br, vision::OrderPrior{prior_dir, last_tip ? *last_tip : Eigen::Vector3d(0, 0, 0.8)});
+      const led_identifier::Pose pose = identifier.process({res.t_ref_ns, res.candidates, prior_dir});
+      const auto& id = pose.id;
       last_dir.reset();
       bool vis = true;
       for (int c = 0; c < 2; ++c)
@@ -92,10 +83,9 @@ int main(int argc, char** argv) {
         cov[static_cast<std::size_t>(a)] = res.candidates[static_cast<std::size_t>(ci)].covariance;
       }
       last_tip.reset();
-      if (id.visible >= 2) {
-        const auto e = led_identifier::estimate_tip(pos, cov, table, fit);
-        last_dir = e.direction;
-        last_tip = e.tip;
+      if (pose.valid) {
+        last_dir = pose.tip.direction;
+        last_tip = pose.tip.tip;
       }
       if (!vis) {
         ++not_visible;
@@ -108,7 +98,7 @@ int main(int argc, char** argv) {
         ++not_identified;
         continue;
       }
-      const pen::PenState s_ref = motion.at(ns_to_s(res.t_ref_ns - 1'000'000'000));
+      const motion::PenState s_ref = motion.at(ns_to_s(res.t_ref_ns - 1'000'000'000));
       const auto truth = s_ref.leds(pg);
       const int g = group_of(groups, truth[0].z());
       if (g < 0) continue;

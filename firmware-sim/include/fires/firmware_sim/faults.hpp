@@ -1,4 +1,4 @@
-// fires/pen/faults.hpp — link fault injection for the simulated pen (deterministic per seed).
+// fires/firmware_sim/faults.hpp — link fault injection for the simulated pen (deterministic per seed).
 //
 // Faults act on the packet stream in transmission order, each with its own seeded generator so
 // enabling one fault never changes the decisions of another:
@@ -16,9 +16,9 @@
 #include <random>
 #include <vector>
 
-#include "fires/pen/protocol.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 struct FaultConfig {
   double drop_rate = 0;
@@ -81,4 +81,4 @@ class FaultInjector {
   int burst_id_ = 0;
 };
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

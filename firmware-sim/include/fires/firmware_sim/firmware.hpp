@@ -1,4 +1,4 @@
-// fires/pen/firmware.hpp — the smart pen's power/streaming state machine (thesis App. B).
+// fires/firmware_sim/firmware.hpp — the smart pen's power/streaming state machine (thesis App. B).
 //
 //   Off ──press──> Init (green LED blinks fast, `init_s`) ──> Idle (green on)
 //   Idle ──'=' BT_START──> Streaming (green blinks slowly) ──':' BT_STOP──> Idle
@@ -16,7 +16,7 @@
 #include <limits>
 #include <string>
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 enum class PowerState { Off, Init, Idle, Streaming };
 enum class Led { Off, BlinkFast, On, BlinkSlow };
@@ -77,4 +77,4 @@ class Firmware {
   std::function<void(const Transition&)> cb_;
 };
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

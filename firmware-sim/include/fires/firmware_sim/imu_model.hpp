@@ -1,6 +1,6 @@
-// fires/pen/imu_model.hpp — the smart pen's inertial sensors (thesis App. B, docs/architecture.md §6).
+// fires/firmware_sim/imu_model.hpp — the smart pen's inertial sensors (thesis App. B, docs/architecture.md §6).
 //
-// From the pen's kinematic state (fires/pen/motion.hpp) the model computes what ideal sensors
+// From the pen's kinematic state (fires/motion/motion.hpp) the model computes what ideal sensors
 // at `imu_position` inside the pen measure, in the pen frame:
 //   accelerometer  f = Rᵀ (a_imu − g)      specific force, gravity included (at rest: 1 g "up")
 //   gyroscope      ω_b = Rᵀ ω              body angular rate
@@ -19,10 +19,10 @@
 
 #include <Eigen/Core>
 
-#include "fires/pen/motion.hpp"
-#include "fires/pen/protocol.hpp"
+#include "fires/motion/motion.hpp"
+#include "fires/firmware_sim/protocol.hpp"
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 /// Signed axis permutation: sensor axis i reads sign[i] × pen axis index[i].
 struct AxisMap {
@@ -47,12 +47,12 @@ struct SensorSpec {
 
 struct ImuModelConfig {
   /// Gravity in the world frame, m/s² (camera frame: y points down).
-  Eigen::Vector3d gravity{0, kStandardGravity, 0};
+  Eigen::Vector3d gravity{0, motion::kStandardGravity, 0};
   /// Earth magnetic field in the world frame, T (44 µT down, 20 µT along the view direction).
   Eigen::Vector3d earth_field{0, 44e-6, 20e-6};
   /// Sensor position in the pen frame, m.
   Eigen::Vector3d imu_position{0.09, 0, 0};
-  SensorSpec accel{kStandardGravity / 1024.0, -2048, 2047, 0.02, {0.02, -0.01, 0.015}, {}};
+  SensorSpec accel{motion::kStandardGravity / 1024.0, -2048, 2047, 0.02, {0.02, -0.01, 0.015}, {}};
   SensorSpec gyro{0.070 * 3.141592653589793 / 180.0, -28571, 28571, 0.004, {0.01, -0.005, 0.008}, {}};
   SensorSpec mag{1e-7, -10000, 10000, 0.25e-6, {1.0e-6, -0.5e-6, 0.8e-6}, {}};
   std::uint64_t seed = 1;
@@ -71,7 +71,7 @@ class ImuModel {
   explicit ImuModel(ImuModelConfig config);
   const ImuModelConfig& config() const { return cfg_; }
   /// Ideal measurements for a pen state.
-  ImuTruth truth(const PenState& s) const;
+  ImuTruth truth(const motion::PenState& s) const;
   /// Noisy, biased, quantised, saturated counts (draws from the model's seeded generator).
   ImuCounts measure(const ImuTruth& t);
   /// Counts of one sensor for a given SI value without noise (pen axes in, sensor axes out).
@@ -84,4 +84,4 @@ class ImuModel {
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

@@ -1,4 +1,4 @@
-// fires/pen/protocol.hpp — the smart pen's wire format, firmware side (thesis App. B, docs/architecture.md §6).
+// fires/firmware_sim/protocol.hpp — the smart pen's wire format, firmware side (thesis App. B, docs/architecture.md §6).
 //
 // Serial 230400 8N1. Host → pen: single ASCII bytes '=' (BT_START) and ':' (BT_STOP).
 // Pen → host, 22-byte packets, sensor words int16 little-endian:
@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace fires::pen {
+namespace fires::firmware_sim {
 
 inline constexpr std::size_t kPacketSize = 22;
 inline constexpr std::uint8_t kSync = 0x20;
@@ -65,4 +65,4 @@ inline Packet encode_button_packet(std::uint8_t counter, std::uint8_t buttons) {
   return p;
 }
 
-}  // namespace fires::pen
+}  // namespace fires::firmware_sim

@@ -1,4 +1,4 @@
-// fires/pen/motion.hpp — the scripted pen motion shared by the firmware simulator (IMU) and the
+// fires/motion/motion.hpp — the scripted pen motion shared by the firmware simulator (IMU) and the
 // synthetic stereo cameras (images), so both describe one and the same movement.
 //
 // A PenMotion is a timeline of segments (hold, minimum-jerk line, circle, figure-eight,
@@ -10,7 +10,7 @@
 // metres, seconds, radians. Pen frame: origin at the tip, +x along the pen axis toward the LEDs.
 // `orientation` rotates pen-frame vectors into the world frame.
 //
-//   using namespace fires::pen;
+//   using namespace fires::motion;
 //   PenMotion m = MotionBuilder(pose_from_axis({0, 0, 0.5}, {0.2, -0.9, -0.4}, 0.0))
 //                     .hold(0.5)
 //                     .circle({.center = {0, 0, 0.5}, .radius = 0.05, .normal = {0, 0, 1}, .period_s = 2}, true)
@@ -39,7 +39,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace fires::pen {
+namespace fires::motion {
 
 /// Standard gravity, m/s².
 inline constexpr double kStandardGravity = 9.80665;
@@ -257,4 +257,4 @@ struct MotionClock {
   std::int64_t to_ns(double t) const { return origin_ns + static_cast<std::int64_t>(t / time_scale * 1e9); }
 };
 
-}  // namespace fires::pen
+}  // namespace fires::motion

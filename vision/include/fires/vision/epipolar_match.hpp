@@ -1,4 +1,4 @@
-// fires/stereo_matcher/match.hpp — left/right blob correspondences (thesis §4: "the projected
+// fires/vision/epipolar_match.hpp — left/right blob correspondences (thesis §4: "the projected
 // led image points of both cameras are first matched and then triangulated"; "the pen
 // orientation is estimated and used by the matching process to correctly order the image
 // points on the camera plane").
@@ -24,9 +24,9 @@
 
 #include <Eigen/Core>
 
-#include "fires/triangulator/stereo_geometry.hpp"
+#include "fires/vision/stereo_rig.hpp"
 
-namespace fires::stereo_matcher {
+namespace fires::vision {
 
 struct BlobObs {
   Eigen::Vector2d px = Eigen::Vector2d::Zero();
@@ -75,16 +75,15 @@ struct Match {
 };
 
 /// All candidate pairs, sorted by cost. Blobs that cannot be undistorted are skipped.
-std::vector<Match> match(const triangulator::StereoGeometry& g, const std::vector<BlobObs>& left,
-                         const std::vector<BlobObs>& right, const MatcherParams& p,
-                         const std::optional<OrderPrior>& prior = std::nullopt);
+std::vector<Match> match(const StereoRig& g, const std::vector<BlobObs>& left, const std::vector<BlobObs>& right,
+                         const MatcherParams& p, const std::optional<OrderPrior>& prior = std::nullopt);
 
 /// Ranks of the points along `dir` (0 = smallest projection). Ties keep input order.
 std::vector<int> rank_along(const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& dir);
 
 /// The pen's image direction in a camera (unit, pixels) from a prior; std::nullopt when the
 /// segment does not project (behind the camera) or is seen end-on (< 1e-6 px).
-std::optional<Eigen::Vector2d> image_direction(const triangulator::CameraModel& cam, const Eigen::Matrix3d& R,
+std::optional<Eigen::Vector2d> image_direction(const CameraModel& cam, const Eigen::Matrix3d& R,
                                                const Eigen::Vector3d& T, const OrderPrior& prior);
 
-}  // namespace fires::stereo_matcher
+}  // namespace fires::vision

@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "fires/vision/calibration.hpp"
 #include "fires/vision/camera_model.hpp"
+#include "fires/vision/stereo_rig.hpp"
 
 namespace fires::vision {
 
@@ -68,6 +68,8 @@ struct WiimoteModel {
 
 struct RigCamera {
   CameraModel model;
+  /// Where the camera sits: world → camera.
+  Pose pose;
   /// Exposure start offset relative to the frame clock, in frames (desynchronisation, §4.1.3).
   double exposure_offset_frames = 0;
   /// Seed of this camera's noise generator.
@@ -91,10 +93,10 @@ struct Rig {
   std::size_t camera_index(const std::string& name) const;
   const RigCamera& camera(const std::string& name) const { return cameras[camera_index(name)]; }
 
-  /// The calibration a perfect calibration of this rig would produce (first two cameras:
-  /// left, right), with E, F, rectification and RMS 0. Throws std::invalid_argument when the
-  /// rig has fewer than two cameras.
-  StereoCalibration ideal_calibration() const;
+  /// The stereo rig a perfect calibration of this rig would produce (first two cameras: left,
+  /// right, expressed in the left camera's frame), with its rectification and RMS 0. Throws
+  /// std::invalid_argument when the rig has fewer than two cameras.
+  StereoRig ideal_calibration() const;
 
   /// Reads a rig file. Throws std::invalid_argument "FILE:LINE: problem".
   static Rig load(const std::string& path);

@@ -24,8 +24,8 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "fires/vision/calibration.hpp"
 #include "fires/vision/rig.hpp"
+#include "fires/vision/stereo_rig.hpp"
 
 namespace fires::vision {
 
@@ -66,8 +66,8 @@ struct CalibrationView {
 std::vector<BoardPose> synthetic_board_poses(const Rig& rig, const CalibrationPattern& p, int count,
                                              std::uint64_t seed);
 
-/// Renders what `cam` sees of the board (sensor noise from `sensor` unless noise = false).
-cv::Mat render_board(const CameraModel& cam, const SensorModel& sensor, const CalibrationPattern& p,
+/// Renders what `cam` (at its pose) sees of the board (sensor noise from `sensor` unless noise = false).
+cv::Mat render_board(const RigCamera& cam, const SensorModel& sensor, const CalibrationPattern& p,
                      const BoardPose& pose, std::uint64_t seed, bool noise = true);
 
 /// Synthetic views of the rig's first two cameras ("view_00", ...).
@@ -83,7 +83,7 @@ struct RejectedView {
 };
 
 struct StereoCalibrationResult {
-  StereoCalibration cal;
+  StereoRig cal;
   std::vector<std::string> used;
   std::vector<RejectedView> rejected;
   /// RMS reprojection error per used view (stereo), px.

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "fires/vision/rig.hpp"
 #include "fires/vision/spot_renderer.hpp"
 #include "fires/vision/synthetic_scene.hpp"
@@ -52,36 +52,37 @@ class SyntheticCamera {
     std::int64_t mid_ns = 0;
     double exposure_s = 0;
     /// Pen at the exposure mid-point.
-    pen::PenState state;
+    motion::PenState state;
     /// What every camera of the rig sees of the scene at that instant (index = rig camera);
     /// views[camera()] is what was rendered.
     std::vector<CameraView> views;
   };
 
   /// Throws std::invalid_argument for a camera index outside the rig or blur_samples < 1.
-  SyntheticCamera(const Rig& rig, std::size_t camera, Scene scene, pen::PenMotion motion, pen::MotionClock clock,
+  SyntheticCamera(const Rig& rig, std::size_t camera, Scene scene, motion::PenMotion motion, motion::MotionClock clock,
                   int blur_samples = 1);
 
   const Rig& rig() const { return rig_; }
   std::size_t camera() const { return camera_; }
   const CameraModel& model() const { return rig_.cameras[camera_].model; }
+  const Pose& pose() const { return rig_.cameras[camera_].pose; }
   const FrameClock& clock() const { return frame_clock_; }
-  const pen::MotionClock& motion_clock() const { return motion_clock_; }
+  const motion::MotionClock& motion_clock() const { return motion_clock_; }
   const Scene& scene() const { return scene_; }
 
   /// Scene state of frame k without rendering.
   Frame frame(std::uint64_t k) const;
   /// Spots of frame k in this camera (motion blur samples included).
   std::vector<Spot> spots(const Frame& f) const;
-  /// Renders frame k into out (model().intr.width × height bytes, rows `stride` apart).
+  /// Renders frame k into out (model().width × height bytes, rows `stride` apart).
   Frame render(std::uint64_t k, std::uint8_t* out, int stride, bool noise = true);
 
  private:
   Rig rig_;
   std::size_t camera_;
   Scene scene_;
-  pen::PenMotion motion_;
-  pen::MotionClock motion_clock_;
+  motion::PenMotion motion_;
+  motion::MotionClock motion_clock_;
   FrameClock frame_clock_;
   int blur_samples_;
   SpotRenderer renderer_;

@@ -1,5 +1,5 @@
 // fires/vision/synthetic_scene.hpp — what each camera of a simulated rig sees of the pen and its
-// surroundings: the four IR LEDs (shared pen-motion model, firmware-sim/include/fires/pen/
+// surroundings: the four IR LEDs (shared pen-motion model, motion/include/fires/motion/
 // motion.hpp), specular reflections of LEDs on planar surfaces, static lamps, and spherical
 // occluders; LEDs can also face away from a camera (emission cone).
 //
@@ -26,7 +26,7 @@
 
 #include <Eigen/Core>
 
-#include "fires/pen/motion.hpp"
+#include "fires/motion/motion.hpp"
 #include "fires/vision/camera_model.hpp"
 #include "fires/vision/rig.hpp"
 #include "fires/vision/spot_renderer.hpp"
@@ -59,7 +59,7 @@ struct Occluder {
 };
 
 struct Scene {
-  pen::PenGeometry pen;
+  motion::PenGeometry pen;
   LedEmission emission;
   std::vector<Lamp> lamps;
   std::vector<Reflection> reflections;
@@ -93,10 +93,10 @@ struct CameraView {
   std::uint8_t visible = 0;
 };
 
-/// Projects the scene with the pen in `state` into `cam` using the spot model (σ ∝ 1/depth,
-/// flux ∝ 1/range²).
-CameraView view_scene(const CameraModel& cam, const SpotModel& spot_model, const Scene& scene,
-                      const pen::PenState& state);
+/// Projects the scene with the pen in `state` into `cam` placed at `pose` using the spot model
+/// (σ ∝ 1/depth, flux ∝ 1/range²).
+CameraView view_scene(const CameraModel& cam, const Pose& pose, const SpotModel& spot_model, const Scene& scene,
+                      const motion::PenState& state);
 
 /// True when the segment from `from` to `to` passes through an occluder.
 bool occluded(const Scene& scene, const Eigen::Vector3d& from, const Eigen::Vector3d& to);

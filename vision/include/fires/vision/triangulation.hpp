@@ -1,4 +1,4 @@
-// fires/triangulator/triangulate.hpp — stereo triangulation of one point (thesis §4.1.1).
+// fires/vision/triangulation.hpp — stereo triangulation of one point (thesis §4.1.1).
 //
 // Three methods on undistorted normalised image coordinates m_l = (u_l, v_l, 1),
 // m_r = (u_r, v_r, 1) and the extrinsics X_r = R·X_l + T (C_r = −Rᵀ T):
@@ -22,19 +22,19 @@
 
 #include <Eigen/Core>
 
-#include "fires/triangulator/stereo_geometry.hpp"
+#include "fires/vision/stereo_rig.hpp"
 
-namespace fires::triangulator {
+namespace fires::vision {
 
-enum class Method { DepthLeastSquares, Linear, Midpoint };
+enum class TriangulationMethod { DepthLeastSquares, Linear, Midpoint };
 
-/// "depth-ls" | "linear" | "midpoint" → Method; throws std::invalid_argument otherwise.
-Method parse_method(std::string_view name);
-const char* method_name(Method m);
+/// "depth-ls" | "linear" | "midpoint" → TriangulationMethod; throws std::invalid_argument otherwise.
+TriangulationMethod parse_triangulation_method(std::string_view name);
+const char* triangulation_method_name(TriangulationMethod m);
 
 /// The 3D point (world = left frame) seen at normalised coordinates ml (left) and mr (right).
 /// std::nullopt when the rays are (numerically) parallel, i.e. the point is at infinity.
-std::optional<Eigen::Vector3d> triangulate_normalised(Method method, const Eigen::Vector2d& ml,
+std::optional<Eigen::Vector3d> triangulate_normalised(TriangulationMethod method, const Eigen::Vector2d& ml,
                                                       const Eigen::Vector2d& mr, const Eigen::Matrix3d& R,
                                                       const Eigen::Vector3d& T);
 
@@ -59,6 +59,6 @@ struct TriangulatedPoint {
 /// Undistorts both centroids, triangulates with `method`, and computes reprojection error and
 /// covariance. std::nullopt when a centroid cannot be undistorted or the rays are parallel.
 /// Points behind a camera are returned (negative depth) so the caller can reject them.
-std::optional<TriangulatedPoint> triangulate(const StereoGeometry& g, Method method, const PixelPair& obs);
+std::optional<TriangulatedPoint> triangulate(const StereoRig& g, TriangulationMethod method, const PixelPair& obs);
 
-}  // namespace fires::triangulator
+}  // namespace fires::vision

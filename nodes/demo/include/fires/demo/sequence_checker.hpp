@@ -1,4 +1,4 @@
-// sequence_checker.hpp — verifies that a stream of sequence numbers is complete and ordered.
+// fires/demo/sequence_checker.hpp — verifies that a stream of sequence numbers is complete and ordered.
 // Used by the demo sink and by tests to prove zero loss end to end.
 #pragma once
 

@@ -39,7 +39,7 @@ Eigen::Vector2d pitch_roll_rates(const Eigen::Vector3d& omega_pen, double pitch,
 double pitch_of_axis(const Eigen::Vector3d& axis, const Eigen::Vector3d& up);
 
 /// Pen orientation (pen frame → world) with axis `axis` and roll `roll` about it, in the
-/// convention of fires::pen::pose_from_axis (roll 0: pen +z in the vertical plane through the
+/// convention of fires::motion::pose_from_axis (roll 0: pen +z in the vertical plane through the
 /// axis, on the up side). For a vertical axis roll is measured from an arbitrary horizontal z.
 Eigen::Quaterniond orientation_from_axis(const Eigen::Vector3d& axis, double roll, const Eigen::Vector3d& up);
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-namespace fires::pen {
+namespace fires::pen_sim {
 
 /// Termios of the slave as the host configured it.
 struct LineSettings {
@@ -44,4 +44,4 @@ class PtyPort {
   std::string slave_, link_;
 };
 
-}  // namespace fires::pen
+}  // namespace fires::pen_sim

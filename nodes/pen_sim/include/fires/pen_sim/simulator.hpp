@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "fires/pen/faults.hpp"
-#include "fires/pen/firmware.hpp"
-#include "fires/pen/imu_model.hpp"
-#include "fires/pen/motion.hpp"
-#include "pty_port.hpp"
+#include "fires/firmware_sim/faults.hpp"
+#include "fires/firmware_sim/firmware.hpp"
+#include "fires/firmware_sim/imu_model.hpp"
+#include "fires/motion/motion.hpp"
+#include "fires/pen_sim/pty_port.hpp"
 
-namespace fires::pen {
+namespace fires::pen_sim {
 
 struct SimConfig {
   std::string motion = "figure-eight";
@@ -34,14 +34,14 @@ struct SimConfig {
   double duration_s = 0;
   /// Power-button presses: (time, hold) pairs, simulated seconds.
   std::vector<std::pair<double, double>> power_presses{{0.0, 0.2}};
-  FirmwareTiming timing;
-  FaultConfig faults;
+  firmware_sim::FirmwareTiming timing;
+  firmware_sim::FaultConfig faults;
   /// Simulated times at which the link drops (pty master closed); it reappears after reappear_after_s.
   std::vector<double> disconnect_at;
   double reappear_after_s = 1.0;
   /// Pace bytes at 230400 baud (23040 bytes/s) like the pen's UART.
   bool baud_limit = true;
-  ImuModelConfig imu;
+  firmware_sim::ImuModelConfig imu;
   /// CLOCK_MONOTONIC ns of motion time 0 (0 = the graph's start epoch in node mode, else when the
   /// simulator starts). The synthetic cameras use the same epoch, so both see one motion.
   std::int64_t motion_origin_ns = 0;
@@ -55,10 +55,10 @@ struct ImuRecord {
   double t = 0;  // simulated time of the sample
   double motion_t = 0;
   std::int64_t sample_ns = 0;
-  PenState state;
-  ImuTruth truth;
-  ImuCounts counts;
-  PacketFate fate;
+  motion::PenState state;
+  firmware_sim::ImuTruth truth;
+  firmware_sim::ImuCounts counts;
+  firmware_sim::PacketFate fate;
 };
 
 struct SimSummary {
@@ -99,7 +99,7 @@ class Simulator {
   std::int64_t wall(double t) const { return start_ns_ + static_cast<std::int64_t>(t / cfg_.time_scale * 1e9); }
   double motion_t(double t) const { return t + motion_offset_; }
   void log_line(const std::string& json);
-  void transition(const Transition& tr);
+  void transition(const firmware_sim::Transition& tr);
   void update_link(double t);
   void update_host(double t);
   void emit_imu(double t);
@@ -111,10 +111,10 @@ class Simulator {
 
   SimConfig cfg_;
   Hooks hooks_;
-  PenMotion motion_;
-  ImuModel imu_;
-  Firmware fw_;
-  FaultInjector faults_;
+  motion::PenMotion motion_;
+  firmware_sim::ImuModel imu_;
+  firmware_sim::Firmware fw_;
+  firmware_sim::FaultInjector faults_;
   PtyPort pty_;
   std::FILE* log_ = nullptr;
   std::string log_tmp_;
@@ -155,4 +155,4 @@ class Simulator {
   SimSummary sum_;
 };
 
-}  // namespace fires::pen
+}  // namespace fires::pen_sim
