@@ -1,6 +1,9 @@
-# pen_sim: the simulated smart pen as a process (fires_pen_sim): the firmware simulation of
-# firmware-sim/ behind a pseudo-terminal, UART pacing, link drops and the ground-truth log, driven
-# by an external event loop.
-add_library(fires_pen_sim STATIC src/simulator.cpp src/pty_port.cpp)
+# pen_sim: the simulated smart pen as a process — the stage fires_pen_sim (Params of every option,
+# the Simulator: the firmware simulation of firmware-sim/ behind a pseudo-terminal, UART pacing,
+# link drops and the ground-truth log, driven by an external event loop) and fires-pen-sim
+# (stand-alone or as a graph node).
+add_library(fires_pen_sim STATIC src/simulator.cpp src/pty_port.cpp src/pen_sim.cpp)
 target_include_directories(fires_pen_sim PUBLIC include)
 target_link_libraries(fires_pen_sim PUBLIC fires_firmware_sim fires_motion)
+
+fires_doctest(test_pen_sim SOURCES tests/test_pen_sim.cpp LIBS fires_pen_sim TIMEOUT 60 LABELS pen)
