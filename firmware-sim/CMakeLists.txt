@@ -10,4 +10,4 @@ fires_doctest(test_firmware_sim SOURCES tests/test_firmware.cpp tests/test_imu_m
 
 # The simulator process (until its wiring moves to nodes/pen_sim).
 add_executable(fires-pen-sim src/sim_main.cpp)
-target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_graph CLI11::CLI11)
+target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_runtime fires_graph_file CLI11::CLI11)

@@ -9,7 +9,7 @@ add_library(fires_vision STATIC
 target_include_directories(fires_vision PUBLIC include)
 target_compile_definitions(fires_vision PRIVATE FIRES_CONFIG_SOURCE_DIR="${CMAKE_SOURCE_DIR}/config")
 target_link_libraries(fires_vision PUBLIC Eigen3::Eigen opencv_core fires_motion
-  PRIVATE opencv_calib3d opencv_imgproc yaml-cpp fires_yaml_context)
+  PRIVATE opencv_calib3d opencv_imgproc yaml-cpp fires_yaml)
 
 add_library(fires_vision_io STATIC src/v4l2_capture.cpp src/file_source.cpp src/wiimote_device.cpp)
 target_include_directories(fires_vision_io PUBLIC include)

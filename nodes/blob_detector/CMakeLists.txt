@@ -7,4 +7,4 @@ target_link_libraries(fires_blob_detector PUBLIC fires_vision)
 fires_doctest(test_blob_detector_stage SOURCES tests/test_blob_detector_stage.cpp LIBS fires_blob_detector TIMEOUT 60 LABELS vision)
 
 add_executable(fires-blob-detector blob_detector_main.cpp)
-target_link_libraries(fires-blob-detector PRIVATE fires_graph fires_blob_detector)
+target_link_libraries(fires-blob-detector PRIVATE fires_runtime fires_graph_file fires_blob_detector)

@@ -8,4 +8,4 @@ target_link_libraries(fires_camera_capture PUBLIC fires_vision fires_vision_io f
 fires_doctest(test_camera_capture SOURCES tests/test_camera_capture.cpp LIBS fires_camera_capture TIMEOUT 60 LABELS vision)
 
 add_executable(fires-camera-capture camera_capture_main.cpp)
-target_link_libraries(fires-camera-capture PRIVATE fires_graph fires_camera_capture)
+target_link_libraries(fires-camera-capture PRIVATE fires_runtime fires_graph_file fires_camera_capture)

@@ -9,6 +9,6 @@ target_link_libraries(fires_curve_smoother PUBLIC Eigen3::Eigen)
 fires_doctest(test_curve_smoother SOURCES tests/test_smoother.cpp tests/test_curve_smoother.cpp LIBS fires_curve_smoother TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-curve-smoother curve_smoother_main.cpp)
-target_link_libraries(fires-curve-smoother PRIVATE fires_graph fires_curve_smoother)
+target_link_libraries(fires-curve-smoother PRIVATE fires_runtime fires_graph_file fires_curve_smoother)
 add_executable(fires-curve-recorder curve_recorder_main.cpp)
-target_link_libraries(fires-curve-recorder PRIVATE fires_graph nlohmann_json::nlohmann_json)
+target_link_libraries(fires-curve-recorder PRIVATE fires_runtime fires_graph_file nlohmann_json::nlohmann_json)

@@ -8,4 +8,4 @@ target_link_libraries(fires_kalman_fuser PUBLIC Eigen3::Eigen)
 fires_doctest(test_kalman_fuser SOURCES tests/test_fuser.cpp tests/test_kalman_fuser_params.cpp LIBS fires_kalman_fuser fires_motion TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-kalman-fuser kalman_fuser_main.cpp)
-target_link_libraries(fires-kalman-fuser PRIVATE fires_graph fires_kalman_fuser)
+target_link_libraries(fires-kalman-fuser PRIVATE fires_runtime fires_graph_file fires_kalman_fuser)

@@ -8,4 +8,4 @@ target_link_libraries(fires_led_identifier PUBLIC Eigen3::Eigen)
 fires_doctest(test_led_identifier SOURCES tests/test_identify.cpp tests/test_led_identifier.cpp LIBS fires_led_identifier fires_vision TIMEOUT 120 LABELS tracking)
 
 add_executable(fires-led-identifier led_identifier_main.cpp)
-target_link_libraries(fires-led-identifier PRIVATE fires_graph fires_led_identifier)
+target_link_libraries(fires-led-identifier PRIVATE fires_runtime fires_graph_file fires_led_identifier)

@@ -4,12 +4,14 @@
 #include <bit>
 #include <cmath>
 
-#include "fires/graph/node.hpp"
+#include "fires/graph_file/run_node.hpp"
 #include "fires/led_identifier/led_identifier.hpp"
 #include "fires/msgs/eigen.hpp"
+#include "fires/runtime/node.hpp"
 
 namespace {
 using namespace fires;
+using namespace fires::runtime;
 namespace m = fires::msgs;
 using msgs::to_eigen;
 using msgs::to_msg;
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
     else
       iface.param(name, field, doc);
   });
-  return run_node(argc, argv, iface, [](Node& node) {
+  return graph_file::run_node(argc, argv, iface, [](Node& node) {
     led_identifier::Params p;
     p.visit([&](const char* name, auto& field, const char*) {
       using T = std::decay_t<decltype(field)>;

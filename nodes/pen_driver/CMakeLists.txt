@@ -15,4 +15,4 @@ fires_doctest(test_pen_driver
   LIBS fires_pen_driver fires_firmware_sim TIMEOUT 60 LABELS pen)
 
 add_executable(fires-pen-driver pen_driver_main.cpp)
-target_link_libraries(fires-pen-driver PRIVATE fires_graph fires_pen_driver)
+target_link_libraries(fires-pen-driver PRIVATE fires_runtime fires_graph_file fires_pen_driver)

@@ -8,4 +8,4 @@ target_link_libraries(fires_stereo_matcher PUBLIC fires_vision Eigen3::Eigen)
 fires_doctest(test_stereo_matcher SOURCES tests/test_stereo_matcher.cpp LIBS fires_stereo_matcher TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-stereo-matcher stereo_matcher_main.cpp)
-target_link_libraries(fires-stereo-matcher PRIVATE fires_graph fires_stereo_matcher)
+target_link_libraries(fires-stereo-matcher PRIVATE fires_runtime fires_graph_file fires_stereo_matcher)

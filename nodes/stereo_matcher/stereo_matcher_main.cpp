@@ -5,13 +5,15 @@
 // fires/stereo_matcher/stereo_matcher.hpp.
 #include <cmath>
 
-#include "fires/graph/node.hpp"
+#include "fires/graph_file/run_node.hpp"
 #include "fires/msgs/eigen.hpp"
+#include "fires/runtime/node.hpp"
 #include "fires/stereo_matcher/stereo_matcher.hpp"
 
 namespace {
 
 using namespace fires;
+using namespace fires::runtime;
 namespace m = fires::msgs;
 using stereo_matcher::Side;
 
@@ -100,7 +102,7 @@ int main(int argc, char** argv) {
     else
       iface.param(name, field, doc);
   });
-  return run_node(argc, argv, iface, [](Node& node) {
+  return graph_file::run_node(argc, argv, iface, [](Node& node) {
     stereo_matcher::Params p;
     p.visit([&](const char* name, auto& field, const char*) {
       using T = std::decay_t<decltype(field)>;

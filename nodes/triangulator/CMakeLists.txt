@@ -7,4 +7,4 @@ target_link_libraries(fires_triangulator PUBLIC fires_vision)
 fires_doctest(test_triangulator SOURCES tests/test_triangulator.cpp LIBS fires_triangulator TIMEOUT 60 LABELS tracking)
 
 add_executable(fires-triangulator triangulator_main.cpp)
-target_link_libraries(fires-triangulator PRIVATE fires_graph fires_triangulator)
+target_link_libraries(fires-triangulator PRIVATE fires_runtime fires_graph_file fires_triangulator)

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fires/graph/node.hpp"
+#include "fires/graph_file/run_node.hpp"
 #include "fires/msgs/eigen.hpp"
+#include "fires/runtime/node.hpp"
 #include "fires/triangulator/triangulator.hpp"
 
 namespace {
 using namespace fires;
+using namespace fires::runtime;
 namespace m = fires::msgs;
 
 m::TriangulationMethod to_msg(vision::TriangulationMethod x) {
@@ -29,7 +31,7 @@ int main(int argc, char** argv) {
       .output<m::LedPoints3D>("points", "one point per candidate pair, world (left camera) frame; source_ns copied");
   triangulator::Params defaults;
   defaults.visit([&](const char* name, const auto& field, const char* doc) { iface.param(name, field, doc); });
-  return run_node(argc, argv, iface, [](Node& node) {
+  return graph_file::run_node(argc, argv, iface, [](Node& node) {
     triangulator::Params p;
     p.visit([&](const char* name, auto& field, const char*) {
       field = node.param<std::remove_reference_t<decltype(field)>>(name);

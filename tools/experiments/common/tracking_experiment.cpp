@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "fires/graph/clock.hpp"
+#include "fires/runtime/clock.hpp"
 #include "fires/vision/synthetic_camera.hpp"
 
 namespace fires::experiments {
@@ -385,7 +385,7 @@ int parse_options(int argc, char** argv, const std::string& name, const std::str
 }
 
 void Progress::tick(long done) {
-  const std::int64_t now = now_ns();
+  const std::int64_t now = runtime::now_ns();
   if (now - last_ns_ < 1'000'000'000) return;
   last_ns_ = now;
   std::fprintf(stderr, "%s: %ld/%ld\n", name_.c_str(), done, total_);
