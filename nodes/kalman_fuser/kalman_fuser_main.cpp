@@ -1,11 +1,13 @@
 // fires-kalman-fuser: fuses the vision pose with the pen's IMU (thesis §4.1.4, eqs. 4.18–4.21)
-// and dead-reckons the tip through short occlusions. One fused PenPose per vision pose. Wiring
-// only; the filters are in lib/.
+// and dead-reckons the tip through short occlusions. One fused PenPose per vision pose. Message ↔
+// struct conversion and wiring only; the stage is fires/kalman_fuser/kalman_fuser.hpp (PenFuser).
 #include <cmath>
 
 #include "fires/graph_file/run_node.hpp"
-#include "fires/kalman_fuser/pen_fuser.hpp"
+#include "fires/kalman_fuser/kalman_fuser.hpp"
 #include "fires/msgs/eigen.hpp"
+#include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 
 namespace {
 using namespace fires;
@@ -13,73 +15,21 @@ using namespace fires::runtime;
 namespace m = fires::msgs;
 using msgs::to_eigen;
 using msgs::to_msg;
-
-Eigen::Vector3d vec3_param(const Node& node, const std::string& name) {
-  const auto v = node.param<std::vector<double>>(name);
-  if (v.size() != 3) throw std::invalid_argument(name + " needs three numbers");
-  const Eigen::Vector3d e(v[0], v[1], v[2]);
-  if (!e.allFinite()) throw std::invalid_argument(name + " must be finite");
-  return e;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
-  const kalman_fuser::FuserParams d;
   NodeInterface iface(
       "kalman_fuser",
       "vision + IMU fusion of the pen pose (pitch/roll Kalman filter, IMU-aided tip filter, dead reckoning)");
   iface.input<m::PenPose>("vision", "vision pose per frame (LED identifier)")
       .input<m::ImuSample>("imu", "pen IMU samples (pen driver); without it the vision pose passes through", false)
       .output<m::PenPose>("pose",
-                          "fused pose per vision pose; source Fused, DeadReckoned (≤ max_dead_reckoning) or Vision")
-      .param("q_angle", d.orientation.q_angle, "pitch/roll filter: angle process noise density, rad²/s (Q_α)")
-      .param("q_rate", d.orientation.q_rate, "pitch/roll filter: rate random-walk density, (rad/s)²/s (Q_ω)")
-      .param("accel_noise", d.accel_noise, "accelerometer noise per sample, m/s² (R_a = (accel_noise/g)² + motion)")
-      .param("accel_dynamic_gain", d.accel_dynamic_gain,
-             "tilt variance added per (m/s²)² of estimated motion acceleration")
-      .param("gyro_noise", d.gyro_noise, "gyroscope noise per sample, rad/s")
-      .param("accel_error_psd", d.accel_error_psd, "tip filter: acceleration error density, m²/s³")
-      .param("gyro_psd", d.gyro_psd, "tip filter: gyro angle random walk, rad²/s")
-      .param("gyro_bias_psd", d.gyro_bias_psd, "tip filter: gyro bias random walk, (rad/s)²/s")
-      .param("gyro_bias_sd", d.gyro_bias_sd, "initial gyro bias uncertainty, rad/s")
-      .param("vision_centroid_floor", d.vision_centroid_floor, "added to the LED centroid covariance (R_v), m²")
-      .param("vision_axis_floor", d.vision_axis_floor, "added to the LED axis covariance, rad²")
-      .param("vision_pitch_floor", d.vision_pitch_floor, "added to the vision pitch variance, rad²")
-      .param("vision_gate", d.vision_gate,
-             "reject vision fixes whose normalised innovation (chi-square, 6 dof) exceeds this (0 = off)")
-      .param("vision_outlier", d.vision_outlier_m,
-             "... and whose LED centroid is farther than this from the prediction, m")
-      .param("max_dead_reckoning", d.max_dead_reckoning_s, "longest dead-reckoned span after the last vision fix, s")
-      .param("imu_timeout", d.imu_timeout_s, "the IMU counts as present when its last sample is at most this old, s")
-      .param("imu_time", "device", "IMU sample time: device (the driver's device-clock estimate) | host (receive time)")
-      .param("imu_position", std::vector<double>{0.09, 0, 0}, "IMU position in the pen frame, m")
-      .param("world_up", std::vector<double>{0, -1, 0}, "up in the world frame (gravity points the other way)")
-      .param("gravity", d.gravity, "gravity magnitude, m/s²");
+                          "fused pose per vision pose; source Fused, DeadReckoned (≤ max_dead_reckoning) or Vision");
+  declare_params<kalman_fuser::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    kalman_fuser::FuserParams p;
-    p.orientation.q_angle = node.param<double>("q_angle");
-    p.orientation.q_rate = node.param<double>("q_rate");
-    p.accel_noise = node.param<double>("accel_noise");
-    p.accel_dynamic_gain = node.param<double>("accel_dynamic_gain");
-    p.gyro_noise = node.param<double>("gyro_noise");
-    p.accel_error_psd = node.param<double>("accel_error_psd");
-    p.gyro_psd = node.param<double>("gyro_psd");
-    p.gyro_bias_psd = node.param<double>("gyro_bias_psd");
-    p.gyro_bias_sd = node.param<double>("gyro_bias_sd");
-    p.vision_centroid_floor = node.param<double>("vision_centroid_floor");
-    p.vision_axis_floor = node.param<double>("vision_axis_floor");
-    p.vision_pitch_floor = node.param<double>("vision_pitch_floor");
-    p.max_dead_reckoning_s = node.param<double>("max_dead_reckoning");
-    p.vision_gate = node.param<double>("vision_gate");
-    p.vision_outlier_m = node.param<double>("vision_outlier");
-    p.imu_timeout_s = node.param<double>("imu_timeout");
-    p.imu_position = vec3_param(node, "imu_position");
-    p.up = vec3_param(node, "world_up");
-    p.gravity = node.param<double>("gravity");
-    const auto imu_time = node.param<std::string>("imu_time");
-    if (imu_time != "device" && imu_time != "host") throw std::invalid_argument("imu_time must be device or host");
-    const bool device_time = imu_time == "device";
-    auto fuser = std::make_shared<kalman_fuser::PenFuser>(p);
+    const auto p = read_params<kalman_fuser::Params>(node);
+    const bool device_time = p.imu_time == "device";
+    auto fuser = std::make_shared<kalman_fuser::PenFuser>(p.filter);
     // Times in seconds from the first message keep full precision in the filters' doubles.
     auto base = std::make_shared<std::int64_t>(0);
     auto secs = [base](std::int64_t ns) {

@@ -8,6 +8,7 @@
 #include "fires/led_identifier/led_identifier.hpp"
 #include "fires/msgs/eigen.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 
 namespace {
 using namespace fires;
@@ -25,26 +26,9 @@ int main(int argc, char** argv) {
   iface.input<m::LedPoints3D>("points", "triangulated candidate points (triangulator)")
       .output<m::PenPose>("pose",
                           "vision pose per frame: tip, direction, visible LEDs, residual; valid = at least two LEDs");
-  led_identifier::Params defaults;
-  defaults.visit([&](const char* name, const auto& field, const char* doc) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Eigen::Vector3d>)
-      iface.param(name, std::vector<double>{field.x(), field.y(), field.z()}, doc);
-    else
-      iface.param(name, field, doc);
-  });
+  declare_params<led_identifier::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    led_identifier::Params p;
-    p.visit([&](const char* name, auto& field, const char*) {
-      using T = std::decay_t<decltype(field)>;
-      if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-        const auto v = node.param<std::vector<double>>(name);
-        if (v.size() != 3) throw std::invalid_argument(std::string(name) + " needs three numbers");
-        field = {v[0], v[1], v[2]};
-      } else {
-        field = node.param<T>(name);
-      }
-    });
-    auto stage = std::make_shared<led_identifier::LedIdentifier>(p);
+    auto stage = std::make_shared<led_identifier::LedIdentifier>(read_params<led_identifier::Params>(node));
     auto out = node.output<m::PenPose>("pose");
     node.on_message<m::LedPoints3D>("points", [stage, out](const Message<m::LedPoints3D>& msg) mutable {
       led_identifier::Frame f;

@@ -8,6 +8,7 @@
 #include "fires/graph_file/run_node.hpp"
 #include "fires/msgs/eigen.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 #include "fires/stereo_matcher/stereo_matcher.hpp"
 
 namespace {
@@ -95,25 +96,9 @@ int main(int argc, char** argv) {
           "imu", "IMU samples: the accelerometer pitch orders the LEDs when no pose is recent (optional)", false)
       .output<m::StereoMatches>(
           "matches", "candidate pairs with scores, both cameras at one instant; source_ns = the older frame's");
-  stereo_matcher::Params defaults;
-  defaults.visit([&](const char* name, const auto& field, const char* doc) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(field)>, Eigen::Vector3d>)
-      iface.param(name, std::vector<double>{field.x(), field.y(), field.z()}, doc);
-    else
-      iface.param(name, field, doc);
-  });
+  declare_params<stereo_matcher::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    stereo_matcher::Params p;
-    p.visit([&](const char* name, auto& field, const char*) {
-      using T = std::decay_t<decltype(field)>;
-      if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-        const auto v = node.param<std::vector<double>>(name);
-        if (v.size() != 3) throw std::invalid_argument(std::string(name) + " needs three finite numbers");
-        field = {v[0], v[1], v[2]};
-      } else {
-        field = node.param<T>(name);
-      }
-    });
+    const auto p = read_params<stereo_matcher::Params>(node);
     auto mt = std::make_shared<Matcher>(
         Matcher{stereo_matcher::StereoMatcher(p), node.output<m::StereoMatches>("matches"), {}});
     node.on_message<m::BlobList>("left", [mt](const auto& msg) { mt->on_blobs(Side::Left, msg); });

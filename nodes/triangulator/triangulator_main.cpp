@@ -7,6 +7,7 @@
 #include "fires/graph_file/run_node.hpp"
 #include "fires/msgs/eigen.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 #include "fires/triangulator/triangulator.hpp"
 
 namespace {
@@ -29,14 +30,9 @@ int main(int argc, char** argv) {
                       "3D LED points from the matched blob pairs: depth least squares, linear or midpoint");
   iface.input<m::StereoMatches>("matches", "candidate left/right pairs (stereo matcher)")
       .output<m::LedPoints3D>("points", "one point per candidate pair, world (left camera) frame; source_ns copied");
-  triangulator::Params defaults;
-  defaults.visit([&](const char* name, const auto& field, const char* doc) { iface.param(name, field, doc); });
+  declare_params<triangulator::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    triangulator::Params p;
-    p.visit([&](const char* name, auto& field, const char*) {
-      field = node.param<std::remove_reference_t<decltype(field)>>(name);
-    });
-    const auto stage = std::make_shared<triangulator::Triangulator>(p);
+    const auto stage = std::make_shared<triangulator::Triangulator>(read_params<triangulator::Params>(node));
     auto out = node.output<m::LedPoints3D>("points");
     node.on_message<m::StereoMatches>("matches", [stage, out](const Message<m::StereoMatches>& msg) mutable {
       std::vector<triangulator::Pair> pairs;

@@ -20,7 +20,7 @@ void CurveSmoother::on_event(Event e, std::uint8_t tool, std::int64_t t_ns) {
     case Event::SharpCorner: rec_.mark_sharp(); break;
     case Event::ToolSelected: tool_ = tool; break;
     case Event::Disconnected: rec_.end(t_ns); break;
-    case Event::Other: break;
+    default: break;  // ButtonsChanged, Connected and any newer kind
   }
 }
 

@@ -5,6 +5,8 @@
 //   pts.emplace_back(msgs::to_msg(p), msgs::to_cov3(covariance), ...);
 #pragma once
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "fires/msgs/messages.hpp"
@@ -25,6 +27,13 @@ inline Eigen::Matrix3d to_eigen(const Cov3& c) {
 }
 inline Vec2 to_msg(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 inline Vec3 to_msg(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+/// A range of Eigen::Vector3d as message points.
+template <class Range>
+std::vector<Vec3> to_msgs(const Range& points) {
+  std::vector<Vec3> v;
+  for (const auto& p : points) v.push_back(to_msg(p));
+  return v;
+}
 /// Symmetric part of m as a Cov2 / Cov3.
 inline Cov2 to_cov2(const Eigen::Matrix2d& m) { return {m(0, 0), 0.5 * (m(0, 1) + m(1, 0)), m(1, 1)}; }
 inline Cov3 to_cov3(const Eigen::Matrix3d& m) {

@@ -51,8 +51,17 @@ struct Params {
   void validate() const { smoother.validate(); }
 };
 
-/// The pen events the stage acts on (fires.msgs.PenEventKind; the others are ignored).
-enum class Event { StrokeBegin, StrokeEnd, SharpCorner, ToolSelected, Disconnected, Other };
+/// Pen events, with the values of fires.msgs.PenEventKind; the stage acts on StrokeBegin,
+/// StrokeEnd, SharpCorner, ToolSelected and Disconnected and ignores the others.
+enum class Event : std::uint8_t {
+  ButtonsChanged = 0,
+  StrokeBegin = 1,
+  StrokeEnd = 2,
+  ToolSelected = 3,
+  SharpCorner = 4,
+  Connected = 5,
+  Disconnected = 6
+};
 
 /// A finished stroke: its raw poses and its final curve, or why the curve was dropped.
 struct Finished {
