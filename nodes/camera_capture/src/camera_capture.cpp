@@ -1,5 +1,6 @@
 #include "fires/camera_capture/camera_capture.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace fires::camera_capture {
@@ -84,6 +85,29 @@ vision::FileSourceOptions file_options(const Params& p) {
   o.timestamps = p.timestamps;
   o.loop = p.loop;
   return o;
+}
+
+FilePlayer::FilePlayer(const Params& p)
+    : source_(file_options(p)), first_input_(p.files.empty() ? "" : p.files[0]), max_frames_(p.frames) {}
+
+std::string FilePlayer::description() const {
+  return (source_.is_video() ? "video " + first_input_ : std::to_string(source_.size()) + " images") + " (" +
+         std::to_string(source_.width()) + "x" + std::to_string(source_.height()) + ")";
+}
+
+bool FilePlayer::start(std::int64_t origin_ns) {
+  origin_ns_ = origin_ns;
+  pending_ = source_.next();
+  return pending_.has_value();
+}
+
+std::int64_t FilePlayer::frame_ns() const {
+  return origin_ns_ + static_cast<std::int64_t>(std::llround(pending_->t * 1e9));
+}
+
+bool FilePlayer::advance() {
+  pending_ = source_.next();
+  return pending_ && !(max_frames_ > 0 && ++played_ >= max_frames_);
 }
 
 }  // namespace fires::camera_capture

@@ -96,4 +96,25 @@ m::BlobListT blob_list(const std::string& camera, std::uint64_t index, int width
   return bl;
 }
 
+m::BlobListT wiimote_sim_blob_list(const vision::SyntheticCamera::Frame& f,
+                                   const std::vector<vision::WiimoteReport>& reports, const vision::Rig& rig,
+                                   const std::string& camera, int width, int height, double sigma) {
+  std::vector<BlobReport> blobs;
+  for (const auto& r : reports) blobs.push_back({double(r.x), double(r.y), double(r.size)});
+  // Covariance: the emulation's measured error (test_synthetic: ≈ 1.25 report px RMS).
+  auto bl = blob_list(camera, f.index, width, height, blobs, sigma, f.exposure_start_ns);
+  bl.threshold = rig.sensor.background_dn + rig.wiimote.threshold_dn;
+  bl.exposure_s = f.exposure_s;
+  bl.background = rig.sensor.background_dn;
+  bl.noise = rig.sensor.read_noise_dn;
+  return bl;
+}
+
+m::BlobListT wiimote_blob_list(const vision::WiimoteIrFrame& f, const std::string& camera, std::uint64_t index,
+                               double sigma) {
+  std::vector<BlobReport> blobs;
+  for (const auto& s : f.slots) blobs.push_back({double(s.x), double(s.y), 0.0});
+  return blob_list(camera, index, 1024, 768, blobs, sigma, f.source_ns);  // covariance as for the emulation
+}
+
 }  // namespace fires::camera_capture

@@ -6,7 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <map>
+#include <optional>
+
 #include "fires/camera_capture/camera_capture.hpp"
+#include "fires/camera_capture/capture.hpp"
 #include "fires/camera_capture/messages.hpp"
 
 using namespace fires;
@@ -108,4 +112,100 @@ TEST_CASE("camera capture stage: frame, ground truth and blob list messages") {
   CHECK(bl.blobs[1].covariance().xx() == doctest::Approx(2.25));
   CHECK(bl.flags.size() == 2);
   CHECK(bl.exposure_start_ns == 55);
+}
+
+namespace {
+/// A Host on a fake clock: timers run in time order, the clock jumping to each; outputs recorded.
+struct FakeHost : Host {
+  std::int64_t now = 5'000'000'000, epoch = 5'000'000'000;
+  std::multimap<std::int64_t, std::function<void()>> timers;
+  std::vector<std::uint64_t> frame_index;
+  std::vector<std::uint32_t> dropped;
+  std::vector<msgs::BlobListT> blob_lists;
+  std::vector<msgs::GroundTruthT> truths;
+  std::vector<std::string> infos, diagnostics;
+  std::optional<int> stopped;
+
+  std::int64_t now_ns() override { return now; }
+  std::int64_t epoch_ns() override { return epoch; }
+  void after(double s, std::function<void()> cb) override {
+    timers.emplace(now + static_cast<std::int64_t>(s * 1e9), std::move(cb));
+  }
+  void watch(int, std::function<void()>) override { FAIL("no fd expected"); }
+  void stop(int code) override { stopped = code; }
+  void info(const std::string& t) override { infos.push_back(t); }
+  void diagnostic(bool, const std::string& code, const std::string&, const std::string&) override {
+    diagnostics.push_back(code);
+  }
+  void frame(const FrameView& f) override {
+    CHECK(f.camera == "left");
+    CHECK(f.data != nullptr);
+    frame_index.push_back(f.index);
+    dropped.push_back(f.dropped_before);
+  }
+  void blobs(const msgs::BlobListT& b) override { blob_lists.push_back(b); }
+  void truth(const msgs::GroundTruthT& t) override { truths.push_back(t); }
+  /// Runs timers until stopped; `late_ns` added to every wake-up (a node that falls behind).
+  void run(std::int64_t late_ns = 0) {
+    while (!stopped && !timers.empty()) {
+      auto it = timers.begin();
+      now = std::max(now, it->first + late_ns);
+      auto cb = std::move(it->second);
+      timers.erase(it);
+      cb();
+    }
+  }
+};
+}  // namespace
+
+TEST_CASE("camera capture stage: a simulated camera runs on the host's clock and stops after `frames`") {
+  Params p;
+  p.frames = 4;
+  p.noise = false;
+  FakeHost host;
+  Capture capture(p, host);
+  capture.start();
+  host.run();
+  REQUIRE(host.stopped);
+  CHECK(*host.stopped == 0);
+  CHECK(host.frame_index == std::vector<std::uint64_t>{0, 1, 2, 3});
+  CHECK(host.dropped == std::vector<std::uint32_t>{0, 0, 0, 0});
+  REQUIRE(host.truths.size() == 4);
+  CHECK(host.truths[3].frame_index == 3);
+  CHECK(host.truths[0].exposure_start_ns >= host.epoch);
+  REQUIRE(host.infos.size() == 1);
+  CHECK(host.infos[0].find("synthetic camera 'left' of rig 'minoru-sim'") == 0);
+
+  // Woken 70 ms late at 30 fps: each wake-up emits the newest complete frame, counting the skipped.
+  FakeHost late;
+  Capture lagging(p, late);
+  lagging.start();
+  late.run(70'000'000);
+  REQUIRE(late.frame_index.size() == 4);
+  CHECK(late.frame_index[1] - late.frame_index[0] == late.dropped[1] + 1);
+  CHECK(late.dropped[1] >= 1);
+
+  p.source = "wiimote-sim";
+  p.rig = "wiimote-sim";
+  p.frames = 2;
+  FakeHost wm;
+  Capture wiimote(p, wm);
+  wiimote.start();
+  wm.run();
+  CHECK(wm.frame_index.empty());
+  REQUIRE(wm.blob_lists.size() == 2);
+  CHECK(wm.blob_lists[0].width == 1024);
+  CHECK(wm.blob_lists[1].frame_index == 1);
+  CHECK(wm.truths.size() == 2);
+}
+
+TEST_CASE("camera capture stage: a source that cannot open throws std::invalid_argument naming the input") {
+  Params p;
+  p.source = "files";
+  p.files = {"/nonexistent/fires-frames-*.png"};
+  FakeHost host;
+  CHECK_THROWS_AS(Capture(p, host), std::invalid_argument);
+  p.source = "v4l2";
+  p.device = "/nonexistent/video9";
+  CHECK_THROWS_WITH_AS(Capture(p, host), doctest::Contains("/nonexistent/video9"), std::invalid_argument);
 }

@@ -120,6 +120,29 @@ class FrameSchedule {
   std::int64_t emitted_ = 0;
 };
 
+/// Recorded files played on their own timing from origin_ns: start() loads the first frame, the
+/// caller publishes frame() at frame_ns() and then calls advance() until it returns false (the end
+/// of the files, or max frames played).
+class FilePlayer {
+ public:
+  /// Opens the files of the params (throws std::invalid_argument naming the input and the problem).
+  explicit FilePlayer(const Params& p);
+  /// "video NAME (W×H)" or "N images (W×H)".
+  std::string description() const;
+  /// Loads the first frame; false when there is none. Throws std::runtime_error (undecodable file).
+  bool start(std::int64_t origin_ns);
+  const vision::FileSource::Frame& frame() const { return *pending_; }
+  std::int64_t frame_ns() const;
+  /// Loads the next frame; false at the end or after max frames. Throws std::runtime_error.
+  bool advance();
+
+ private:
+  vision::FileSource source_;
+  std::string first_input_;
+  std::int64_t max_frames_ = 0, origin_ns_ = 0, played_ = 0;
+  std::optional<vision::FileSource::Frame> pending_;
+};
+
 /// The V4L2 and file source options of the params. Throws std::invalid_argument (buffers outside
 /// [4, 32], a control that is not NAME=INTEGER).
 vision::V4l2Options v4l2_options(const Params& p);

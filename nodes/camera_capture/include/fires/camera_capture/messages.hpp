@@ -11,6 +11,7 @@
 #include "fires/vision/rig.hpp"
 #include "fires/vision/synthetic_camera.hpp"
 #include "fires/vision/wiimote.hpp"
+#include "fires/vision/wiimote_device.hpp"
 
 namespace fires::camera_capture {
 
@@ -33,5 +34,15 @@ struct BlobReport {
 /// A BlobList of blob reports on a width × height grid; covariance σ² per axis.
 msgs::BlobListT blob_list(const std::string& camera, std::uint64_t index, int width, int height,
                           const std::vector<BlobReport>& blobs, double sigma, std::int64_t exposure_start_ns);
+
+/// The BlobList of an emulated Wiimote camera's reports of simulated frame f (width × height report
+/// grid): blob_list() plus the exposure, the rig's background, read noise and detection threshold.
+msgs::BlobListT wiimote_sim_blob_list(const vision::SyntheticCamera::Frame& f,
+                                      const std::vector<vision::WiimoteReport>& reports, const vision::Rig& rig,
+                                      const std::string& camera, int width, int height, double sigma);
+
+/// The BlobList of one IR report of a real Wiimote (1024×768 grid; the driver reports no size).
+msgs::BlobListT wiimote_blob_list(const vision::WiimoteIrFrame& f, const std::string& camera, std::uint64_t index,
+                                  double sigma);
 
 }  // namespace fires::camera_capture
