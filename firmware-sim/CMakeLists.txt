@@ -8,6 +8,3 @@ target_link_libraries(fires_firmware_sim PUBLIC fires_motion)
 fires_doctest(test_firmware_sim SOURCES tests/test_firmware.cpp tests/test_imu_model.cpp tests/test_faults.cpp
               LIBS fires_firmware_sim TIMEOUT 60 LABELS pen)
 
-# The simulator process (until its wiring moves to nodes/pen_sim).
-add_executable(fires-pen-sim src/sim_main.cpp)
-target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_runtime fires_graph_file CLI11::CLI11)

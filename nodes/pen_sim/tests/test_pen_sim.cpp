@@ -1,10 +1,14 @@
 // The pen simulator's params: Params{} gives the simulator's own defaults, every field reaches
-// the SimConfig, and bad values fail with one sentence.
+// the SimConfig, and bad values fail with one sentence; its ground truth carries the pen state.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
+
+#include "fires/pen_sim/messages.hpp"
 #include "fires/pen_sim/pen_sim.hpp"
 
 using namespace fires::pen_sim;
@@ -50,4 +54,30 @@ TEST_CASE("pen simulator params: defaults, conversion, errors") {
   p = defaults;
   p.gyro_axes = "+x+x+z";
   CHECK_THROWS_AS(p.config(), std::invalid_argument);
+}
+
+TEST_CASE("pen simulator ground truth: the pen state of one IMU sample as a GroundTruth message") {
+  ImuRecord r;
+  r.n = 42;
+  r.sample_ns = 1'234'567'890;
+  r.state.tip = {0.1, -0.2, 0.5};
+  r.state.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  r.state.velocity = {1, 2, 3};
+  r.state.angular_velocity = {0, 0, 0.5};
+  r.state.buttons = 1;
+  const auto g = ground_truth(r);
+  CHECK(g.camera_id == "imu");
+  CHECK(g.time_ns == 1'234'567'890);
+  CHECK(g.frame_index == 42);
+  REQUIRE(g.tip);
+  CHECK(g.tip->y() == -0.2);
+  REQUIRE(g.orientation);
+  CHECK(g.orientation->w() == doctest::Approx(std::cos(0.15)));
+  CHECK(g.orientation->z() == doctest::Approx(std::sin(0.15)));
+  CHECK(g.velocity->z() == 3);
+  CHECK(g.angular_velocity->z() == 0.5);
+  CHECK(g.leds.size() == r.state.leds().size());
+  CHECK(g.drawing);
+  r.state.buttons = 2;
+  CHECK_FALSE(ground_truth(r).drawing);
 }

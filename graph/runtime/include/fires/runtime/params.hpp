@@ -12,8 +12,10 @@
 //   const auto p = runtime::read_params<triangulator::Params>(node);      // in setup
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -33,6 +35,67 @@ inline Eigen::Vector3d vec3_param(const Params& params, const std::string& name)
   if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
     throw std::invalid_argument(name + " needs three finite numbers [x, y, z]");
   return {v[0], v[1], v[2]};
+}
+
+/// The command-line flag of parameter `name`: "--" + name with '_' → '-'.
+inline std::string param_flag(const std::string& name) {
+  std::string f = "--" + name;
+  for (auto& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
+/// `text` given for `flag` as a value of type t, in the command-line form: a number, true|1|on or
+/// false|0|off, a comma-separated list (X,Y,...; empty items skipped), or the text itself. Throws
+/// std::invalid_argument "FLAG: 'TEXT' is not a valid TYPE".
+inline ParamValue parse_param_text(const std::string& text, ParamType t, const std::string& flag) {
+  const auto bad = [&] { return std::invalid_argument(flag + ": '" + text + "' is not a valid " + to_string(t)); };
+  const auto number = [&](const std::string& s, auto parse) {
+    std::size_t used = 0;
+    try {
+      const auto v = parse(s, &used);
+      if (used == s.size()) return v;
+    } catch (const std::logic_error&) {
+    }
+    throw bad();
+  };
+  const auto dbl = [](const std::string& s, std::size_t* used) { return std::stod(s, used); };
+  const auto items = [&] {
+    std::vector<std::string> out;
+    for (std::size_t a = 0, b; a <= text.size(); a = b + 1) {
+      b = std::min(text.find(',', a), text.size());
+      if (b > a) out.push_back(text.substr(a, b - a));
+    }
+    return out;
+  };
+  switch (t) {
+    case ParamType::Double: return number(text, dbl);
+    case ParamType::Int:
+      return number(text, [](const std::string& s, std::size_t* used) { return std::int64_t{std::stoll(s, used)}; });
+    case ParamType::Bool:
+      if (text == "true" || text == "1" || text == "on") return true;
+      if (text == "false" || text == "0" || text == "off") return false;
+      throw bad();
+    case ParamType::DoubleList: {
+      std::vector<double> v;
+      for (const auto& item : items()) v.push_back(number(item, dbl));
+      return v;
+    }
+    case ParamType::StringList: return items();
+    case ParamType::String: break;
+  }
+  return text;
+}
+
+/// The params of iface for a command line: a parameter in `given` (name → the text of its flag) is
+/// parse_param_text(text), the others keep their defaults. Throws std::invalid_argument.
+inline Params params_from_text(const NodeInterface& iface, const std::map<std::string, std::string>& given) {
+  std::map<std::string, ParamValue> values;
+  for (const auto& d : iface.params()) {
+    const auto it = given.find(d.name);
+    values[d.name] = it == given.end() ? d.default_value : parse_param_text(it->second, d.type, param_flag(d.name));
+  }
+  return Params(std::move(values));
 }
 
 namespace detail {

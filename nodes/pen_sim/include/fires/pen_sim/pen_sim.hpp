@@ -14,6 +14,13 @@
 
 namespace fires::pen_sim {
 
+/// What fires-pen-sim is (its --help).
+inline constexpr const char* kAbout =
+    "Emulates the smart pen's firmware (thesis App. B) on a pseudo-terminal: 22-byte IMU packets at 100 Hz from a\n"
+    "scripted motion, button packets, the off/init/idle/streaming state machine, fault injection, and a ground-truth\n"
+    "log of every packet. Connect with the pen driver (fires-pen-driver, param device = the printed pty or --link).\n"
+    "Also runs as a graph node: fires-pen-sim --graph G.yaml --id ID (the options below are its params).";
+
 struct Params {
   static const SimConfig& defaults() {
     static const SimConfig d;
