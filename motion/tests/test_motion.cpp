@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "fires/motion/motion.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::motion;
 using Eigen::Vector3d;

@@ -12,10 +12,9 @@
 
 #include "fires/vision/rig.hpp"
 #include "fires/vision/stereo_rig.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
-using namespace fires::launch;
 using namespace fires::vision;
 
 namespace {
