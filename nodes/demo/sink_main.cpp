@@ -2,9 +2,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "fires/demo/sequence_checker.hpp"
 #include "fires/graph_file/run_node.hpp"
 #include "fires/runtime/node.hpp"
-#include "lib/sequence_checker.hpp"
 
 namespace {
 bool write_atomically(const std::string& path, const std::string& text) {
