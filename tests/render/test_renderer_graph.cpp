@@ -17,7 +17,8 @@
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
 #include "fires/runtime/clock.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using nlohmann::json;
