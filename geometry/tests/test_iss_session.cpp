@@ -9,7 +9,7 @@
 
 #include "fires/geometry/iss/session.hpp"
 #include "iss_test_util.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 using namespace fires::geometry::iss;

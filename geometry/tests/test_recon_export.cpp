@@ -11,7 +11,7 @@
 #include "fires/geometry/reconstruction/example_networks.hpp"
 #include "fires/geometry/reconstruction/export.hpp"
 #include "fires/geometry/reconstruction/validation.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 namespace fs = std::filesystem;

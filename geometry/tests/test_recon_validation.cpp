@@ -9,7 +9,7 @@
 
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/reconstruction/validation.hpp"
-#include "test_support.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires::geometry;
 

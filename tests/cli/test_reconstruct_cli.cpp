@@ -10,7 +10,8 @@
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/reconstruction/example_networks.hpp"
 #include "fires/geometry/reconstruction/export.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 namespace fs = std::filesystem;
 using fires::test::Running;
