@@ -1,10 +1,12 @@
 # Interactive surface sketching on the simulated tracking chain: config/sim-tracking.yaml's nodes
 # (simulated smart pen + driver, two synthetic cameras, blob detection, matching, triangulation,
 # LED identification, fusion, smoothing, recording) plus the ISS editor (nodes/iss_editor), which
-# turns each smoothed curve into an edit of the curve network (docs/interaction.md).
+# turns each smoothed curve into an edit of the curve network (docs/interaction.md), the
+# reconstructor (its surface) and the renderer (headless PNGs; its commands go to the editor).
 #   build/bin/fires launch config/sim-sketch.yaml                     # Ctrl-C to stop
 #   build/bin/fires tap editor/network --once                         # the network (PolylineMesh)
 #   build/bin/fires tap editor/diagnostics                            # what each stroke did
+#   build/bin/fires tap reconstructor/surface --once                  # the surface (SurfaceMesh)
 #   build/bin/fires launch config/sim-sketch.yaml --set editor.autosave=/tmp/s.json --set editor.session=/tmp/s.json
 # The graph format has no include, so the tracking chain is repeated from sim-tracking.yaml (keep
 # the two in step; the sketch session is meant to grow this file into the main job).
@@ -65,4 +67,21 @@ nodes:
   - id: editor
     executable: fires-iss-editor
     params: {autosave: sim-sketch-session.json}
-    inputs: {curves: smoother/curves, events: pen/events}
+    inputs: {curves: smoother/curves, events: pen/events, commands: renderer/commands}
+
+  # The surface of the network (nodes/reconstructor): rebuilt per network revision, always the
+  # newest (older pending networks are dropped and counted).
+  - id: reconstructor
+    executable: fires-reconstructor
+    params: {method: v2, subdivision: cc-interp, steps: 2}
+    inputs: {network: editor/network}
+
+  # The live view (nodes/renderer), headless here so the graph runs with no display: a PNG per
+  # surface revision and final.png in sim-sketch-view/ (--set renderer.headless=false for a window).
+  - id: renderer
+    executable: fires-renderer
+    params: {headless: true, out_dir: sim-sketch-view, fps: 10}
+    inputs: {left_frames: camleft/frames, right_frames: camright/frames, left_blobs: blobleft/blobs,
+             right_blobs: blobright/blobs, points: triangulator/points, pose: fuser/pose,
+             preview: smoother/preview, curves: smoother/curves, truth: camleft/truth, events: pen/events,
+             network: editor/network, surface: reconstructor/surface}
