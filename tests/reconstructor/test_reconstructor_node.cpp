@@ -13,7 +13,8 @@
 
 #include "fires/geometry/reconstruction/example_networks.hpp"
 #include "fires/reconstructor/reconstructor.hpp"
-#include "test_support.hpp"
+#include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using nlohmann::json;
