@@ -7,6 +7,6 @@ foreach(n network-source surface-recorder)
                         nlohmann_json::nlohmann_json)
 endforeach()
 
-fires_doctest(test_reconstructor_node SOURCES test_reconstructor_node.cpp LIBS fires_reconstructor TIMEOUT 300)
+fires_doctest(test_reconstructor_node SOURCES test_reconstructor_node.cpp LIBS fires_reconstructor fires_test_process TIMEOUT 300)
 add_dependencies(test_reconstructor_node fires fires-reconstructor fires-test-network-source
                  fires-test-surface-recorder)
