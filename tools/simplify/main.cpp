@@ -9,13 +9,13 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/simplify/hausdorff.hpp"
 #include "fires/geometry/simplify/multilevel_simplification.hpp"
 #include "fires/geometry/curvature.hpp"
@@ -116,7 +116,7 @@ struct Options {
   double ple = 0.1, lambda = 1.0;
   ShapeExponents exps;
   bool no_adaptive = false, no_smoothing = false, no_decimation = false, no_sort = false;
-  bool keep_mc = false, no_optimal = false, dist = false, json = false, help = false, repair = false;
+  bool keep_mc = false, no_optimal = false, dist = false, json = false, repair = false;
 };
 
 double parse_double(const std::string& opt, const std::string& s) {
@@ -135,69 +135,8 @@ int parse_int(const std::string& opt, const std::string& s) {
   return v;
 }
 
-Options parse(int argc, char** argv) {
-  Options o;
-  const std::map<std::string, bool*> flags = {{"--no-adaptive", &o.no_adaptive},
-                                              {"--no-smoothing", &o.no_smoothing},
-                                              {"--no-decimation", &o.no_decimation},
-                                              {"--no-sort", &o.no_sort},
-                                              {"--keep-mc", &o.keep_mc},
-                                              {"--no-optimal", &o.no_optimal},
-                                              {"--dist", &o.dist},
-                                              {"--json", &o.json},
-                                              {"--help", &o.help},
-                                              {"--repair", &o.repair},
-                                              {"-h", &o.help}};
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i], value;
-    bool has_value = false;
-    if (auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    if (auto f = flags.find(arg); f != flags.end()) {
-      if (has_value) throw UsageError(arg + " takes no value");
-      *f->second = true;
-      continue;
-    }
-    auto next = [&]() -> std::string {
-      if (has_value) return value;
-      if (i + 1 >= argc) throw UsageError(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg == "--in")
-      o.in = next();
-    else if (arg == "--out")
-      o.out = next();
-    else if (arg == "--levels-out")
-      o.levels_out = next();
-    else if (arg == "--clustering")
-      o.clustering = next();
-    else if (arg == "--percentage")
-      o.percentage = parse_double(arg, next());
-    else if (arg == "--iterations")
-      o.iterations = parse_int(arg, next());
-    else if (arg == "--smoothing-iterations")
-      o.smoothing_iterations = parse_int(arg, next());
-    else if (arg == "--ple")
-      o.ple = parse_double(arg, next());
-    else if (arg == "--lambda")
-      o.lambda = parse_double(arg, next());
-    else if (arg == "--exp-length")
-      o.exps.length = parse_double(arg, next());
-    else if (arg == "--exp-garland")
-      o.exps.garland = parse_double(arg, next());
-    else if (arg == "--exp-curvature")
-      o.exps.curvature = parse_double(arg, next());
-    else if (arg == "--exp-valence")
-      o.exps.valence = parse_double(arg, next());
-    else if (arg == "--exp-curvdiff")
-      o.exps.curvdiff = parse_double(arg, next());
-    else
-      throw UsageError("unknown option '" + arg + "' (try --help)");
-  }
-  if (o.help) return o;
+/// The checks across options (kept in their old order, so the first problem is named).
+void validate(const Options& o) {
   if (o.in.empty()) throw UsageError("--in FILE is required (try --help)");
   if (!o.percentage) throw UsageError("--percentage NUM is required (try --help)");
   if (!(*o.percentage > 0 && *o.percentage < 100))
@@ -210,7 +149,56 @@ Options parse(int argc, char** argv) {
     throw UsageError("--clustering must be 'guide', 'surface' or 'move', got '" + o.clustering + "'");
   if (!o.out.empty() && !is_supported_mesh_extension(o.out))
     throw UsageError("--out '" + o.out + "' must end in .obj, .off, .ply or .stl");
-  return o;
+}
+
+/// The command line into `o` through CLI11 (fires/args/parse.hpp): `--opt VALUE` or `--opt=VALUE`,
+/// a repeated option takes its last value. Numbers are read as text and converted here, so a bad
+/// one is named in simplify's own words. Returns 0 after --help, 2 after a usage error, -1 to go on.
+int parse_command_line(Options& o, int argc, char** argv) {
+  CLI::App app("multilevel mesh simplification (thesis §2.4, App. A)", "simplify");
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::string percentage, iterations, smoothing_iterations, ple, lambda;
+  std::string exp_length, exp_garland, exp_curvature, exp_valence, exp_curvdiff;
+  const std::vector<std::pair<const char*, std::string*>> values = {{"--in", &o.in},
+                                                                    {"--out", &o.out},
+                                                                    {"--levels-out", &o.levels_out},
+                                                                    {"--clustering", &o.clustering},
+                                                                    {"--percentage", &percentage},
+                                                                    {"--iterations", &iterations},
+                                                                    {"--smoothing-iterations", &smoothing_iterations},
+                                                                    {"--ple", &ple},
+                                                                    {"--lambda", &lambda},
+                                                                    {"--exp-length", &exp_length},
+                                                                    {"--exp-garland", &exp_garland},
+                                                                    {"--exp-curvature", &exp_curvature},
+                                                                    {"--exp-valence", &exp_valence},
+                                                                    {"--exp-curvdiff", &exp_curvdiff}};
+  for (const auto& [name, target] : values) app.add_option(name, *target);
+  const std::vector<std::pair<const char*, bool*>> flags = {{"--no-adaptive", &o.no_adaptive},
+                                                            {"--no-smoothing", &o.no_smoothing},
+                                                            {"--no-decimation", &o.no_decimation},
+                                                            {"--no-sort", &o.no_sort},
+                                                            {"--keep-mc", &o.keep_mc},
+                                                            {"--no-optimal", &o.no_optimal},
+                                                            {"--dist", &o.dist},
+                                                            {"--json", &o.json},
+                                                            {"--repair", &o.repair}};
+  for (const auto& [name, target] : flags) app.add_flag(name, *target)->disable_flag_override();
+  const int code = fires::args::parse(app, argc, argv, std::string(kUsage) + kHelp);
+  if (code >= 0) return code;
+  if (app.count("--percentage")) o.percentage = parse_double("--percentage", percentage);
+  if (app.count("--iterations")) o.iterations = parse_int("--iterations", iterations);
+  if (app.count("--smoothing-iterations"))
+    o.smoothing_iterations = parse_int("--smoothing-iterations", smoothing_iterations);
+  if (app.count("--ple")) o.ple = parse_double("--ple", ple);
+  if (app.count("--lambda")) o.lambda = parse_double("--lambda", lambda);
+  if (app.count("--exp-length")) o.exps.length = parse_double("--exp-length", exp_length);
+  if (app.count("--exp-garland")) o.exps.garland = parse_double("--exp-garland", exp_garland);
+  if (app.count("--exp-curvature")) o.exps.curvature = parse_double("--exp-curvature", exp_curvature);
+  if (app.count("--exp-valence")) o.exps.valence = parse_double("--exp-valence", exp_valence);
+  if (app.count("--exp-curvdiff")) o.exps.curvdiff = parse_double("--exp-curvdiff", exp_curvdiff);
+  validate(o);
+  return -1;
 }
 
 std::vector<std::string> g_notices;
@@ -356,12 +344,8 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   try {
-    const Options o = parse(argc, argv);
-    if (o.help) {
-      std::fputs(kUsage, stdout);
-      std::fputs(kHelp, stdout);
-      return 0;
-    }
+    Options o;
+    if (const int code = parse_command_line(o, argc, argv); code >= 0) return code;
     return run(o);
   } catch (const UsageError& e) {
     std::fprintf(stderr, "simplify: %s\n", e.what());
