@@ -9,4 +9,4 @@ target_link_libraries(fires_pen_sim PUBLIC fires_firmware_sim fires_motion fires
 fires_doctest(test_pen_sim SOURCES tests/test_pen_sim.cpp LIBS fires_pen_sim TIMEOUT 60 LABELS pen)
 
 add_executable(fires-pen-sim pen_sim_main.cpp)
-target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_runtime fires_graph_file CLI11::CLI11)
+target_link_libraries(fires-pen-sim PRIVATE fires_pen_sim fires_runtime fires_graph_file fires_args)

@@ -1,7 +1,7 @@
 # calibrate: stereo calibration (Zhang's method, fires::vision's stereo_calibration) → OpenCV
 # FileStorage YAML.
 add_executable(calibrate calibrate_main.cpp)
-target_link_libraries(calibrate PRIVATE fires_vision fires_vision_io opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(calibrate PRIVATE fires_vision fires_vision_io opencv_imgcodecs fires_args nlohmann_json::nlohmann_json)
 
 # The sanitizer build renders the views ≈ 10× slower (the test uses 10 views there, 25 here).
 if(FIRES_SANITIZE)

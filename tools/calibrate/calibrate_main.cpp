@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "fires/args/parse.hpp"
 #include "fires/vision/file_source.hpp"
 #include "fires/vision/stereo_calibration.hpp"
 #include "fires/vision/v4l2_capture.hpp"
@@ -138,15 +139,7 @@ int main(int argc, char** argv) {
   app.add_option("--rig-name", rig_name, "rig name stored in the file (default: the synthetic rig's name)");
   app.add_option("--cameras", camera_names, "camera names stored in the file, LEFT,RIGHT")->capture_default_str();
   app.add_flag("--json", json_out, "print a JSON summary as the last stdout line");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "calibrate: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
 
   try {
     const auto pattern = CalibrationPattern::parse(pattern_kind, board, square);

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <vector>
 
+#include "fires/args/parse.hpp"
 #include "fires/pen_driver/device.hpp"
 #include "fires/pen_driver/packet_parser.hpp"
 
@@ -128,15 +129,7 @@ int main(int argc, char** argv) {
   par->add_option("--in", in, "recorded stream")->required();
   par->add_option("--min-time", min_time, "measure for at least this long (s)");
   par->add_flag("--json", json, "print a JSON summary as the last line");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "fires-bench-pen-parser: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   if (*rec) return record(device, seconds, out);
   return parse(in, min_time, json);
 }

@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "fires/args/parse.hpp"
 #include "fires/launch/discovery.hpp"
 #include "fires/launch/process.hpp"
 #include "fires/msgs/messages.hpp"
@@ -83,15 +84,7 @@ int main(int argc, char** argv) {
                  "pen motion (.yaml/.csv); default: hold 2 s, then a figure-eight drawn for --seconds");
   app.add_option("--out", out_dir, "directory for the run files (motion, curves)")->capture_default_str();
   app.add_flag("--json", json_only, "print only the JSON summary");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "latency-test: " << e.what() << " (try --help)\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   std::vector<double> rates;
   {
     std::stringstream ss(rates_text);

@@ -7,7 +7,7 @@
 //   if (const int* code = std::get_if<int>(&cl)) return *code;   // --help (0) or bad usage (2)
 //   const auto p = runtime::read_params<pen_sim::Params>(std::get<runtime::ParamFlags>(cl).params);
 //
-// Needs CLI11::CLI11 linked.
+// Needs fires_args (CLI11 under fires/args/parse.hpp) linked.
 #pragma once
 
 #include <iostream>
@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fires/args/parse.hpp"
 #include "fires/runtime/interface.hpp"
 #include "fires/runtime/params.hpp"
 
@@ -45,15 +46,9 @@ inline std::variant<ParamFlags, int> parse_param_flags(int argc, char** argv, co
         ->type_name(type_names.count(d.type) ? type_names.at(d.type) : "TEXT");
   ParamFlags out;
   app.add_flag("--json", out.json, "print a JSON summary as the last line of stdout");
+  if (const int code = args::parse(app, argc, argv); code >= 0) return code;
   try {
-    app.parse(argc, argv);
     out.params = params_from_text(iface, given);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << program << ": " << e.what() << " (try --help)\n";
-    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << program << ": " << e.what() << "\n";
     return 2;
