@@ -21,7 +21,7 @@ add_library(fires_graph_file STATIC
 target_include_directories(fires_graph_file PUBLIC graph_file/include)
 target_link_libraries(fires_graph_file PUBLIC fires_runtime yaml-cpp PRIVATE fires_args)
 
-add_library(fires_recording STATIC recording/src/recording.cpp)
+add_library(fires_recording STATIC recording/src/recording_writer.cpp recording/src/recording_reader.cpp)
 target_include_directories(fires_recording PUBLIC recording/include)
 target_link_libraries(fires_recording PRIVATE fires_runtime SQLite::SQLite3)
 
