@@ -16,6 +16,7 @@
 
 #include <time.h>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/iss/session.hpp"
 
 using namespace fires::geometry;
@@ -79,14 +80,14 @@ double percentile(std::vector<double> v, double p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Curve insertion latency on grid networks of 10, 100 and 1,000 faces."};
+  CLI::App app{"Curve insertion latency on grid networks of 10, 100 and 1,000 faces.", "fires-bench-iss"};
   int trials = 200;
   unsigned seed = 1;
   bool want_json = false;
   app.add_option("--trials", trials, "strokes per case")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "random seed");
   app.add_flag("--json", want_json, "print one JSON object as the last stdout line");
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   std::mt19937 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
   std::uniform_real_distribution<double> U(0.0, 1.0);

@@ -2,7 +2,7 @@
 # subdivision alone beside OpenSubdiv's own refinement of the same cage, in the same run.
 add_executable(bench-reconstruction bench_reconstruction.cpp)
 target_include_directories(bench-reconstruction SYSTEM PRIVATE ${OPENSUBDIV_INCLUDE_DIR})
-target_link_libraries(bench-reconstruction PRIVATE fires_geometry ${OPENSUBDIV_CPU_LIBRARY} CLI11::CLI11
+target_link_libraries(bench-reconstruction PRIVATE fires_geometry ${OPENSUBDIV_CPU_LIBRARY} fires_args
                       nlohmann_json::nlohmann_json)
 
 # The "published" part: a node that times PolylineMesh published -> SurfaceMesh received through

@@ -26,6 +26,7 @@
 #include <iostream>
 #include <memory>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/reconstruction/example_networks.hpp"
 #include "fires/geometry/reconstruction/reconstruct.hpp"
 #include "sheet_network.hpp"
@@ -116,14 +117,15 @@ std::size_t opensubdiv_refine(const ControlMesh& cage, int levels) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Reconstruction benchmark: V1 and V2 from a PolylineMesh, beside OpenSubdiv on the same cage."};
+  CLI::App app{"Reconstruction benchmark: V1 and V2 from a PolylineMesh, beside OpenSubdiv on the same cage.",
+               "bench-reconstruction"};
   std::vector<int> sizes = {10, 50, 200, 1000};
   int repeats = 30;
   bool json = false;
   app.add_option("--faces", sizes, "network face counts (10, 50, 200, 1000)");
   app.add_option("--repeat", repeats, "repetitions per row (fewer for 1,000 faces: repeat/10, at least 3)");
   app.add_flag("--json", json, "print every row as one JSON object on the last line");
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   nlohmann::json rows = nlohmann::json::array();
   std::printf(
       "| faces | method | out faces | wall p50 ms | wall p99 ms | CPU p50 ms | CPU p99 ms | OpenSubdiv 2 levels CPU "

@@ -10,13 +10,14 @@
 #include <filesystem>
 #include <iostream>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/reconstruction/validation.hpp"
 
 using namespace fires::geometry;
 
 int main(int argc, char** argv) {
-  CLI::App app{"The §7.2 validation table of the reconstruction (V1 CC, V1 NULISS, V1 NULISSmod, V2)."};
+  CLI::App app{"The §7.2 validation table of the reconstruction (V1 CC, V1 NULISS, V1 NULISSmod, V2).", "recon-table"};
   int levels = 3, steps = 2, basic = -1;
   std::string knight;
   bool json = false;
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--basic-steps", basic, "V1 basic refinement steps S (-1: automatic)")->check(CLI::Range(-1, 4));
   app.add_option("--knight", knight, "the second cage (skipped with a note when missing)");
   app.add_flag("--json", json, "print the rows as one JSON object on the last line");
-  CLI11_PARSE(app, argc, argv);
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   try {
     std::vector<std::pair<std::string, ControlMesh>> cases = {{"unit cube", unit_cube_cage()}};
     if (std::filesystem::exists(knight))
