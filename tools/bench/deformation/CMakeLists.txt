@@ -2,7 +2,7 @@
 # CGAL 5.5 Surface_mesh_deformation peer (ARAP, SR-ARAP), EXCLUDE_FROM_ALL — it takes a minute or
 # two to compile and is built by run.sh.
 add_executable(deformation-bench deformation_bench.cpp)
-target_link_libraries(deformation-bench PRIVATE fires_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(deformation-bench PRIVATE fires_geometry fires_args nlohmann_json::nlohmann_json)
 
 find_package(CGAL QUIET)
 if(CGAL_FOUND)

@@ -21,6 +21,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/deformation/deformation_measures.hpp"
 #include "fires/geometry/deformation/deformer.hpp"
 #include "fires/geometry/deformation/vertex_selection.hpp"
@@ -93,15 +94,7 @@ int run(int argc, char** argv) {
   app.add_option("--anderson", anderson, "alternating method: Anderson acceleration depth");
   app.add_option("--forcing", forcing, "Gauss-Newton: inner relative residual");
   app.add_flag("--wall-budget", wall_budget, "frame budgets in wall time (default: this thread's CPU time)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "deformation-bench run: " << e.what() << "\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   std::error_code ec;
   fs::create_directories(out, ec);
   LoadedTriMesh m = load_trimesh(mesh_path, {.repair = true});
@@ -221,15 +214,7 @@ int evaluate(int argc, char** argv) {
   std::string rest_path, result_path;
   app.add_option("REST", rest_path)->required();
   app.add_option("RESULT", result_path)->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "deformation-bench evaluate: " << e.what() << "\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   const LoadedTriMesh rest = load_trimesh(rest_path);
   const PolygonSoup res = read_polygon_soup(result_path);
   if (res.points.size() != rest.mesh.n_vertices())

@@ -25,6 +25,7 @@
 #include <map>
 #include <sstream>
 
+#include "fires/args/parse.hpp"
 #include "fires/geometry/deformation/deformation_measures.hpp"
 #include "fires/geometry/deformation/deformer.hpp"
 #include "fires/geometry/deformation/figure_cases.hpp"
@@ -88,22 +89,15 @@ std::string fixed(double v, int digits) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The deformation table of Figs. 2.14-2.16: every method of §2.3 on the three generated cases."};
+  CLI::App app{"The deformation table of Figs. 2.14-2.16: every method of §2.3 on the three generated cases.",
+               "deform-table"};
   std::string out = "build/experiments/deform-table";
   double resolution = 1.0;
   int iterations = 200;
   app.add_option("--out", out, "output folder (created)");
   app.add_option("--resolution", resolution, "mesh resolution factor (1: the default meshes)");
   app.add_option("--iterations", iterations, "nonlinear methods: at most this many iterations");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "deform-table: " << e.what() << "\n";
-    return 2;
-  }
+  if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   if (!(resolution > 0) || iterations < 1) {
     std::cerr << "deform-table: --resolution must be positive and --iterations at least 1.\n";
     return 2;
