@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "fires/args/parse_or_throw.hpp"
+
 namespace fs = std::filesystem;
 using namespace fires::geometry;
 
@@ -14,14 +16,7 @@ std::vector<Command>& commands() {
 }
 
 void parse(CLI::App& app, int argc, char** argv) {
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    throw HelpShown{};
-  } catch (const CLI::ParseError& e) {
-    throw UsageError(std::string(e.what()) + " (try " + app.get_name() + " --help)");
-  }
+  args::parse_or_throw<HelpShown, UsageError>(app, argc, argv, " (try " + app.get_name() + " --help)");
 }
 
 void require_output_path(const std::string& out, bool ply_only) {

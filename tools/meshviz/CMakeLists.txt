@@ -5,7 +5,7 @@ file(GLOB meshviz_panels CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/panel_*.c
 add_library(meshviz_core OBJECT app.cpp cli.cpp document.cpp headless.cpp jobs.cpp log.cpp panel.cpp ui.cpp
                                 widgets.cpp ${meshviz_panels})
 target_include_directories(meshviz_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(meshviz_core PUBLIC fires_render fires_geometry CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(meshviz_core PUBLIC fires_render fires_geometry fires_args nlohmann_json::nlohmann_json)
 add_executable(meshviz main.cpp)
 target_link_libraries(meshviz PRIVATE meshviz_core)
 add_subdirectory(tests)

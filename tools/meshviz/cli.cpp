@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "fires/args/parse_or_throw.hpp"
+
 namespace fires::meshviz {
 
 namespace {
@@ -39,14 +41,7 @@ Options parse_command_line(int argc, char** argv) {
   app.add_option("--size", size, "WxH of the snapshot/pick view in pixels (default 1280x720)");
   app.add_option("--pick", pick, "X,Y: report the vertex under this pixel (from the top-left) and exit");
   app.add_flag("--json", o.json, "print one JSON object as the last stdout line");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    throw HelpShown{};
-  } catch (const CLI::ParseError& e) {
-    throw UsageError(std::string(e.what()) + " (try --help).");
-  }
+  args::parse_or_throw<HelpShown, UsageError>(app, argc, argv, " (try --help).");
   const auto m = render::parse_render_mode(mode);
   if (!m)
     throw UsageError("unknown --mode '" + mode + "' (use wireframe, normals, smooth, flat, operator, mean, " +
