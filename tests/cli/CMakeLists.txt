@@ -17,6 +17,13 @@ fires_doctest(test_meshviz_window SOURCES test_meshviz_window.cpp LIBS fires_geo
 add_dependencies(test_meshviz_window meshviz)
 set_property(TEST test_meshviz_window APPEND PROPERTY ENVIRONMENT
              "LSAN_OPTIONS=suppressions=${FIRES_RENDER_LSAN_SUPPRESSIONS}:print_suppressions=0")
+if(FIRES_SANITIZE)
+  # Under GLX, Mesa's driver allocations are reported with one unsymbolised frame (the driver is
+  # dlclose'd at exit, and its frames carry no frame pointers), so no suppression can match them:
+  # the window test runs without leak detection. meshviz's own code is leak-checked headless (EGL)
+  # by test_meshviz_cli and test_meshviz_app; ASan's other checks and UBSan stay on here.
+  set_property(TEST test_meshviz_window APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+endif()
 fires_doctest(test_remesh_cli SOURCES test_remesh_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(test_remesh_cli meshproc)
 fires_doctest(test_reconstruct_cli SOURCES test_reconstruct_cli.cpp LIBS fires_geometry nlohmann_json::nlohmann_json TIMEOUT 600)
