@@ -2,7 +2,7 @@
 // torus the edge length follows max|κ| by the ratio the target rule predicts; fandisk's sharp
 // edges and corners survive within 1e-6 of the diagonal; a grid built to make split and collapse
 // cycle terminates and settles; no pass ever leaves a flipped or zero-area face; the size
-// options; uniform, AR and LF; bad arguments.
+// options; uniform, AR and LF; bad arguments; Cancel at a pass boundary.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -340,4 +340,62 @@ TEST_CASE("size options: --vertices and --edge-length steer the count; uniform u
   CHECK_THROWS_AS(remesh(empty), std::invalid_argument);
   CHECK(parse_remesh_method("lf") == RemeshMethod::LF);
   CHECK_THROWS_AS(parse_remesh_method("isotropic"), std::invalid_argument);
+}
+
+TEST_CASE("cancel: remesh stops at the next pass boundary with a valid mesh, and says so") {
+  TriMesh input = make_icosphere(4, 1.0);
+  add_noise(input, {0.2, 0.2, 3});
+  auto radial = [](const Vec3& c) { return c; };
+  {
+    // Asked before the first pass: the mesh stays the input, bit for bit.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.cancel = [] { return true; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.stop == "cancelled");
+    CHECK(rep.iterations == 0);
+    REQUIRE(mesh.n_vertices() == input.n_vertices());
+    for (const auto v : mesh.vertices()) CHECK(mesh.point(v) == input.point(v));
+  }
+  for (const RemeshMethod method : {RemeshMethod::Adaptive, RemeshMethod::Uniform}) {
+    CAPTURE(to_string(method));
+    // Asked before the first pass, then after every pass: true at the 6th question, right after
+    // iteration 2's split pass, so no later pass runs.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = method;
+    o.iterations = 8;
+    o.tolerance = 0;
+    std::vector<std::string> passes;
+    int asked = 0;
+    o.observer = [&](const std::string& pass, const TriMesh&) { passes.push_back(pass); };
+    o.cancel = [&] { return ++asked > 5; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.stop == "cancelled");
+    CHECK_FALSE(rep.converged);
+    CHECK(asked == 6);
+    REQUIRE(passes.size() == 5);
+    CHECK(passes.back() == "split");
+    CHECK(rep.iterations == 1);
+    CHECK(rep.quality_flips + rep.quality_collapses + rep.quality_moves == 0);  // the quality pass never ran
+    CHECK(mesh.n_vertices() != input.n_vertices());                             // the split pass did run
+    CHECK(validate(to_soup(mesh)).ok());
+    CHECK(bad_faces(mesh, radial) == 0);
+  }
+  {
+    // AR alone: cancelled after its 3rd of 20 iterations.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = RemeshMethod::AR;
+    int asked = 0;
+    o.cancel = [&] { return ++asked > 3; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.iterations == 3);
+    CHECK(mesh.n_vertices() == input.n_vertices());
+    CHECK(validate(to_soup(mesh)).ok());
+    CHECK(bad_faces(mesh, radial) == 0);
+  }
 }

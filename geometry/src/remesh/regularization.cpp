@@ -372,6 +372,10 @@ RegularizationReport regularize(TriMesh& mesh, const RegularizationOptions& o, c
     areas = vertex_areas(mesh);
     rep.area_variance.push_back(variance_sum(areas));
     if (o.progress) o.progress(it + 1, o.iterations);
+    if (o.cancel && it + 1 < o.iterations && o.cancel()) {
+      rep.cancelled = true;
+      break;
+    }
     if (o.tolerance > 0 && var0 > 0) {
       const double change = std::abs(rep.area_variance[it + 1] - rep.area_variance[it]) / var0;
       if (change < o.tolerance) {

@@ -106,6 +106,11 @@ class Remesher {
   void update_targets();
   void quality_pass(RemeshReport& rep);
   double star_min_angle(VH v) const;
+  /// RemeshOptions::cancel, sticky: once it said stop, every later pass boundary stops too.
+  bool cancelled() {
+    if (!cancelled_ && o_.cancel) cancelled_ = o_.cancel();
+    return cancelled_;
+  }
 
   TriMesh& m_;
   const RemeshOptions& o_;
@@ -121,6 +126,7 @@ class Remesher {
   bool connectivity_ = false;
   double error_ = 0, lmin_ = 0, lmax_ = 0, predicted_ = 0;
   std::size_t reverted_ = 0;
+  bool cancelled_ = false;
   std::vector<int> vpatch_;  // per vertex during relax()
 
   OpenMesh::VPropHandleT<double> target_;
@@ -606,6 +612,7 @@ void Remesher::relax(RegularizationMethod method, int iterations, Regularization
   if (!connectivity_) {
     ro.tolerance = o_.tolerance;
     if (o_.progress) ro.progress = [&](int done, int total) { o_.progress(to_string(o_.method), done, total); };
+    ro.cancel = [this] { return cancelled(); };
   }
   RegularizationConstraints c;
   c.role.resize(m_.n_vertices());
@@ -654,6 +661,7 @@ void Remesher::quality_pass(RemeshReport& rep) {
     for (const auto f : m_.faces()) fmin[f.idx()] = face_min(f);
   };
   for (int round = 0; round < 10; ++round) {
+    if (cancelled()) return;
     std::size_t changed = 0;
     refresh();
     // Flips that raise the smallest angle of the two faces (never feature edges).
@@ -847,7 +855,9 @@ RemeshReport Remesher::run() {
     const Eigen::VectorXd a = vertex_areas(m_);
     return (a.array() - a.mean()).square().sum();
   }();
-  if (!connectivity_) {
+  if (cancelled()) {
+    // Stopped before the first pass: the mesh is the input.
+  } else if (!connectivity_) {
     RegularizationReport r;
     relax(o_.method == RemeshMethod::AR ? RegularizationMethod::AR : RegularizationMethod::LF, iterations, &r);
     if (o_.observer) o_.observer("relax", m_);
@@ -870,10 +880,13 @@ RemeshReport Remesher::run() {
       RemeshIteration h;
       h.splits = split_long_edges();
       observe("split");
+      if (cancelled()) break;
       h.collapses = collapse_short_edges();
       observe("collapse");
+      if (cancelled()) break;
       h.flips = flip_edges();
       observe("flip");
+      if (cancelled()) break;
       RegularizationReport r;
       relax(method, 1, &r);
       update_targets();
@@ -883,6 +896,7 @@ RemeshReport Remesher::run() {
       rep.history.push_back(h);
       rep.iterations = it + 1;
       stage(to_string(o_.method), it + 1, iterations);
+      if (cancelled()) break;
       const bool unchanged = h.splits + h.collapses + h.flips == 0;
       const double change = std::abs(h.area_variance - var_prev) / std::max(var_prev, 1e-300);
       var_prev = h.area_variance;
@@ -891,13 +905,15 @@ RemeshReport Remesher::run() {
         break;
       }
     }
-    if (o_.quality_pass) {
+    if (o_.quality_pass && !cancelled()) {
       stage("quality pass", 0, 1);
       quality_pass(rep);
       if (o_.observer) o_.observer("quality", m_);
     }
   }
-  rep.stop = rep.converged ? "converged" : "iteration cap";
+  rep.cancelled = cancelled_;
+  if (rep.cancelled) rep.converged = false;
+  rep.stop = rep.cancelled ? "cancelled" : rep.converged ? "converged" : "iteration cap";
   rep.reverted_vertices = reverted_;
   m_.remove_property(target_);
   m_.remove_property(role_);

@@ -80,6 +80,8 @@ struct RegularizationOptions {
   double tolerance = 0.0;
   bool fix_boundary = true;  ///< boundary vertices stay (when no roles are given)
   std::function<void(int done, int total)> progress;
+  /// Asked after every iteration; true stops the run there (the mesh is that iteration's, valid).
+  std::function<bool()> cancel;
 };
 
 struct RegularizationConstraints {
@@ -98,6 +100,7 @@ struct RegularizationConstraints {
 struct RegularizationReport {
   int iterations = 0;
   bool converged = false;             ///< the tolerance test stopped the run
+  bool cancelled = false;             ///< options.cancel stopped the run
   std::vector<double> area_variance;  ///< Var(A) (eq. 2.49) before iteration 1 and after each
   std::size_t reverted_vertices = 0;  ///< moves put back by the no-flip guard
   double seconds = 0;

@@ -85,6 +85,11 @@ struct RemeshOptions {
   /// Called with the working mesh (compact) after every pass: "split", "collapse", "flip",
   /// "relax", "quality". For viewers that show the progress, and for tests.
   std::function<void(const std::string& pass, const TriMesh& mesh)> observer;
+  /// Asked at every pass boundary (after the feature detection and sizing, after each split,
+  /// collapse, flip and relax pass, before each quality round; AR/LF: after each iteration).
+  /// True stops the run there: the mesh is the last finished pass's (compact, manifold, no
+  /// flipped face), the report says "cancelled". For interactive callers (meshviz's Cancel).
+  std::function<bool()> cancel;
 };
 
 struct RemeshIteration {
@@ -96,7 +101,8 @@ struct RemeshReport {
   RemeshMethod method = RemeshMethod::Adaptive;
   int iterations = 0;
   bool converged = false;                            ///< stopped by the test, not the cap
-  std::string stop;                                  ///< "converged" | "iteration cap"
+  bool cancelled = false;                            ///< stopped by RemeshOptions::cancel
+  std::string stop;                                  ///< "converged" | "iteration cap" | "cancelled"
   double error = 0, min_length = 0, max_length = 0;  ///< the sizing actually used (mesh units)
   double predicted_vertices = 0;
   std::size_t sharp_edges = 0, boundary_edges = 0, corners = 0, pinned = 0;
