@@ -6,3 +6,7 @@ set_property(TEST test_meshviz_app APPEND PROPERTY ENVIRONMENT
 fires_doctest(test_meshviz_deformation SOURCES test_meshviz_deformation.cpp LIBS meshviz_core TIMEOUT 300)
 set_property(TEST test_meshviz_deformation APPEND PROPERTY ENVIRONMENT
              "LSAN_OPTIONS=suppressions=${FIRES_RENDER_LSAN_SUPPRESSIONS}:print_suppressions=0")
+# The Remeshing panel: runs with progress, the asked size, Undo, Cancel at a pass boundary.
+fires_doctest(test_meshviz_remeshing SOURCES test_meshviz_remeshing.cpp LIBS meshviz_core TIMEOUT 300)
+set_property(TEST test_meshviz_remeshing APPEND PROPERTY ENVIRONMENT
+             "LSAN_OPTIONS=suppressions=${FIRES_RENDER_LSAN_SUPPRESSIONS}:print_suppressions=0")
