@@ -21,7 +21,7 @@ int cmd_remesh(int argc, char** argv) {
       "follows the curvature within the approximation bound, then the adaptive regularization AR; uniform: a constant "
       "target, then the Laplacian flow LF; ar, lf: the regularizations alone (connectivity unchanged). Vertices are "
       "re-projected onto the input surface; sharp edges (dihedral angle above --feature-angle) and their corners are "
-      "kept. Without a size option the approximation bound is 0.0005 of the bounding-box diagonal (adaptive) or the "
+      "kept. Without a size option the approximation bound is 0.001 of the bounding-box diagonal (adaptive) or the "
       "target is the input's mean edge length (uniform). --json adds the quality and Table 2.3 measures (costs extra "
       "time, not counted in 'seconds')."};
   app.name("meshproc remesh");

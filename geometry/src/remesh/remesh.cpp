@@ -97,6 +97,9 @@ class Remesher {
   std::size_t split_long_edges();
   std::size_t collapse_short_edges();
   Hit collapse_point(HH h) const;
+  /// The conditions of a collapse that do not depend on where the kept vertex goes (checked
+  /// first: collapse_point may project onto the surface, which costs more).
+  bool collapse_allowed(HH h) const;
   bool collapse_ok(HH h, const Vec3& at);
   void collapse(HH h, const Hit& at);
   std::size_t flip_edges();
@@ -272,12 +275,23 @@ Remesher::Hit Remesher::closest_in_patch(int patch, const Vec3& p, int hint) con
   int face = hint;
   TrianglePoint best = test(face);
   double best_d = (best.point - p).sqrnorm();
+  // Faces tested so far: none of them can beat the current best any more (it only falls), so
+  // the rings of later steps skip them — the rings of neighbouring faces overlap by half.
+  std::array<int, 96> tested;
+  std::size_t n_tested = 0;
+  tested[n_tested++] = face;
+  auto seen = [&](int g) {
+    for (std::size_t i = 0; i < n_tested; ++i)
+      if (tested[i] == g) return true;
+    if (n_tested < tested.size()) tested[n_tested++] = g;
+    return false;
+  };
   for (int step = 0; step < 256; ++step) {
     int next = -1;
     for (int v : ref_tri_[face])
       for (int k = ref_vf_start_[v]; k < ref_vf_start_[v + 1]; ++k) {
         const int g = ref_vf_[k];
-        if (g == face || ref_patch_[g] != patch) continue;
+        if (g == face || ref_patch_[g] != patch || seen(g)) continue;
         const TrianglePoint c = test(g);
         const double d = (c.point - p).sqrnorm();
         if (d < best_d * (1 - 1e-12)) best = c, best_d = d, next = g;
@@ -432,17 +446,21 @@ Remesher::Hit Remesher::collapse_point(HH h) const {
   return hit.triangle >= 0 ? hit : out;
 }
 
-bool Remesher::collapse_ok(HH h, const Vec3& pt) {
-  const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
-  const FeatureRole r = role(from);
+bool Remesher::collapse_allowed(HH h) const {
+  const FeatureRole r = role(m_.from_vertex_handle(h));
   const EH e = m_.edge_handle(h);
   if (r >= FeatureRole::Pinned) return false;
   if (r == FeatureRole::Slide && !feature(e)) return false;
   if (r == FeatureRole::Free && feature(e)) return false;
+  return m_.is_collapse_ok(h);
+}
+
+// The geometric conditions (after collapse_allowed).
+bool Remesher::collapse_ok(HH h, const Vec3& pt) {
+  const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
   for (const VH s : {from, to})
     for (const auto w : m_.vv_range(s))
       if (w != from && w != to && too_long_at(pt, to, w)) return false;
-  if (!m_.is_collapse_ok(h)) return false;
   const FH fl = m_.face_handle(h), fr = m_.face_handle(m_.opposite_halfedge_handle(h));
   const double cos_limit = std::cos(60.0 * kPi / 180.0);
   // The star's area-weighted normal: a new face must also face its way (on a bumpy surface a
@@ -518,6 +536,7 @@ std::size_t Remesher::collapse_short_edges() {
     HH first = h0, second = h1;
     if (role(b) < role(a) || (role(a) == role(b) && m_.valence(b) < m_.valence(a))) std::swap(first, second);
     for (const HH h : {first, second}) {
+      if (!collapse_allowed(h)) continue;
       const Hit at = collapse_point(h);
       if (!collapse_ok(h, at.point)) continue;
       collapse(h, at);
@@ -697,6 +716,7 @@ void Remesher::quality_pass(RemeshReport& rep) {
         if (l < best) best = l, shortest = h;
       }
       for (const HH h : {shortest, m_.opposite_halfedge_handle(shortest)}) {
+        if (!collapse_allowed(h)) continue;
         const Hit at = collapse_point(h);
         if (!collapse_ok(h, at.point)) continue;
         const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
