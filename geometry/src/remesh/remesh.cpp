@@ -39,6 +39,14 @@ const char* to_string(RemeshMethod m) {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// The final passes (remesh.hpp "Quality pass"): a quality collapse may create an edge up to
+// twice its target (splits no longer run, and the worst triangles sit next to features and
+// boundaries, where a 4/3 bound blocks the collapses that remove them); valence flips keep every
+// angle above min(old, 23.5°); the last quality pass repairs the faces below 25°. Chosen on the
+// remeshing benchmark's five meshes (tools/bench/remeshing/README.md).
+constexpr double kQualityCollapseLong = 2.0;
+constexpr double kValenceGuardDeg = 23.5;
+constexpr double kRepairDeg = 25.0;
 using VH = TriMesh::VertexHandle;
 using EH = TriMesh::EdgeHandle;
 using HH = TriMesh::HalfedgeHandle;
@@ -88,9 +96,6 @@ class Remesher {
   bool too_long(VH a, VH b) const {
     return (m_.point(a) - m_.point(b)).norm() > 4.0 / 3.0 * std::min(m_.property(target_, a), m_.property(target_, b));
   }
-  bool too_long_at(const Vec3& pa, VH a, VH b) const {
-    return (pa - m_.point(b)).norm() > 4.0 / 3.0 * std::min(m_.property(target_, a), m_.property(target_, b));
-  }
   FeatureRole role(VH v) const { return static_cast<FeatureRole>(m_.property(role_, v)); }
   bool feature(EH e) const { return m_.property(feature_, e) != 0; }
 
@@ -103,11 +108,16 @@ class Remesher {
   bool collapse_ok(HH h, const Vec3& at);
   void collapse(HH h, const Hit& at);
   std::size_t flip_edges();
+  /// Valence flips (as flip_edges) that keep the smallest angle of the two faces at least
+  /// min(its old value, `limit`): after the quality pass, they restore valence 6 without bringing
+  /// back an angle below the limit.
+  std::size_t valence_flips_keeping_angles(double limit);
   bool flip_geometry_ok(EH e) const;
   void relax(RegularizationMethod method, int iterations, RegularizationReport* out);
   void project_free_vertices(TriMesh& mesh);
   void update_targets();
-  void quality_pass(RemeshReport& rep);
+  /// `moves_only`: vertex moves only (no flip, no collapse), so valences stay as they are.
+  void quality_pass(RemeshReport& rep, bool moves_only = false, double limit_deg = -1);
   double star_min_angle(VH v) const;
   /// RemeshOptions::cancel, sticky: once it said stop, every later pass boundary stops too.
   bool cancelled() {
@@ -130,6 +140,9 @@ class Remesher {
   double error_ = 0, lmin_ = 0, lmax_ = 0, predicted_ = 0;
   std::size_t reverted_ = 0;
   bool cancelled_ = false;
+  /// A collapse may not create an edge longer than this times its target: 4/3 in STEP 0 (so
+  /// that no collapse undoes a split), more in the quality pass, where splits no longer run.
+  double collapse_long_ = 4.0 / 3.0;
   std::vector<int> vpatch_;  // per vertex during relax()
 
   OpenMesh::VPropHandleT<double> target_;
@@ -459,8 +472,15 @@ bool Remesher::collapse_allowed(HH h) const {
 bool Remesher::collapse_ok(HH h, const Vec3& pt) {
   const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
   for (const VH s : {from, to})
-    for (const auto w : m_.vv_range(s))
-      if (w != from && w != to && too_long_at(pt, to, w)) return false;
+    for (const auto h : m_.voh_range(s)) {
+      const VH w = m_.to_vertex_handle(h);
+      if (w == from || w == to) continue;
+      // A feature edge is a chord of the input's polyline: it keeps the 4/3 bound, so that it
+      // stays within the approximation bound of the polyline.
+      const double factor = feature(m_.edge_handle(h)) ? std::min(collapse_long_, 4.0 / 3.0) : collapse_long_;
+      if ((pt - m_.point(w)).norm() > factor * std::min(m_.property(target_, to), m_.property(target_, w)))
+        return false;
+    }
   const FH fl = m_.face_handle(h), fr = m_.face_handle(m_.opposite_halfedge_handle(h));
   const double cos_limit = std::cos(60.0 * kPi / 180.0);
   // The star's area-weighted normal: a new face must also face its way (on a bumpy surface a
@@ -594,6 +614,40 @@ std::size_t Remesher::flip_edges() {
   return total;
 }
 
+std::size_t Remesher::valence_flips_keeping_angles(double limit) {
+  std::size_t total = 0;
+  std::vector<int> deviation(m_.n_vertices());
+  for (const auto v : m_.vertices()) deviation[v.idx()] = static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
+  for (int sweep = 0; sweep < 10; ++sweep) {
+    std::size_t flips = 0;
+    for (const auto e : m_.edges()) {
+      if (feature(e) || m_.is_boundary(e)) continue;
+      const HH h = m_.halfedge_handle(e, 0), g = m_.halfedge_handle(e, 1);
+      const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+      const VH c = m_.to_vertex_handle(m_.next_halfedge_handle(h));
+      const VH d = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+      const int da = deviation[a.idx()], db = deviation[b.idx()], dc = deviation[c.idx()], dd = deviation[d.idx()];
+      const int before = da * da + db * db + dc * dc + dd * dd;
+      const int after = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
+      if (after >= before) continue;
+      const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c), pd = m_.point(d);
+      const double old_min = std::min(min_angle(pa, pb, pc), min_angle(pb, pa, pd));
+      const double new_min = std::min(min_angle(pa, pd, pc), min_angle(pd, pb, pc));
+      if (new_min < std::min(old_min, limit)) continue;
+      if (!m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
+      const int patch = m_.property(patch_, m_.face_handle(h));
+      m_.flip(e);
+      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0))) = patch;
+      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 1))) = patch;
+      --deviation[a.idx()], --deviation[b.idx()], ++deviation[c.idx()], ++deviation[d.idx()];
+      ++flips;
+    }
+    total += flips;
+    if (!flips) break;
+  }
+  return total;
+}
+
 void Remesher::project_free_vertices(TriMesh& mesh) {
   for (const auto v : mesh.vertices()) {
     if (role(v) == FeatureRole::Slide) {
@@ -666,8 +720,9 @@ double Remesher::star_min_angle(VH v) const {
   return worst;
 }
 
-void Remesher::quality_pass(RemeshReport& rep) {
-  const double limit = o_.quality_angle_deg * kPi / 180.0;
+void Remesher::quality_pass(RemeshReport& rep, bool moves_only, double limit_deg) {
+  collapse_long_ = kQualityCollapseLong;
+  const double limit = (limit_deg > 0 ? limit_deg : o_.quality_angle_deg) * kPi / 180.0;
   auto face_min = [&](FH f) {
     Vec3 p[3];
     int k = 0;
@@ -685,6 +740,7 @@ void Remesher::quality_pass(RemeshReport& rep) {
     refresh();
     // Flips that raise the smallest angle of the two faces (never feature edges).
     for (const auto e : m_.edges()) {
+      if (moves_only) break;
       if (feature(e) || m_.is_boundary(e)) continue;
       const HH h = m_.halfedge_handle(e, 0), g = m_.halfedge_handle(e, 1);
       const FH f0 = m_.face_handle(h), f1 = m_.face_handle(g);
@@ -708,14 +764,19 @@ void Remesher::quality_pass(RemeshReport& rep) {
     }
     // Collapses of the shortest edge of a bad face, if the new star is better than the old one.
     for (const auto f : m_.faces()) {
+      if (moves_only) break;
       if (m_.status(f).deleted() || fmin[f.idx()] >= limit) continue;
-      HH shortest;
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto h : m_.fh_range(f)) {
-        const double l = m_.calc_edge_length(h);
-        if (l < best) best = l, shortest = h;
-      }
-      for (const HH h : {shortest, m_.opposite_halfedge_handle(shortest)}) {
+      // Shortest edge first; the others too (next to a feature or boundary the shortest edge is
+      // often the one that may not collapse).
+      std::array<std::pair<double, HH>, 3> sides;
+      int n_sides = 0;
+      for (const auto h : m_.fh_range(f)) sides[n_sides++] = {m_.calc_edge_length(h), h};
+      std::sort(sides.begin(), sides.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      std::array<HH, 6> tries;
+      for (int k = 0; k < 3; ++k)
+        tries[2 * k] = sides[k].second, tries[2 * k + 1] = m_.opposite_halfedge_handle(sides[k].second);
+      for (const HH h : tries) {
+        if (m_.status(f).deleted()) break;
         if (!collapse_allowed(h)) continue;
         const Hit at = collapse_point(h);
         if (!collapse_ok(h, at.point)) continue;
@@ -745,12 +806,66 @@ void Remesher::quality_pass(RemeshReport& rep) {
     // Moves of free vertices of bad faces: to the projected centroid of their ring, or to the
     // mean of the apexes that would make each incident face equilateral over its far edge;
     // whichever gives the star the larger smallest angle, if larger than now.
-    std::vector<VH> candidates;
+    std::vector<VH> candidates, sliding;
     std::vector<char> seen(m_.n_vertices(), 0);
     for (const auto f : m_.faces()) {
       if (fmin[f.idx()] >= limit) continue;
-      for (const auto v : m_.fv_range(f))
-        if (!seen[v.idx()] && role(v) == FeatureRole::Free) seen[v.idx()] = 1, candidates.push_back(v);
+      for (const auto v : m_.fv_range(f)) {
+        if (seen[v.idx()]) continue;
+        seen[v.idx()] = 1;
+        if (role(v) == FeatureRole::Free) candidates.push_back(v);
+        if (role(v) == FeatureRole::Slide && m_.property(chain_, v) >= 0) sliding.push_back(v);
+      }
+    }
+    // A sliding vertex of a bad face (bad faces along features and boundaries cannot be flipped
+    // away) moves along its polyline, between its two feature neighbours, if that raises the
+    // smallest angle of its star without turning a face over.
+    for (const VH v : sliding) {
+      VH ends[2];
+      int n_ends = 0;
+      for (const auto h : m_.voh_range(v))
+        if (feature(m_.edge_handle(h)) && n_ends < 3) {
+          if (n_ends < 2) ends[n_ends] = m_.to_vertex_handle(h);
+          ++n_ends;
+        }
+      if (n_ends != 2) continue;
+      const Vec3 old = m_.point(v);
+      std::vector<Vec3> before;
+      for (const auto f : m_.vf_range(v)) {
+        Vec3 p[3];
+        int j = 0;
+        for (const auto w : m_.fv_range(f)) p[j++] = m_.point(w);
+        before.push_back(tri_cross(p[0], p[1], p[2]));
+      }
+      const int chain = m_.property(chain_, v);
+      double best = star_min_angle(v);
+      Vec3 best_point = old;
+      int best_seg = -1;
+      for (const double t : {0.5, 0.35, 0.65, 0.2, 0.8}) {
+        int seg = m_.property(seg_, v);
+        const Vec3 at = closest_on_chain(chain, (1 - t) * m_.point(ends[0]) + t * m_.point(ends[1]), seg);
+        m_.set_point(v, at);
+        const double now = star_min_angle(v);
+        bool same_side = true;
+        int j = 0;
+        for (const auto f : m_.vf_range(v)) {
+          Vec3 p[3];
+          int q = 0;
+          for (const auto w : m_.fv_range(f)) p[q++] = m_.point(w);
+          same_side = same_side && OpenMesh::dot(tri_cross(p[0], p[1], p[2]), before[j++]) > 0;
+        }
+        if (now > best + 1e-9 && same_side) best = now, best_point = at, best_seg = seg;
+        m_.set_point(v, old);
+      }
+      if (best_seg < 0) continue;
+      m_.set_point(v, best_point);
+      m_.property(seg_, v) = best_seg;
+      if (connectivity_) {
+        const Hit hit = closest_anywhere(best_point);
+        if (hit.triangle >= 0) m_.property(target_, v) = hit.sizing;
+      }
+      ++rep.quality_moves;
+      ++changed;
     }
     for (const VH v : candidates) {
       const double old_min = star_min_angle(v);
@@ -928,6 +1043,17 @@ RemeshReport Remesher::run() {
     if (o_.quality_pass && !cancelled()) {
       stage("quality pass", 0, 1);
       quality_pass(rep);
+      if (o_.valence_pass) {
+        // The quality pass's flips trade valence 6 for angles. Two rounds of valence flips that
+        // keep every angle above min(its old value, kValenceGuardDeg), each followed by vertex
+        // moves for the faces below the quality angle (valences unchanged), then a last quality
+        // pass on the faces below kRepairDeg (valence flips may leave a few just under 25°).
+        for (int round = 0; round < 2 && !cancelled(); ++round) {
+          rep.valence_flips += valence_flips_keeping_angles(kValenceGuardDeg * kPi / 180.0);
+          quality_pass(rep, true);
+        }
+        if (!cancelled()) quality_pass(rep, false, std::min(kRepairDeg, o_.quality_angle_deg));
+      }
       if (o_.observer) o_.observer("quality", m_);
     }
   }

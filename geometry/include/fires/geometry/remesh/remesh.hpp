@@ -29,9 +29,16 @@
 // printed "While ΔVar(A) < 1e-6" is read as "until" (docs/thesis-readings.md "Remeshing").
 //
 // Quality pass (after the iterations, Adaptive and Uniform): faces with an angle below
-// `quality_angle_deg` are improved by flipping the edge opposite a large angle, collapsing the
-// edge opposite a small one, or moving a free vertex to the centroid of its ring, each accepted
-// only if it raises the smallest angle of the affected faces.
+// `quality_angle_deg` are improved by flipping the edge opposite a large angle, collapsing one of
+// their edges (shortest first; an edge up to twice its target may result), moving a free vertex
+// to the centroid of its ring (or the mean of the apexes that make its faces equilateral), or
+// sliding a feature vertex along its polyline between its feature neighbours; each accepted only
+// if it raises the smallest angle of the affected faces. Then (`valence_pass`) two rounds of
+// valence flips that keep every angle of the two faces above min(its old value, 23.5°), each
+// followed by the vertex moves alone, and a last quality pass on the faces below 25°: the
+// quality flips trade valence 6 for angles, and these rounds win most of it back. Every operation
+// there removes a vertex, strictly lowers Σ (valence − target)², or strictly raises the smallest
+// angle of the faces it touches, and every round count is capped, so the passes end.
 #pragma once
 
 #include <cstddef>
@@ -81,6 +88,7 @@ struct RemeshOptions {
   double tolerance = 1e-6;        ///< relative ΔVar(A) of the stop test
   bool quality_pass = true;
   double quality_angle_deg = 30.0;
+  bool valence_pass = true;  ///< the valence rounds after the quality pass (see above)
   std::function<void(const std::string& stage, int done, int total)> progress;
   /// Called with the working mesh (compact) after every pass: "split", "collapse", "flip",
   /// "relax", "quality". For viewers that show the progress, and for tests.
@@ -108,6 +116,7 @@ struct RemeshReport {
   std::size_t sharp_edges = 0, boundary_edges = 0, corners = 0, pinned = 0;
   std::vector<RemeshIteration> history;
   std::size_t quality_flips = 0, quality_collapses = 0, quality_moves = 0;
+  std::size_t valence_flips = 0;      ///< flips of the valence rounds after the quality pass
   std::size_t reverted_vertices = 0;  ///< moves put back because a face would flip
   double seconds = 0;
 };
