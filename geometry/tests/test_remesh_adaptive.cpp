@@ -2,7 +2,8 @@
 // torus the edge length follows max|κ| by the ratio the target rule predicts; fandisk's sharp
 // edges and corners survive within 1e-6 of the diagonal; a grid built to make split and collapse
 // cycle terminates and settles; no pass ever leaves a flipped or zero-area face; the size
-// options; uniform, AR and LF; bad arguments; Cancel at a pass boundary.
+// options; uniform, AR and LF; bad arguments; Cancel at a pass boundary; the final quality and
+// valence passes.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -397,5 +398,39 @@ TEST_CASE("cancel: remesh stops at the next pass boundary with a valid mesh, and
     CHECK(mesh.n_vertices() == input.n_vertices());
     CHECK(validate(to_soup(mesh)).ok());
     CHECK(bad_faces(mesh, radial) == 0);
+  }
+}
+
+TEST_CASE("the final passes: angles of 25 degrees or more and valence 6, also next to boundaries") {
+  // A bumpy torus (closed, curvature varies) and a jittered grid (a boundary all round, where
+  // flips cannot remove bad triangles: the collapses and the sliding moves along the boundary do).
+  TriMesh torus = make_torus(1.0, 0.35, 90, 36);
+  add_noise(torus, {0.15, 0.15, 11});
+  struct Case {
+    const char* name;
+    TriMesh mesh;
+    double valence6_pct;  // the grid has ~230 interior vertices: one vertex is 0.4 %
+  };
+  for (const Case& c :
+       {Case{"bumpy torus", torus, 75.0}, Case{"jittered grid", make_grid(40, 40, 1.0, 1.0, 0.3), 73.0}}) {
+    CAPTURE(std::string(c.name));
+    auto run = [&](bool final_passes) {
+      TriMesh mesh = c.mesh;
+      RemeshOptions o;
+      o.quality_pass = o.valence_pass = final_passes;
+      const RemeshReport rep = remesh(mesh, o);
+      CHECK(validate(to_soup(mesh)).ok());
+      const MeshQuality q = mesh_quality(mesh);
+      MESSAGE(std::string(c.name) << (final_passes ? " with" : " without") << " the final passes: " << mesh.n_vertices()
+                                  << " vertices, min angle " << q.min_angle_outside_sectors_deg << " deg outside "
+                                  << q.narrow_sectors << " sectors, " << q.below_30_pct << " % below 30 deg, valence 6 "
+                                  << q.valence6_pct << " %, " << rep.valence_flips << " valence flips");
+      return q;
+    };
+    const MeshQuality without = run(false), with = run(true);
+    CHECK(with.min_angle_outside_sectors_deg >= 25.0);
+    CHECK(with.min_angle_outside_sectors_deg > without.min_angle_outside_sectors_deg);
+    CHECK(with.below_30_pct < without.below_30_pct);
+    CHECK(with.valence6_pct >= c.valence6_pct);
   }
 }
