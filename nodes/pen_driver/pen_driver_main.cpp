@@ -17,9 +17,6 @@ using namespace fires::pen_driver;
 using pen_driver::Params;
 namespace m = fires::msgs;
 
-static_assert(static_cast<int>(Tool::Align) == static_cast<int>(m::Tool::Align) &&
-              static_cast<int>(EventKind::Disconnected) == static_cast<int>(m::PenEventKind::Disconnected));
-
 struct NodeHost : Host {
   Node& node;
   Params p;
@@ -54,10 +51,9 @@ struct NodeHost : Host {
   }
   void event(const EventOut& e) override {
     auto& b = events.builder();
-    events.publish(
-        m::CreatePenEvent(b, static_cast<m::PenEventKind>(e.kind), e.buttons, e.changed, static_cast<m::Tool>(e.tool),
-                          e.counter, b.CreateString(e.text), e.host_receive_ns, e.session, e.gap_s),
-        e.host_receive_ns);
+    events.publish(m::CreatePenEvent(b, e.kind, e.buttons, e.changed, e.tool, e.counter, b.CreateString(e.text),
+                                     e.host_receive_ns, e.session, e.gap_s),
+                   e.host_receive_ns);
   }
   void link_stats(const LinkStatsOut& s) override {
     m::PenLinkStatsT o;
@@ -91,7 +87,8 @@ int main(int argc, char** argv) {
   iface
       .output<m::ImuSample>("imu",
                             "one message per IMU packet: raw counts, SI values (pen frame), device time, pitch/roll")
-      .output<m::PenEvent>("events", "buttons, strokes, tool selection, connect/disconnect")
+      .output<m::PenEvent>(
+          "events", "buttons, strokes, tool selection, confirm/cancel/undo/redo, sharp marks, connect/disconnect")
       .output<m::PenLinkStats>("link", "link health every stats_period");
   declare_params<pen_driver::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {

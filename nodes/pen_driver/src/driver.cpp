@@ -14,6 +14,9 @@
 
 namespace fires::pen_driver {
 
+using msgs::PenEventKind;
+using msgs::Tool;
+
 namespace {
 double secs(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
@@ -70,7 +73,7 @@ void Params::validate() const {
   AxisMap::parse(accel_axes);
   AxisMap::parse(gyro_axes);
   AxisMap::parse(mag_axes);
-  (void)ButtonMapper(button_actions);
+  (void)ButtonMapper(button_actions, long_press);
 }
 
 std::string Params::what() const {
@@ -83,7 +86,7 @@ Driver::Driver(const Params& p, Host& host)
       what_(p.what()),
       period_s_(1.0 / p.rate_hz),
       scales_(scales_of(p)),
-      buttons_(p.button_actions),
+      buttons_(p.button_actions, p.long_press),
       clock_(clock_options(p)) {
   packets_.reserve(512);
 }
@@ -211,14 +214,18 @@ void Driver::on_connected(int fd) {
   host_.report(Severity::Info, "",
                "connected to " + what_ + " (session " + std::to_string(session_) +
                    (reconnects_ ? ", after " + format_seconds(gap) + " without it" : std::string()) + ")" + sent);
-  event(EventKind::Connected, 0, 0, Tool::None, reconnects_ ? "reconnected to " + what_ : "connected to " + what_, now,
-        gap);
+  event(PenEventKind::Connected, 0, 0, Tool::None, reconnects_ ? "reconnected to " + what_ : "connected to " + what_,
+        now, gap);
 }
 
 void Driver::close_device() {
   if (retry_timer_ >= 0) {
     host_.cancel(retry_timer_);
     retry_timer_ = -1;
+  }
+  if (long_press_timer_ >= 0) {
+    host_.cancel(long_press_timer_);
+    long_press_timer_ = -1;
   }
   if (fd_ >= 0) {
     host_.unwatch(fd_);
@@ -243,7 +250,7 @@ void Driver::lost(const std::string& why) {
     loss_timer_ = -1;
     host_.report(Severity::Warning, "device_lost", "lost " + what_ + " (" + loss_why_ + "); reconnecting");
   });
-  event(EventKind::Disconnected, 0, 0, Tool::None, "lost " + what_ + " (" + why + ")", now, 0);
+  event(PenEventKind::Disconnected, 0, 0, Tool::None, "lost " + what_ + " (" + why + ")", now, 0);
   backoff_ = 0;
   retry_timer_ = host_.after(p_.reconnect_min, [this] { attempt(); });
 }
@@ -319,15 +326,34 @@ void Driver::handle_button(const Packet& p, std::int64_t now) {
   if (step.duplicate) return;
   lost_button_packets_ += step.lost;
   ++button_packets_;
-  for (const auto& e : buttons_.update(p.buttons)) {
+  button_events(buttons_.update(p.buttons, now), now, p.counter);
+  schedule_long_press();
+}
+
+void Driver::button_events(const std::vector<ButtonEvent>& events, std::int64_t now, std::uint8_t counter) {
+  for (const auto& e : events) {
     std::string text;
-    if (e.kind == ButtonEventKind::ToolSelected) text = std::string("tool ") + to_string(e.tool);
-    event(static_cast<EventKind>(static_cast<std::uint8_t>(e.kind)), e.buttons, e.changed, e.tool, text, now, 0,
-          p.counter);
+    if (e.kind == PenEventKind::ToolSelected) text = "tool " + tool_name(e.tool);
+    event(e.kind, e.buttons, e.changed, e.tool, text, now, 0, counter);
   }
 }
 
-void Driver::event(EventKind kind, std::uint8_t buttons, std::uint8_t changed, Tool tool, const std::string& text,
+// The pen sends a button packet on a change only: a long press falls due on a timer.
+void Driver::schedule_long_press() {
+  if (long_press_timer_ >= 0) host_.cancel(long_press_timer_);
+  long_press_timer_ = -1;
+  const auto due = buttons_.next_deadline();
+  if (!due) return;
+  const double delay = std::max(0.0, secs(*due - host_.now_ns()));
+  long_press_timer_ = host_.after(delay, [this] {
+    long_press_timer_ = -1;
+    const std::int64_t now = host_.now_ns();
+    button_events(buttons_.tick(now), now, 0);
+    schedule_long_press();
+  });
+}
+
+void Driver::event(PenEventKind kind, std::uint8_t buttons, std::uint8_t changed, Tool tool, const std::string& text,
                    std::int64_t now, double gap, std::uint8_t counter) {
   EventOut e;
   e.kind = kind;

@@ -17,6 +17,8 @@
 #include "fires/pen_driver/driver.hpp"
 
 using namespace fires::pen_driver;
+using fires::msgs::PenEventKind;
+using fires::msgs::Tool;
 namespace sim = fires::firmware_sim;
 
 namespace {
@@ -144,7 +146,7 @@ TEST_CASE("pen driver stage: BT_START, IMU packets with lost counts, buttons, st
   CHECK(d.connected());
   CHECK(read_all(sv[1]) == "=");
   REQUIRE(h.events.size() == 1);
-  CHECK(h.events[0].kind == EventKind::Connected);
+  CHECK(h.events[0].kind == PenEventKind::Connected);
   CHECK(h.events[0].session == 1);
   CHECK(h.events[0].text == "connected to /dev/pen-test");
 
@@ -163,8 +165,8 @@ TEST_CASE("pen driver stage: BT_START, IMU packets with lost counts, buttons, st
   CHECK(h.imus[3].host_receive_ns == h.t);
   CHECK(h.imus[3].session == 1);
   REQUIRE(h.events.size() == 3);
-  CHECK(h.events[1].kind == EventKind::ButtonsChanged);
-  CHECK(h.events[2].kind == EventKind::StrokeBegin);
+  CHECK(h.events[1].kind == PenEventKind::ButtonsChanged);
+  CHECK(h.events[2].kind == PenEventKind::StrokeBegin);
   CHECK(h.events[2].tool == Tool::Draw);
 
   h.advance(1.0);  // the statistics timer
@@ -184,6 +186,57 @@ TEST_CASE("pen driver stage: BT_START, IMU packets with lost counts, buttons, st
   ::close(sv[1]);
 }
 
+TEST_CASE("pen driver stage: long presses fire on the driver's timer while the button is held") {
+  FakeHost h;
+  const auto sv = link();
+  h.opens.push_back({DeviceOpen::Status::Ok, sv[0], ""});
+  Driver d(test_params(), h);  // default button_actions, long_press 0.5 s
+  d.start();
+  read_all(sv[1]);
+  auto kinds_since = [&](std::size_t from) {
+    std::string s;
+    for (std::size_t i = from; i < h.events.size(); ++i)
+      if (h.events[i].kind != PenEventKind::ButtonsChanged)
+        s += std::string(s.empty() ? "" : " ") + fires::msgs::EnumNamePenEventKind(h.events[i].kind);
+    return s;
+  };
+  std::size_t mark = h.events.size();
+  send(sv[1], sim::encode_button_packet(0, 0b1000));  // button 3 down, and no packet until its release
+  h.pump();
+  CHECK(kinds_since(mark).empty());
+  h.advance(0.499);
+  CHECK(kinds_since(mark).empty());
+  h.advance(0.002);  // the pen sent nothing: the driver's timer makes it a long press
+  CHECK(kinds_since(mark) == "Redo");
+  send(sv[1], sim::encode_button_packet(1, 0));
+  h.pump();
+  CHECK(kinds_since(mark) == "Redo");
+  mark = h.events.size();
+  send(sv[1], sim::encode_button_packet(2, 0b1000));  // short: Cancel at the release
+  h.pump();
+  h.advance(0.2);
+  send(sv[1], sim::encode_button_packet(3, 0));
+  h.pump();
+  CHECK(kinds_since(mark) == "Cancel");
+  mark = h.events.size();
+  send(sv[1], sim::encode_button_packet(4, 0b0001));  // drawing; button 2 marks the stroke sharp
+  send(sv[1], sim::encode_button_packet(5, 0b0101));
+  send(sv[1], sim::encode_button_packet(6, 0b0001));
+  send(sv[1], sim::encode_button_packet(7, 0));
+  h.pump();
+  h.advance(1.0);
+  CHECK(kinds_since(mark) == "StrokeBegin SharpCorner StrokeEnd");
+  // A button held when the link goes: no long press after the loss.
+  mark = h.events.size();
+  send(sv[1], sim::encode_button_packet(8, 0b0010));
+  h.pump();
+  ::close(sv[1]);
+  h.pump();
+  h.advance(1.0);
+  CHECK(kinds_since(mark) == "Disconnected");
+  d.stop();
+}
+
 TEST_CASE("pen driver stage: a lost link reconnects with backoff; the warning waits loss_grace") {
   FakeHost h;
   auto a = link();
@@ -195,7 +248,7 @@ TEST_CASE("pen driver stage: a lost link reconnects with backoff; the warning wa
   h.pump();
   CHECK_FALSE(d.connected());
   REQUIRE(h.events.size() == 2);
-  CHECK(h.events[1].kind == EventKind::Disconnected);
+  CHECK(h.events[1].kind == PenEventKind::Disconnected);
   CHECK(h.events[1].text == "lost /dev/pen-test (end of stream)");
   CHECK(h.count(Severity::Warning, "device_lost") == 0);
   // Retries 0.1 s after the loss, then with doubling delays (0.2, 0.4, 0.8 s after it), quietly while
@@ -212,7 +265,7 @@ TEST_CASE("pen driver stage: a lost link reconnects with backoff; the warning wa
   h.advance(0.4);  // the attempt at 0.8 s
   CHECK(d.connected());
   CHECK(d.session() == 2);
-  CHECK(h.events.back().kind == EventKind::Connected);
+  CHECK(h.events.back().kind == PenEventKind::Connected);
   CHECK(h.events.back().text == "reconnected to /dev/pen-test");
   CHECK(h.events.back().gap_s == doctest::Approx(0.8));
   const auto s = d.stats(h.t);
@@ -321,7 +374,7 @@ TEST_CASE("pen driver stage: Params{} are the node's defaults; bad params are on
     names.emplace_back(n);
     CHECK(std::string(doc).size() > 10);
   });
-  CHECK(names.size() == 24);
+  CHECK(names.size() == 25);
   CHECK(defaults.accel_scale == doctest::Approx(9.80665 / 1024));
   FakeHost h;
   auto bad = [&](auto change, const char* what) {
@@ -334,7 +387,8 @@ TEST_CASE("pen driver stage: Params{} are the node's defaults; bad params are on
   bad([](Params& p) { p.rate_hz = 0; }, "rate_hz must be > 0");
   bad([](Params& p) { p.reconnect_max = 0.01; }, "reconnect_min ≤ reconnect_max");
   bad([](Params& p) { p.gyro_axes = "+x+x+z"; }, "");
-  bad([](Params& p) { p.button_actions = {"fly"}; }, "");
+  bad([](Params& p) { p.button_actions = {"fly"}; }, "unknown action 'fly'");
+  bad([](Params& p) { p.long_press = -1; }, "long_press must be > 0 s");
   bad([](Params& p) { p.accel_bias.x() = NAN; }, "must be finite");
   Params p;
   p.bdaddr = "00:11";

@@ -1,12 +1,11 @@
 // Pitch/roll from the accelerometer (eq. 4.19, α_a) agree with the true pose through the whole
-// chain: motion model → IMU model counts → driver scaling/axis maps → tilt. Buttons map to
-// stroke and tool events.
+// chain: motion model → IMU model counts → driver scaling/axis maps → tilt. (The buttons:
+// test_buttons.cpp.)
 #include <doctest/doctest.h>
 
 #include <cmath>
 
 #include "fires/firmware_sim/imu_model.hpp"
-#include "fires/pen_driver/buttons.hpp"
 #include "fires/pen_driver/imu_convert.hpp"
 #include "fires/pen_driver/tilt.hpp"
 
@@ -63,35 +62,4 @@ TEST_CASE("axis maps and scales: counts → SI in the pen frame") {
   CHECK(p.isApprox(Vector3d(2 - 0.5, 3, -1)));
   CHECK_THROWS_WITH_AS(AxisMap::parse("+x+y"), doctest::Contains("must be three signed distinct axes"),
                        std::invalid_argument);
-}
-
-TEST_CASE("buttons: stroke begin/end on the draw button, tool cycling and selection") {
-  ButtonMapper m;
-  CHECK(m.tool() == Tool::Draw);
-  auto ev = m.update(1);
-  REQUIRE(ev.size() == 2);
-  CHECK(ev[0].kind == ButtonEventKind::ButtonsChanged);
-  CHECK(ev[1].kind == ButtonEventKind::StrokeBegin);
-  ev = m.update(1 | 2);  // next tool while drawing
-  REQUIRE(ev.size() == 2);
-  CHECK(ev[1].kind == ButtonEventKind::ToolSelected);
-  CHECK(ev[1].tool == Tool::Insert);
-  CHECK(ev[1].changed == 2);
-  ev = m.update(0);  // both released: stroke ends, release of next_tool does nothing
-  REQUIRE(ev.size() == 2);
-  CHECK(ev[1].kind == ButtonEventKind::StrokeEnd);
-  m.update(4);  // prev tool
-  CHECK(m.tool() == Tool::Draw);
-  m.update(0);
-  m.update(4);
-  CHECK(m.tool() == Tool::Align);  // wraps
-  m.update(8);
-  CHECK(m.tool() == Tool::Draw);  // tool:draw
-  CHECK(m.update(8).empty());
-  ButtonMapper custom({"none", "tool:mirror"});
-  custom.update(2);
-  CHECK(custom.tool() == Tool::Mirror);
-  CHECK_THROWS_WITH_AS(ButtonMapper({"stroke", "tool:lasso"}), doctest::Contains("unknown tool 'lasso'"),
-                       std::invalid_argument);
-  CHECK_THROWS_WITH_AS(ButtonMapper({"jump"}), doctest::Contains("unknown action 'jump'"), std::invalid_argument);
 }

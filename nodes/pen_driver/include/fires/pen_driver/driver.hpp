@@ -59,7 +59,8 @@ struct Params {
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();
   Eigen::Vector3d mag_bias = Eigen::Vector3d::Zero();
-  std::vector<std::string> button_actions{"stroke", "next_tool", "prev_tool", "tool:draw"};
+  std::vector<std::string> button_actions = kDefaultButtonActions;
+  double long_press = 0.5;
   bool send_start = true;
   double stats_period = 1.0;
 
@@ -92,7 +93,10 @@ struct Params {
     v("accel_bias", accel_bias, "subtracted from the accelerometer, m/s² (pen frame)");
     v("gyro_bias", gyro_bias, "subtracted from the gyroscope, rad/s");
     v("mag_bias", mag_bias, "subtracted from the magnetometer, T");
-    v("button_actions", button_actions, "action of mode buttons 0..3: stroke, next_tool, prev_tool, tool:NAME, none");
+    v("button_actions", button_actions,
+      "mode buttons 0..3, each SHORT[/LONG[/DRAWING]] of: stroke, next_tool, prev_tool, tool:NAME, confirm, "
+      "cancel_or_undo, undo, redo, mark_sharp, none (docs/interaction.md §3)");
+    v("long_press", long_press, "a press held this long is a long press (s)");
     v("send_start", send_start, "send BT_START ('=') on every connect");
     v("stats_period", stats_period, "period of the link statistics (s)");
   }
@@ -117,22 +121,12 @@ struct ImuOut {
   std::uint32_t session = 0;
 };
 
-/// Values of fires.msgs.PenEventKind.
-enum class EventKind : std::uint8_t {
-  ButtonsChanged = 0,
-  StrokeBegin = 1,
-  StrokeEnd = 2,
-  ToolSelected = 3,
-  SharpCorner = 4,
-  Connected = 5,
-  Disconnected = 6
-};
-
+/// One PenEvent (fields of fires.msgs.PenEvent).
 struct EventOut {
-  EventKind kind = EventKind::ButtonsChanged;
+  msgs::PenEventKind kind = msgs::PenEventKind::ButtonsChanged;
   std::uint8_t buttons = 0, changed = 0;
-  Tool tool = Tool::Draw;
-  /// The button packet's counter (0 for connection events).
+  msgs::Tool tool = msgs::Tool::Draw;
+  /// The button packet's counter (0 for connection events and long presses, which a timer fires).
   std::uint8_t counter = 0;
   std::string text;
   std::int64_t host_receive_ns = 0;
@@ -208,8 +202,10 @@ class Driver {
   void handle_packets(std::int64_t now);
   void handle_imu(const Packet& p, std::int64_t now);
   void handle_button(const Packet& p, std::int64_t now);
-  void event(EventKind kind, std::uint8_t buttons, std::uint8_t changed, Tool tool, const std::string& text,
-             std::int64_t now, double gap, std::uint8_t counter = 0);
+  void button_events(const std::vector<ButtonEvent>& events, std::int64_t now, std::uint8_t counter);
+  void schedule_long_press();
+  void event(msgs::PenEventKind kind, std::uint8_t buttons, std::uint8_t changed, msgs::Tool tool,
+             const std::string& text, std::int64_t now, double gap, std::uint8_t counter = 0);
   void publish_stats();
 
   Params p_;
@@ -225,7 +221,7 @@ class Driver {
 
   int fd_ = -1;
   bool connected_ = false, ever_connected_ = false;
-  int retry_timer_ = -1, loss_timer_ = -1, stats_timer_ = -1;
+  int retry_timer_ = -1, loss_timer_ = -1, stats_timer_ = -1, long_press_timer_ = -1;
   std::string loss_why_;
   double backoff_ = 0;
   std::string last_error_;
