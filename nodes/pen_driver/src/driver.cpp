@@ -1,6 +1,8 @@
 #include "fires/pen_driver/driver.hpp"
 
 #include <poll.h>
+#include <sys/ioctl.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +21,12 @@ using msgs::Tool;
 
 namespace {
 double secs(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+std::int64_t steady_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
 
 std::string format_seconds(double s) {
   char b[32];
@@ -45,6 +53,14 @@ ImuScales scales_of(const Params& p) {
   s.gyro.bias = p.gyro_bias;
   s.mag.bias = p.mag_bias;
   return s;
+}
+
+// Waits (at most max_s) until the kernel has sent what was written to fd (TIOCOUTQ: a tty's or a
+// socket's unsent bytes), so a close right after a write does not cut the byte off on a slow line.
+void drain_output(int fd, double max_s) {
+  const std::int64_t end = steady_ns() + static_cast<std::int64_t>(max_s * 1e9);
+  int queued = 0;
+  while (::ioctl(fd, TIOCOUTQ, &queued) == 0 && queued > 0 && steady_ns() < end) ::usleep(1000);
 }
 
 const Params& validated(const Params& p) {
@@ -108,11 +124,7 @@ void Driver::stop() {
   if (fd_ >= 0 && connected_) {
     // Clean shutdown: tell the pen to stop streaming (BT_STOP) before letting go.
     const unsigned char stop = ':';
-    if (::write(fd_, &stop, 1) == 1 && !p_.device.empty()) {
-      // The byte is in the kernel's buffer already; give the line a moment without blocking long.
-      pollfd pfd{fd_, POLLOUT, 0};
-      ::poll(&pfd, 1, 20);
-    }
+    if (::write(fd_, &stop, 1) == 1) drain_output(fd_, 0.05);
     host_.report(Severity::Info, "", "sent BT_STOP to " + what_);
   }
   close_device();

@@ -378,10 +378,13 @@ void Simulator::update_link(double t) {
   }
 }
 
-void Simulator::update_host(double t) {
+void Simulator::update_host(double t, std::int64_t now) {
   if (!pty_.is_open()) return;
   const bool c = pty_.host_connected();
   if (c == host_) return;
+  // The host's last bytes (BT_STOP before its close) are in the pty ahead of the hang-up: act on
+  // them before the hang-up, whichever of the two this process notices first.
+  if (!c) read_commands(now);
   host_ = c;
   log_line(J().str("ev", "host").num("t", t).integer("ns", wall(t)).boolean("connected", c).done());
   if (hooks_.info) hooks_.info(c ? "host connected" : "host disconnected");
@@ -498,13 +501,18 @@ void Simulator::service(std::int64_t now) {
   }
   fw_.advance(T);
   update_link(T);
-  update_host(T);
+  update_host(T, now);
   transmit(now);
   if (cfg_.duration_s > 0 && T >= cfg_.duration_s) finish(now, "duration reached");
 }
 
 void Simulator::on_readable(std::int64_t now) {
   if (!pty_.is_open()) return;
+  read_commands(now);
+  service(now);
+}
+
+void Simulator::read_commands(std::int64_t now) {
   const double T = sim_t(now);
   std::uint8_t buf[256];
   for (;;) {
@@ -522,7 +530,6 @@ void Simulator::on_readable(std::int64_t now) {
                    .done());
     }
   }
-  service(now);
 }
 
 std::int64_t Simulator::next_wake_ns() const {

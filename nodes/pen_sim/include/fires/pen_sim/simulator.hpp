@@ -101,7 +101,9 @@ class Simulator {
   void log_line(const std::string& json);
   void transition(const firmware_sim::Transition& tr);
   void update_link(double t);
-  void update_host(double t);
+  void update_host(double t, std::int64_t now);
+  /// Reads and executes every command byte the host has written (BT_START, BT_STOP).
+  void read_commands(std::int64_t now);
   void emit_imu(double t);
   void emit_buttons(double t, std::uint8_t mask);
   void enqueue(std::uint64_t packet_index, std::vector<std::uint8_t> bytes, std::int64_t ready_ns);
