@@ -1,13 +1,12 @@
 // fires-iss-editor: the interactive surface sketching editor (thesis §5; docs/interaction.md). Drawn
 // curves, pen events and commands in; the polyline mesh (revision +1 per change) and diagnostics
 // out. Message ↔ struct conversion and wiring only; the stage is fires/iss_editor/editor.hpp.
-#include <type_traits>
-
 #include "fires/graph_file/run_node.hpp"
 #include "fires/iss_editor/editor.hpp"
 #include "fires/mesh_codec/polyline_mesh_codec.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 
 namespace {
 using namespace fires;
@@ -16,14 +15,9 @@ namespace m = fires::msgs;
 namespace ed = fires::iss_editor;
 static_assert(static_cast<int>(ed::Tool::Navigate) == static_cast<int>(m::Tool::Navigate), "ed::Tool mirrors msgs");
 
-// Declares every Params field with its default, then reads the graph's values back.
-void declare(NodeInterface& iface) {
-  ed::Params{}.visit([&](const char* name, auto& field, const char* doc) { iface.param(name, field, doc); });
-}
 // A bad session file at start is bad configuration (exit 2 with its sentence), as bad params are.
 std::shared_ptr<ed::Editor> make_editor(const Node& node) {
-  ed::Params p;
-  p.visit([&](const char* name, auto& field, const char*) { field = node.param<std::decay_t<decltype(field)>>(name); });
+  const auto p = read_params<ed::Params>(node);  // std::invalid_argument → exit 2
   try {
     return std::make_shared<ed::Editor>(p);
   } catch (const geometry::iss::SessionError& e) {
@@ -62,7 +56,7 @@ int main(int argc, char** argv) {
       .input<m::Command>("commands", "Command messages (docs/interaction.md §2) from a GUI or script", false)
       .output<m::PolylineMesh>("network", "the curve network, revision +1 per change; republished on start")
       .output<m::Diagnostic>("diagnostics", "what each stroke or command did, or why it was refused");
-  declare(iface);
+  declare_params<ed::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
     const auto editor = make_editor(node);
     auto network = node.output<m::PolylineMesh>("network");
