@@ -4,3 +4,14 @@ target_link_libraries(fires-test-stroke-player PRIVATE fires_runtime fires_graph
 
 fires_doctest(test_sketch_editor SOURCES test_sketch_editor.cpp LIBS fires_runtime fires_launch TIMEOUT 60)
 add_dependencies(test_sketch_editor fires fires-iss-editor fires-test-stroke-player)
+
+# The interaction contract through the real pen simulator, pen driver, smoother and editor
+# (test_pen_contract); the poses are the motion's true pose (fires-test-pose-player).
+add_executable(fires-test-pose-player pose_player_main.cpp)
+target_link_libraries(fires-test-pose-player PRIVATE fires_runtime fires_graph_file fires_motion)
+add_executable(fires-test-sketch-observer sketch_observer_main.cpp)
+target_link_libraries(fires-test-sketch-observer PRIVATE fires_runtime fires_graph_file nlohmann_json::nlohmann_json)
+fires_doctest(test_pen_contract SOURCES test_pen_contract.cpp LIBS fires_runtime fires_launch fires_motion TIMEOUT 120
+  LABELS pen)
+add_dependencies(test_pen_contract fires fires-pen-sim fires-pen-driver fires-test-pose-player fires-curve-smoother
+  fires-iss-editor fires-test-sketch-observer)
