@@ -15,3 +15,11 @@ fires_doctest(test_pen_contract SOURCES test_pen_contract.cpp LIBS fires_runtime
   LABELS pen)
 add_dependencies(test_pen_contract fires fires-pen-sim fires-pen-driver fires-test-pose-player fires-curve-smoother
   fires-iss-editor fires-test-sketch-observer)
+
+# config/sim-sketch.yaml launched whole with a scripted pen motion (test_sim_sketch).
+set(sim_sketch_bins fires fires-pen-sim fires-pen-driver fires-camera-capture fires-blob-detector fires-stereo-matcher
+    fires-triangulator fires-led-identifier fires-kalman-fuser fires-curve-smoother fires-curve-recorder
+    fires-iss-editor fires-reconstructor fires-renderer)
+fires_doctest(test_sim_sketch SOURCES test_sim_sketch.cpp LIBS fires_runtime fires_launch fires_motion TIMEOUT 150
+  LABELS tracking)
+add_dependencies(test_sim_sketch ${sim_sketch_bins})
