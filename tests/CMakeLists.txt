@@ -4,6 +4,7 @@
 # fires_test_process when a source includes fires/test/process.hpp (tools/cmake/fires.cmake).
 add_library(fires_test_support STATIC support/src/support.cpp)
 target_include_directories(fires_test_support PUBLIC support/include)
+target_link_libraries(fires_test_support PUBLIC nlohmann_json::nlohmann_json)
 target_compile_definitions(fires_test_support PRIVATE
   FIRES_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin" FIRES_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FIRES_DEFAULT_SHARED_DIR="${FIRES_SHARED_DIR}")

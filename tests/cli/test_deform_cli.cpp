@@ -13,35 +13,14 @@
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
-using fires::test::Running;
+using fires::test::count_entries;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr, merged
-};
-
-Result meshproc(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("meshproc"));
-  Running r(args);
-  const int code = r.wait_exit(120);
-  return {code, r.output()};
-}
-
-nlohmann::json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
-
-std::size_t entries(const std::string& dir) {
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) (void)e, ++n;
-  return n;
-}
+ToolRun meshproc(std::vector<std::string> args) { return fires::test::run_tool("meshproc", std::move(args), 120); }
 
 // The cylinder of the figure cases at half resolution: F = z <= 0.2, H = z >= 1.8, and the pivot
 // of its quarter-circle bend (figure_cases.hpp).
@@ -65,8 +44,8 @@ TEST_CASE("deform: every method bends the cylinder; the JSON line has the issue'
   for (const char* method : {"stretch", "bend", "combined", "total-alt", "total-gn", "laplacian"}) {
     CAPTURE(method);
     const std::string out = dir / (std::string(method) + ".ply");
-    const Result r = meshproc({"deform", c.path, out, "--fixed", c.fixed, "--handle", c.handle, "--rotate", "y,90",
-                               "--about", c.about, "--method", method, "--json"});
+    const ToolRun r = meshproc({"deform", c.path, out, "--fixed", c.fixed, "--handle", c.handle, "--rotate", "y,90",
+                                "--about", c.about, "--method", method, "--json"});
     REQUIRE(r.code == 0);
     const auto j = last_json_line(r.output);
     for (const char* key : {"method", "seconds_setup", "seconds_solve", "iterations", "edge_length_change_rms_pct",
@@ -103,8 +82,9 @@ TEST_CASE("deform: vertex-id files, soft constraints, an empty F, the human summ
   }
   fires::test::write_file(dir / "fixed.txt", fixed_ids + "\n");
   fires::test::write_file(dir / "handle.txt", handle_ids + "  # top\n");
-  Result r = meshproc({"deform", c.path, dir / "lift.off", "--fixed", dir / "fixed.txt", "--handle", dir / "handle.txt",
-                       "--translate", "0.3,0,0", "--method", "bend", "--constraints", "soft", "--json"});
+  ToolRun r =
+      meshproc({"deform", c.path, dir / "lift.off", "--fixed", dir / "fixed.txt", "--handle", dir / "handle.txt",
+                "--translate", "0.3,0,0", "--method", "bend", "--constraints", "soft", "--json"});
   REQUIRE(r.code == 0);
   auto j = last_json_line(r.output);
   CHECK(j["constraints"] == "soft");
@@ -167,13 +147,13 @@ TEST_CASE("deform: bad selections and arguments are one sentence, exit 2, no out
   for (const auto& [cmd, why] : cases) {
     CAPTURE(cmd[3 < cmd.size() ? 4 : 0]);
     CAPTURE(why);
-    const Result r = meshproc(cmd);
+    const ToolRun r = meshproc(cmd);
     CHECK(r.code == 2);
     CHECK(r.output.find(why) != std::string::npos);
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
-    CHECK(entries(out_dir.path()) == 0);
+    CHECK(count_entries(out_dir.path()) == 0);
   }
-  const Result help = meshproc({"deform", "--help"});
+  const ToolRun help = meshproc({"deform", "--help"});
   CHECK(help.code == 0);
   CHECK(help.output.find("--handle") != std::string::npos);
 }

@@ -15,29 +15,13 @@
 #include "fires/test/support.hpp"
 
 namespace fs = std::filesystem;
-using fires::test::Running;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result iss(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("fires-iss"));
-  Running r(args);
-  const int code = r.wait_exit(120);
-  return {code, r.output()};
-}
-
-nlohmann::json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
+ToolRun iss(std::vector<std::string> args) { return fires::test::run_tool("fires-iss", std::move(args), 120); }
 
 std::string pt(double x, double y, double z) {
   std::ostringstream s;

@@ -13,35 +13,14 @@
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
-using fires::test::Running;
+using fires::test::count_entries;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr, merged
-};
-
-Result meshproc(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("meshproc"));
-  Running r(args);
-  const int code = r.wait_exit(120);
-  return {code, r.output()};
-}
-
-nlohmann::json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
-
-std::size_t entries(const std::string& dir) {
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) (void)e, ++n;
-  return n;
-}
+ToolRun meshproc(std::vector<std::string> args) { return fires::test::run_tool("meshproc", std::move(args), 120); }
 
 // The bad-input files of the issue that need no shared data.
 void make_bad_inputs(const TempDir& dir) {
@@ -78,12 +57,12 @@ TEST_CASE("bad inputs: one sentence, exit 2, no output file") {
           std::vector<std::string>{"curvature", input, out_dir / "out.ply", "--kind", "mean"},
           std::vector<std::string>{"compare", input, in_dir / "full.ply"}}) {
       CAPTURE(cmd[0]);
-      const Result r = meshproc(cmd);
+      const ToolRun r = meshproc(cmd);
       CHECK(r.code == 2);
       CHECK(r.output.find(input) != std::string::npos);                // names the input
       CHECK(r.output.find(why) != std::string::npos);                  // and the problem
       CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);  // one line
-      CHECK(entries(out_dir.path()) == 0);                             // no output, no temp file
+      CHECK(count_entries(out_dir.path()) == 0);                       // no output, no temp file
     }
   }
 }
@@ -95,8 +74,8 @@ TEST_CASE("a scan is not a defect: bunny's unused vertices are dropped with a no
     return;
   }
   TempDir out_dir;
-  const Result r = meshproc({"smooth", shared + "/meshes/bunny.obj", out_dir / "bunny-smooth.ply", "--method", "nlsdf",
-                             "--iterations", "2", "--json"});
+  const ToolRun r = meshproc({"smooth", shared + "/meshes/bunny.obj", out_dir / "bunny-smooth.ply", "--method", "nlsdf",
+                              "--iterations", "2", "--json"});
   CAPTURE(r.output);
   REQUIRE(r.code == 0);
   CHECK(r.output.find("dropped 1113 unused vertices") != std::string::npos);
@@ -111,7 +90,8 @@ TEST_CASE("--repair reports what it changed and writes the result") {
   TempDir in_dir, out_dir;
   make_bad_inputs(in_dir);
   {
-    const Result r = meshproc({"smooth", in_dir / "nan.obj", out_dir / "nan-fixed.off", "--method", "mcf", "--repair"});
+    const ToolRun r =
+        meshproc({"smooth", in_dir / "nan.obj", out_dir / "nan-fixed.off", "--method", "mcf", "--repair"});
     CHECK(r.code == 0);
     CHECK(r.output.find("repaired: removed 1 vertex with NaN") != std::string::npos);
     CHECK(fs::exists(out_dir / "nan-fixed.off"));
@@ -122,7 +102,7 @@ TEST_CASE("--repair reports what it changed and writes the result") {
     return;
   }
   {
-    const Result r = meshproc({"repair", shared + "/meshes/bunny.obj", out_dir / "bunny.ply", "--binary", "--json"});
+    const ToolRun r = meshproc({"repair", shared + "/meshes/bunny.obj", out_dir / "bunny.ply", "--binary", "--json"});
     CHECK(r.code == 0);
     CHECK(r.output.find("dropped 1113 unused vertices") != std::string::npos);
     CHECK(last_json_line(r.output)["dropped_unused_vertices"] == 1113);
@@ -133,7 +113,7 @@ TEST_CASE("--repair reports what it changed and writes the result") {
     CHECK(back.mesh.n_vertices() == 35947 - 1113);
   }
   {
-    const Result r = meshproc({"info", shared + "/meshes/cube_40k-nonmanifold.obj", "--repair", "--json"});
+    const ToolRun r = meshproc({"info", shared + "/meshes/cube_40k-nonmanifold.obj", "--repair", "--json"});
     CHECK(r.code == 0);
     const auto j = last_json_line(r.output);
     CHECK(j["validation"]["non_manifold_edges"] == 38400);
@@ -156,13 +136,13 @@ TEST_CASE("bad usage: exit 2 with a sentence; --help exits 0") {
         std::vector<std::string>{"curvature", in, dir / "c.ply", "--kind", "wiggly"},
         std::vector<std::string>{"frobnicate"}, std::vector<std::string>{}}) {
     CAPTURE(cmd.size() ? cmd[0] : std::string("(none)"));
-    const Result r = meshproc(cmd);
+    const ToolRun r = meshproc(cmd);
     CHECK(r.code == 2);
     CHECK_FALSE(r.output.empty());
   }
-  CHECK(entries(dir.path()) == 1);
+  CHECK(count_entries(dir.path()) == 1);
   for (const char* sub : {"smooth", "noise", "compare", "curvature", "info", "repair"}) {
-    const Result r = meshproc({sub, "--help"});
+    const ToolRun r = meshproc({sub, "--help"});
     CHECK(r.code == 0);
     CHECK(r.output.find("Usage") != std::string::npos);
   }
@@ -172,8 +152,8 @@ TEST_CASE("bad usage: exit 2 with a sentence; --help exits 0") {
 TEST_CASE("noise → smooth → compare, with the JSON fields scripts rely on") {
   TempDir dir;
   fires::geometry::write_mesh(fires::geometry::make_icosphere(4), dir / "clean.ply", {.binary = true});
-  Result r = meshproc({"noise", dir / "clean.ply", dir / "noisy.ply", "--c1", "0.4", "--c2", "0.4", "--seed", "3",
-                       "--binary", "--json"});
+  ToolRun r = meshproc({"noise", dir / "clean.ply", dir / "noisy.ply", "--c1", "0.4", "--c2", "0.4", "--seed", "3",
+                        "--binary", "--json"});
   REQUIRE(r.code == 0);
   CHECK(last_json_line(r.output)["seed"] == 3);
   r = meshproc({"compare", dir / "clean.ply", dir / "noisy.ply", "--json"});
@@ -208,13 +188,13 @@ TEST_CASE("smooth --weights: the guided rule by default, the thesis's eq. 2.30 b
   REQUIRE(meshproc({"noise", dir / "clean.ply", dir / "noisy.ply", "--c1", "0.4", "--c2", "0.4", "--seed", "3"}).code ==
           0);
   auto error_of = [&](const std::string& file) {
-    const Result c = meshproc({"compare", dir / "clean.ply", file, "--json"});
+    const ToolRun c = meshproc({"compare", dir / "clean.ply", file, "--json"});
     REQUIRE(c.code == 0);
     return last_json_line(c.output)["normal_error_deg_mean"].get<double>();
   };
   const double noisy_error = error_of(dir / "noisy.ply");
 
-  Result r = meshproc({"smooth", dir / "noisy.ply", dir / "default.off", "--method", "nlsdf", "--json"});
+  ToolRun r = meshproc({"smooth", dir / "noisy.ply", dir / "default.off", "--method", "nlsdf", "--json"});
   REQUIRE(r.code == 0);
   auto j = last_json_line(r.output);
   CHECK(j["weights"] == "guided");
@@ -244,14 +224,14 @@ TEST_CASE("smooth --weights: the guided rule by default, the thesis's eq. 2.30 b
   REQUIRE(r.code == 0);
   CHECK(last_json_line(r.output)["sigma"].get<double>() == 0.3);
 
-  const std::size_t files = entries(dir.path());
+  const std::size_t files = count_entries(dir.path());
   r = meshproc({"smooth", dir / "noisy.ply", dir / "bad.off", "--method", "nlsdf", "--weights", "curvature"});
   CHECK(r.code == 2);
   CHECK(r.output.find("--weights") != std::string::npos);
   r = meshproc({"smooth", dir / "noisy.ply", dir / "bad.off", "--method", "nlsdf", "--update-weights"});
   CHECK(r.code == 2);
   CHECK(r.output.find("--weights thesis") != std::string::npos);
-  CHECK(entries(dir.path()) == files);  // no output written
+  CHECK(count_entries(dir.path()) == files);  // no output written
 }
 
 TEST_CASE("curvature maps are PLY files with vertex quality and colour") {
@@ -260,7 +240,7 @@ TEST_CASE("curvature maps are PLY files with vertex quality and colour") {
   for (const char* kind : {"mean", "gauss", "area"}) {
     CAPTURE(kind);
     const std::string out = dir / (std::string(kind) + ".ply");
-    const Result r = meshproc({"curvature", dir / "s.off", out, "--kind", kind, "--json"});
+    const ToolRun r = meshproc({"curvature", dir / "s.off", out, "--kind", kind, "--json"});
     REQUIRE(r.code == 0);
     const auto j = last_json_line(r.output);
     if (std::string(kind) == "mean") {

@@ -26,30 +26,14 @@ namespace fs = std::filesystem;
 using Eigen::Matrix4d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using fires::test::Running;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 using nlohmann::json;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr, merged
-};
-
-Result meshviz(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("meshviz"));
-  Running r(args);
-  const int code = r.wait_exit(120);
-  return {code, r.output()};
-}
-
-json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
+ToolRun meshviz(std::vector<std::string> args) { return fires::test::run_tool("meshviz", std::move(args), 120); }
 
 // Runs a snapshot and returns its JSON (with the image read back).
 struct Snapshot {
@@ -59,7 +43,7 @@ struct Snapshot {
 Snapshot snapshot(const std::string& file, const std::string& png, std::vector<std::string> extra) {
   std::vector<std::string> args = {file, "--snapshot", png, "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
-  const Result r = meshviz(args);
+  const ToolRun r = meshviz(args);
   INFO(r.output);
   REQUIRE(r.code == 0);
   Snapshot s{last_json_line(r.output), fires::render::read_png(png)};
@@ -139,7 +123,7 @@ std::string sphere_file(const TempDir& dir) {
 }  // namespace
 
 TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
-  const Result help = meshviz({"--help"});
+  const ToolRun help = meshviz({"--help"});
   CHECK(help.code == 0);
   CHECK(help.output.find("--snapshot") != std::string::npos);
   TempDir dir;
@@ -153,7 +137,7 @@ TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
         {dir / "s.off", "--snapshot", dir / "a.jpg"},
         {dir / "s.off", "--snapshot", dir / "missing/a.png"},
         {"--pick", "1,1"}}) {
-    const Result r = meshviz(args);
+    const ToolRun r = meshviz(args);
     CAPTURE(args[1]);
     CAPTURE(r.output);
     CHECK(r.code == 2);
@@ -181,7 +165,7 @@ TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it
   for (const auto& [file, why] : cases) {
     for (const std::vector<std::string>& args : {std::vector<std::string>{file, "--snapshot", out / "x.png"},
                                                  std::vector<std::string>{file, "--pick", "10,10", "--json"}}) {
-      const Result r = meshviz(args);
+      const ToolRun r = meshviz(args);
       CAPTURE(r.output);
       CHECK(r.code == 2);
       CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
@@ -192,7 +176,7 @@ TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it
   CHECK(fs::is_empty(out.path()));
   // A scan's points that no face refers to are not a defect: bunny (1113 of them, open boundaries) is shown.
   if (!shared.empty()) {
-    const Result r = meshviz({shared + "/meshes/bunny.obj", "--snapshot", out / "bunny.png", "--size", "200x200"});
+    const ToolRun r = meshviz({shared + "/meshes/bunny.obj", "--snapshot", out / "bunny.png", "--size", "200x200"});
     CHECK(r.code == 0);
     CHECK(fs::exists(out / "bunny.png"));
   }
@@ -446,7 +430,7 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
       const Vector2d px = project(s.info, p);
       char at[64];
       std::snprintf(at, sizeof at, "%.6f,%.6f", px.x(), px.y());
-      const Result r = meshviz({file, "--pick", at, "--size", "800x600", "--json"});
+      const ToolRun r = meshviz({file, "--pick", at, "--size", "800x600", "--json"});
       REQUIRE(r.code == 0);
       const json pick = last_json_line(r.output)["pick"];
       REQUIRE(pick["hit"] == true);
@@ -486,9 +470,9 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
     CHECK(checked >= 4);
   }
   // Human output and a miss.
-  const Result text = meshviz({dir / "torus.off", "--pick", "400,300", "--size", "800x600"});
+  const ToolRun text = meshviz({dir / "torus.off", "--pick", "400,300", "--size", "800x600"});
   CHECK(text.code == 0);
-  const Result miss = meshviz({dir / "torus.off", "--pick", "1,1", "--size", "800x600", "--json"});
+  const ToolRun miss = meshviz({dir / "torus.off", "--pick", "1,1", "--size", "800x600", "--json"});
   CHECK(miss.code == 0);
   CHECK(last_json_line(miss.output)["pick"]["hit"] == false);
 }

@@ -14,35 +14,16 @@
 #include "fires/test/support.hpp"
 
 namespace fs = std::filesystem;
-using fires::test::Running;
+using fires::test::count_entries;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 using namespace fires::geometry;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result reconstruct_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("fires-reconstruct"));
-  Running r(args);
-  const int code = r.wait_exit(240);
-  return {code, r.output()};
-}
-
-nlohmann::json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
-
-std::size_t entries(const std::string& dir) {
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) (void)e, ++n;
-  return n;
+ToolRun reconstruct_cli(std::vector<std::string> args) {
+  return fires::test::run_tool("fires-reconstruct", std::move(args), 240);
 }
 
 }  // namespace
@@ -51,8 +32,8 @@ TEST_CASE("a sphere session (metres) reconstructed by V2: surface file, summary,
   TempDir dir;
   const double R = 0.05;  // the session files are SI
   iss::IssSession(sphere_network(R, 17), iss::IssTolerances{}).save(dir / "sphere.json");
-  const Result r = reconstruct_cli({dir / "sphere.json", "--out", dir / "sphere.ply", "--control-mesh",
-                                    dir / "cage.obj", "--curves", dir / "curves.obj", "--json"});
+  const ToolRun r = reconstruct_cli({dir / "sphere.json", "--out", dir / "sphere.ply", "--control-mesh",
+                                     dir / "cage.obj", "--curves", dir / "curves.obj", "--json"});
   REQUIRE_MESSAGE(r.code == 0, r.output);
   const auto j = last_json_line(r.output);
   CHECK(j["method"] == "v2");
@@ -80,8 +61,8 @@ TEST_CASE("a sphere session (metres) reconstructed by V2: surface file, summary,
 TEST_CASE("the network OBJ input form, V1 with NULISSmod, sharp curves as OpenSubdiv crease tags") {
   TempDir dir;
   fires::test::write_file(dir / "box.obj", network_obj(box_network(0.1, box_all_edges(), 9)));
-  const Result r = reconstruct_cli({dir / "box.obj", "--method", "v1", "--subdivision", "nulissmod", "--steps", "1",
-                                    "--out", dir / "box.obj.out.obj", "--control-mesh", dir / "cage.obj", "--json"});
+  const ToolRun r = reconstruct_cli({dir / "box.obj", "--method", "v1", "--subdivision", "nulissmod", "--steps", "1",
+                                     "--out", dir / "box.obj.out.obj", "--control-mesh", dir / "cage.obj", "--json"});
   REQUIRE_MESSAGE(r.code == 0, r.output);
   const auto j = last_json_line(r.output);
   CHECK(j["method"] == "v1");
@@ -94,7 +75,7 @@ TEST_CASE("the network OBJ input form, V1 with NULISSmod, sharp curves as OpenSu
   CHECK(back.creases.size() == 12u * 8u);
   // Hybrid and plain Catmull-Clark run from the same input.
   for (const char* sub : {"hybrid:1+1", "cc", "nuliss"}) {
-    const Result h = reconstruct_cli(
+    const ToolRun h = reconstruct_cli(
         {dir / "box.obj", "--method", "v2", "--subdivision", sub, "--steps", "1", "--out", dir / "h.off", "--json"});
     CHECK_MESSAGE(h.code == 0, h.output);
     CHECK(last_json_line(h.output)["subdivision"] == sub);
@@ -132,16 +113,16 @@ TEST_CASE("bad inputs: one sentence, exit 2, no output file") {
   for (const auto& [args, why] : cases) {
     CAPTURE(args[0]);
     CAPTURE(why);
-    const Result r = reconstruct_cli(args);
+    const ToolRun r = reconstruct_cli(args);
     CHECK(r.code == 2);
     CHECK(r.output.find(why) != std::string::npos);
     // One sentence: a single line of output.
     std::string s = r.output;
     while (!s.empty() && s.back() == '\n') s.pop_back();
     CHECK(s.find('\n') == std::string::npos);
-    CHECK(entries(out.path()) == 0u);
+    CHECK(count_entries(out.path()) == 0u);
   }
-  const Result help = reconstruct_cli({"--help"});
+  const ToolRun help = reconstruct_cli({"--help"});
   CHECK(help.code == 0);
   CHECK(help.output.find("--subdivision") != std::string::npos);
 }

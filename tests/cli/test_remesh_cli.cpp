@@ -14,34 +14,15 @@
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
-using fires::test::Running;
+using fires::test::count_entries;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr, merged
-};
-
-Result meshproc(std::vector<std::string> args, double timeout = 240) {
-  args.insert(args.begin(), fires::test::bin("meshproc"));
-  Running r(args);
-  const int code = r.wait_exit(timeout);
-  return {code, r.output()};
-}
-
-nlohmann::json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return nlohmann::json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
-
-std::size_t entries(const std::string& dir) {
-  std::size_t n = 0;
-  for (const auto& e : fs::directory_iterator(dir)) (void)e, ++n;
-  return n;
+ToolRun meshproc(std::vector<std::string> args, double timeout = 240) {
+  return fires::test::run_tool("meshproc", std::move(args), timeout);
 }
 
 void make_bad_inputs(const TempDir& dir) {
@@ -77,18 +58,18 @@ TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output f
           std::vector<std::string>{"quality", input},
           std::vector<std::string>{"quality", in_dir / "full.ply", "--reference", input}}) {
       CAPTURE(cmd[0]);
-      const Result r = meshproc(cmd);
+      const ToolRun r = meshproc(cmd);
       CHECK(r.code == 2);
       CHECK(r.output.find(input) != std::string::npos);                // names the input
       CHECK(r.output.find(why) != std::string::npos);                  // and the problem
       CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);  // one line
-      CHECK(entries(out_dir.path()) == 0);                             // no output, no temp file
+      CHECK(count_entries(out_dir.path()) == 0);                       // no output, no temp file
     }
   }
   // A scan is not a defect: bunny's unused vertices are dropped with a notice, no flag needed.
   if (!shared.empty()) {
-    const Result r = meshproc({"remesh", shared + "/meshes/bunny.obj", out_dir / "bunny.off", "--method", "lf",
-                               "--iterations", "1", "--json"});
+    const ToolRun r = meshproc({"remesh", shared + "/meshes/bunny.obj", out_dir / "bunny.off", "--method", "lf",
+                                "--iterations", "1", "--json"});
     CAPTURE(r.output);
     REQUIRE(r.code == 0);
     CHECK(r.output.find("dropped 1113 unused vertices") != std::string::npos);
@@ -97,7 +78,7 @@ TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output f
     fs::remove(out_dir / "bunny.off");
   }
   // --repair fixes what it can and says so.
-  const Result r = meshproc({"remesh", in_dir / "nan.obj", out_dir / "fixed.off", "--repair", "--method", "uniform"});
+  const ToolRun r = meshproc({"remesh", in_dir / "nan.obj", out_dir / "fixed.off", "--repair", "--method", "uniform"});
   CHECK(r.code == 0);
   CHECK(r.output.find("repaired: removed 1 vertex with NaN") != std::string::npos);
   CHECK(fs::exists(out_dir / "fixed.off"));
@@ -128,14 +109,14 @@ TEST_CASE("remesh: bad usage exits 2 with a sentence and writes nothing; --help 
        }) {
     CAPTURE(cmd.size() > 2 ? cmd[2] : cmd.back());
     CAPTURE(cmd.back());
-    const Result r = meshproc(cmd);
+    const ToolRun r = meshproc(cmd);
     CHECK(r.code == 2);
     CHECK_FALSE(r.output.empty());
     CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
   }
-  CHECK(entries(dir.path()) == 1);
+  CHECK(count_entries(dir.path()) == 1);
   for (const char* sub : {"remesh", "quality"}) {
-    const Result r = meshproc({sub, "--help"});
+    const ToolRun r = meshproc({sub, "--help"});
     CHECK(r.code == 0);
     CHECK(r.output.find("Usage") != std::string::npos);
   }
@@ -147,7 +128,7 @@ TEST_CASE("remesh: every method writes a valid mesh and --json carries every mea
   for (const char* method : {"adaptive", "uniform", "ar", "lf"}) {
     CAPTURE(method);
     const std::string out = dir / (std::string(method) + ".off");
-    const Result r = meshproc({"remesh", dir / "torus.ply", out, "--method", method, "--json"});
+    const ToolRun r = meshproc({"remesh", dir / "torus.ply", out, "--method", method, "--json"});
     REQUIRE(r.code == 0);
     const auto j = last_json_line(r.output);
     CHECK(j["method"] == method);
@@ -182,7 +163,7 @@ TEST_CASE("remesh: every method writes a valid mesh and --json carries every mea
     if (fixed) CHECK(j["vertices"] == j["input_vertices"]);
   }
   // The size options reach the remesher.
-  Result r = meshproc({"remesh", dir / "torus.ply", dir / "v.off", "--vertices", "1500", "--json"});
+  ToolRun r = meshproc({"remesh", dir / "torus.ply", dir / "v.off", "--vertices", "1500", "--json"});
   REQUIRE(r.code == 0);
   CHECK(last_json_line(r.output)["predicted_vertices"].get<double>() == doctest::Approx(1500).epsilon(0.02));
   r = meshproc({"remesh", dir / "torus.ply", dir / "u.off", "--method", "uniform", "--edge-length", "0.15", "--json"});
@@ -205,7 +186,7 @@ TEST_CASE("remesh: every method writes a valid mesh and --json carries every mea
 TEST_CASE("remesh: progress on stderr when the run takes longer than a second") {
   TempDir dir;
   fires::geometry::write_mesh(fires::geometry::make_icosphere(6, 1.0), dir / "big.ply", {.binary = true});
-  const Result r = meshproc({"remesh", dir / "big.ply", dir / "out.ply", "--vertices", "3000", "--json"});
+  const ToolRun r = meshproc({"remesh", dir / "big.ply", dir / "out.ply", "--vertices", "3000", "--json"});
   REQUIRE(r.code == 0);
   const double seconds = last_json_line(r.output)["seconds"].get<double>();
   if (seconds < 1.5) {

@@ -13,16 +13,6 @@ using namespace fires::launch;
 using namespace fires::runtime;
 using nlohmann::json;
 
-namespace {
-json last_json_line(const std::string& out) {
-  std::string last;
-  std::istringstream ss(out);
-  for (std::string l; std::getline(ss, l);)
-    if (!l.empty() && l[0] == '{') last = l;
-  return json::parse(last);
-}
-}  // namespace
-
 TEST_CASE("demo graph: 5000 messages at 1 kHz arrive complete and in order") {
   test::TempDir tmp;
   const auto ns = test::unique_namespace("demo");
@@ -41,7 +31,7 @@ TEST_CASE("demo graph: 5000 messages at 1 kHz arrive complete and in order") {
   CHECK(r["values"]["out_of_order"] == 0);
   CHECK(r["seq"]["received"] == 5000);
   CHECK(r["seq"]["missing"] == 0);
-  const auto summary = last_json_line(launch.output());
+  const auto summary = test::last_json_line(launch.output());
   CHECK(summary["exit_code"] == 0);
   int inputs = 0;
   for (const auto& t : summary["topics"]) {

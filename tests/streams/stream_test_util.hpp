@@ -1,4 +1,4 @@
-// Helpers of the stream-tool tests: JSON summaries of the CLI, streams read back from recordings.
+// Helpers of the stream-tool tests: `fires info` summaries, streams read back from recordings.
 #pragma once
 
 #include <algorithm>
@@ -14,17 +14,9 @@
 
 #include "fires/msgs/messages.hpp"
 #include "fires/recording/recording.hpp"
+#include "fires/test/support.hpp"
 
 namespace fires::test {
-
-/// The last line of `out` that is a JSON object (the CLI's --json summary).
-inline nlohmann::json last_json_line(const std::string& out) {
-  std::string last;
-  std::istringstream ss(out);
-  for (std::string l; std::getline(ss, l);)
-    if (!l.empty() && l[0] == '{') last = l;
-  return nlohmann::json::parse(last.empty() ? "{}" : last);
-}
 
 /// Topic rows of `fires info --json` by topic name.
 inline std::map<std::string, nlohmann::json> info_topics(const nlohmann::json& info) {

@@ -56,6 +56,13 @@ int Running::wait_exit(double timeout_s) {
   return launch::exit_code_of(proc_->status());
 }
 
+ToolRun run_tool(const std::string& tool, std::vector<std::string> args, double timeout_s) {
+  args.insert(args.begin(), bin(tool));
+  Running running(args);
+  const int code = running.wait_exit(timeout_s);
+  return {code, running.output()};
+}
+
 bool pid_alive(pid_t pid) {
   if (::kill(pid, 0) != 0) return false;
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");

@@ -67,4 +67,22 @@ void write_file(const std::string& path, const std::string& text) {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
+std::size_t count_entries(const std::string& dir) {
+  std::size_t n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) (void)entry, ++n;
+  return n;
+}
+
+nlohmann::json last_json_line(const std::string& output) {
+  std::size_t end = output.size();
+  while (end > 0) {
+    const std::size_t newline = output.rfind('\n', end - 1);
+    const std::size_t begin = newline == std::string::npos ? 0 : newline + 1;
+    if (begin < end && output[begin] == '{') return nlohmann::json::parse(output.substr(begin, end - begin));
+    if (newline == std::string::npos) break;
+    end = newline;
+  }
+  throw std::runtime_error("no JSON line in the output:\n" + output);
+}
+
 }  // namespace fires::test

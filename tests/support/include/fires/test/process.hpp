@@ -41,6 +41,15 @@ class Running {
   int code_ = -1;
 };
 
+/// What a finished tool run left: its exit code (-1 on timeout) and stdout+stderr, merged.
+struct ToolRun {
+  int code = -1;
+  std::string output;
+};
+
+/// Runs build/bin/`tool` with `args` and waits up to `timeout_s` for it to exit (then kills it).
+ToolRun run_tool(const std::string& tool, std::vector<std::string> args, double timeout_s = 120);
+
 /// True while the process exists and is not a zombie.
 bool pid_alive(pid_t pid);
 

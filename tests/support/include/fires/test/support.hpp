@@ -3,7 +3,10 @@
 // Tests that start processes add fires/test/process.hpp.
 #pragma once
 
+#include <cstddef>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace fires::test {
 
@@ -34,5 +37,12 @@ std::string unique_namespace(const std::string& stem = "t");
 
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
+/// Number of entries in a directory (to prove a failed tool left no output or temporary file).
+std::size_t count_entries(const std::string& dir);
+
+/// The JSON summary a tool prints with --json: the last line of `output` that starts with '{'
+/// (stderr may be merged into `output`, so the last line overall can be a log line).
+/// Throws std::runtime_error when there is none, nlohmann::json::parse_error when it is malformed.
+nlohmann::json last_json_line(const std::string& output);
 
 }  // namespace fires::test
