@@ -1,9 +1,9 @@
 // `fires`: the command-line front end of the runtime (docs/architecture.md §5).
-#include <cstring>
 #include <iostream>
-#include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "fires/args/subcommands.hpp"
 
 namespace fires::cli {
 
@@ -24,33 +24,15 @@ const std::vector<Command>& commands() {
 }  // namespace fires::cli
 
 int main(int argc, char** argv) {
-  using fires::cli::commands;
-  auto usage = [] {
-    std::string s = "Usage: fires COMMAND [OPTIONS]   (fires COMMAND --help for details)\n\nCommands:\n";
-    for (const auto& c : commands())
-      s += "  " + std::string(c.name) + std::string(10 - std::strlen(c.name), ' ') + c.summary + "\n";
-    return s;
-  };
-  if (argc < 2) {
-    std::cerr << usage();
-    return 2;
-  }
-  const std::string name = argv[1];
-  if (name == "-h" || name == "--help" || name == "help") {
-    std::cout << usage();
-    return 0;
-  }
-  for (const auto& c : commands())
-    if (name == c.name) {
-      std::string prog = "fires " + name;
-      argv[1] = prog.data();
-      try {
-        return c.run(argc - 1, argv + 1);
-      } catch (const std::exception& e) {
-        std::cerr << "fires " << name << ": internal error: " << e.what() << "\n";
-        return 1;
-      }
-    }
-  std::cerr << "fires: unknown command '" << name << "' (try fires --help)\n";
-  return 2;
+  std::vector<fires::args::Subcommand> list;
+  for (const auto& c : fires::cli::commands())
+    list.push_back({c.name, c.summary, [&c](int ac, char** av) {
+                      try {
+                        return c.run(ac, av);
+                      } catch (const std::exception& e) {
+                        std::cerr << av[0] << ": internal error: " << e.what() << "\n";
+                        return 1;
+                      }
+                    }});
+  return fires::args::dispatch_subcommand("fires", list, argc, argv);
 }

@@ -18,11 +18,11 @@
 // line. Runs over a second report progress on stderr. Each command is one cmd_*.cpp file that
 // registers itself (common.hpp: MESHPROC_COMMAND); this file only dispatches.
 #include <algorithm>
-#include <cstring>
 #include <iostream>
 #include <string>
 
 #include "common.hpp"
+#include "fires/args/subcommands.hpp"
 #include "fires/geometry/solvers.hpp"
 
 using namespace fires::geometry;
@@ -30,58 +30,39 @@ using namespace fires::meshproc;
 
 namespace {
 
-std::vector<Command> sorted_commands() {
-  auto all = commands();
-  std::sort(all.begin(), all.end(), [](const Command& a, const Command& b) { return a.order < b.order; });
-  return all;
-}
-
-std::string usage() {
-  std::string s = "Usage: meshproc COMMAND [OPTIONS]   (meshproc COMMAND --help for details)\n\nCommands:\n";
-  for (const auto& c : sorted_commands())
-    s += "  " + std::string(c.name) +
-         std::string(static_cast<std::size_t>(std::max(2, 11 - static_cast<int>(std::strlen(c.name)))), ' ') +
-         c.summary + "\n";
-  s += "\nExit codes: 0 success, 2 bad usage or input, 1 internal failure.\n";
-  return s;
+// A command's exceptions mapped onto the exit codes above, each message prefixed "meshproc NAME: ".
+int run_guarded(const Command& c, int argc, char** argv) {
+  const std::string prog = argv[0];
+  try {
+    return c.run(argc, argv);
+  } catch (const HelpShown&) {
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << prog << ": " << e.what() << "\n";
+    return 2;
+  } catch (const MeshInputError& e) {
+    std::cerr << prog << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << prog << ": " << e.what() << ".\n";
+    return 2;
+  } catch (const SolverError& e) {
+    std::cerr << prog << ": the linear solver failed: " << e.what() << ".\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << prog << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::cerr << usage();
-    return 2;
-  }
-  const std::string name = argv[1];
-  if (name == "-h" || name == "--help" || name == "help") {
-    std::cout << usage();
-    return 0;
-  }
-  for (const auto& c : sorted_commands()) {
-    if (name != c.name) continue;
-    const std::string prog = "meshproc " + name;
-    try {
-      return c.run(argc - 1, argv + 1);
-    } catch (const HelpShown&) {
-      return 0;
-    } catch (const UsageError& e) {
-      std::cerr << prog << ": " << e.what() << "\n";
-      return 2;
-    } catch (const MeshInputError& e) {
-      std::cerr << prog << ": " << e.what() << "\n";
-      return 2;
-    } catch (const std::invalid_argument& e) {
-      std::cerr << prog << ": " << e.what() << ".\n";
-      return 2;
-    } catch (const SolverError& e) {
-      std::cerr << prog << ": the linear solver failed: " << e.what() << ".\n";
-      return 1;
-    } catch (const std::exception& e) {
-      std::cerr << prog << ": internal error: " << e.what() << "\n";
-      return 1;
-    }
-  }
-  std::cerr << "meshproc: unknown command '" << name << "' (try meshproc --help)\n";
-  return 2;
+  auto sorted = commands();
+  std::sort(sorted.begin(), sorted.end(), [](const Command& a, const Command& b) { return a.order < b.order; });
+  std::vector<fires::args::Subcommand> list;
+  for (const auto& c : sorted)
+    list.push_back({c.name, c.summary, [c](int ac, char** av) { return run_guarded(c, ac, av); }});
+  return fires::args::dispatch_subcommand("meshproc", list, argc, argv,
+                                          "\nExit codes: 0 success, 2 bad usage or input, 1 internal failure.\n");
 }
