@@ -3,21 +3,16 @@
 // thread with progress, Cancel and undo, picking, Save As, Screenshot, tooltips on every control.
 #include <doctest/doctest.h>
 
-#include <imgui.h>
-#include <backends/imgui_impl_opengl3.h>
-
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <thread>
 
-#include "app.hpp"
+#include "app_harness.hpp"
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/noise.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "fires/render/context.hpp"
-#include "fires/render/renderer.hpp"
 #include "fires/test/support.hpp"
 #include "widgets.hpp"
 
@@ -28,60 +23,9 @@ using fires::test::TempDir;
 
 namespace {
 
-constexpr int kWidth = 1280, kHeight = 800;
+constexpr int kWidth = test::AppHarness::kWidth, kHeight = test::AppHarness::kHeight;
 
-// A GL context, an ImGui context with the OpenGL3 backend, a framebuffer and the App.
-struct Harness {
-  render::HeadlessContext context;
-  ImGuiContext* imgui;
-  render::Framebuffer target{kWidth, kHeight};
-  std::unique_ptr<App> app;
-  Harness() {
-    imgui = ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
-    ImGui::GetIO().DisplaySize = ImVec2(kWidth, kHeight);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    app = std::make_unique<App>();
-  }
-  ~Harness() {
-    app.reset();
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui::DestroyContext(imgui);
-  }
-  void frame() {
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(kWidth, kHeight);
-    io.DeltaTime = 1.0f / 30.0f;
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui::NewFrame();
-    target.bind();
-    app->frame(kWidth, kHeight, io.DeltaTime);
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  }
-  // Frames until no job is active; returns how many, and the largest progress fraction seen
-  // strictly between 0 and 1.
-  int run_until_idle(double* fraction_seen = nullptr, double timeout_s = 120) {
-    const auto t0 = std::chrono::steady_clock::now();
-    int frames = 0;
-    do {
-      if (fraction_seen) {
-        const double f = app->jobs().fraction();
-        if (f > 0 && f < 1) *fraction_seen = std::max(*fraction_seen, f);
-      }
-      frame();
-      ++frames;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (app->jobs().active() &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < timeout_s);
-    frame();
-    return frames;
-  }
-  int panel_index(const std::string& name) {
-    const auto& names = app->panel_names();
-    return static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
-  }
-};
+using Harness = test::AppHarness;
 
 }  // namespace
 

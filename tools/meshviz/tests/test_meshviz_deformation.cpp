@@ -5,18 +5,10 @@
 // handle is a clear error in the Log.
 #include <doctest/doctest.h>
 
-#include <imgui.h>
-#include <backends/imgui_impl_opengl3.h>
-
-#include <chrono>
-#include <thread>
-
-#include "app.hpp"
+#include "app_harness.hpp"
 #include "fires/geometry/coordinates.hpp"
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "fires/render/context.hpp"
-#include "fires/render/renderer.hpp"
 #include "fires/test/support.hpp"
 
 using namespace fires;
@@ -25,76 +17,7 @@ using fires::test::TempDir;
 
 namespace {
 
-constexpr int kWidth = 1280, kHeight = 800;
-
-struct Harness {
-  render::HeadlessContext context;
-  ImGuiContext* imgui;
-  render::Framebuffer target{kWidth, kHeight};
-  std::unique_ptr<App> app;
-  Eigen::Vector2d mouse{kWidth / 2.0, kHeight / 2.0};
-  bool button = false;
-  int key = 0;
-  Harness() {
-    imgui = ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
-    ImGui::GetIO().DisplaySize = ImVec2(kWidth, kHeight);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    app = std::make_unique<App>();
-  }
-  ~Harness() {
-    app.reset();
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui::DestroyContext(imgui);
-  }
-  void frame() {
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(kWidth, kHeight);
-    io.DeltaTime = 1.0f / 30.0f;
-    io.MousePos = ImVec2(static_cast<float>(mouse.x()), static_cast<float>(mouse.y()));
-    io.MouseDown[0] = button;
-    for (bool& k : io.KeysDown) k = false;
-    if (key) io.KeysDown[key] = true;
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui::NewFrame();
-    target.bind();
-    app->frame(kWidth, kHeight, io.DeltaTime);
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  }
-  void run_until_idle() {
-    const auto t0 = std::chrono::steady_clock::now();
-    do {
-      frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (app->jobs().active() &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 120);
-    frame();
-  }
-  void press_key(int k) {
-    key = k;
-    frame();
-    key = 0;
-    frame();
-  }
-  // Press at a, move to b in `steps` frames, release there.
-  void stroke(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int steps) {
-    mouse = a;
-    frame();
-    button = true;
-    frame();
-    for (int i = 1; i <= steps; ++i) {
-      mouse = a + (b - a) * (static_cast<double>(i) / steps);
-      frame();
-    }
-    button = false;
-    frame();
-  }
-  Eigen::Vector2d pixel(const Eigen::Vector3d& world) const {
-    return app->camera().view(kWidth, kHeight).project(world).head<2>();
-  }
-  const render::MeshData& shown() const { return *app->scene().meshes().at("mesh").data; }
-};
+using Harness = test::AppHarness;
 
 bool greenish(const std::array<int, 3>& c) { return c[1] > c[0] + 40 && c[1] > c[2] + 40; }
 
