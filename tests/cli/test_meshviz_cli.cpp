@@ -20,6 +20,7 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/color_map.hpp"
 #include "fires/render/image.hpp"
+#include "bad_mesh_inputs.hpp"
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
@@ -149,30 +150,12 @@ TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
 
 TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it, exit 2, no PNG") {
   TempDir in, out;
-  fires::test::write_file(in / "empty.obj", "");
-  fires::test::write_file(in / "nan.obj",
-                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\nv 0.5 NaN 0.5\n"
-                          "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 3 2\nf 1 4 3\nf 2 6 3\n");
-  fires::geometry::write_mesh(fires::geometry::make_icosphere(3), in / "full.ply", {.binary = true});
-  const std::string bytes = fires::test::read_file(in / "full.ply");
-  fires::test::write_file(in / "truncated.ply", bytes.substr(0, bytes.size() * 2 / 3));
-  std::vector<std::pair<std::string, std::string>> cases = {{in / "empty.obj", "empty"},
-                                                            {in / "nan.obj", "NaN"},
-                                                            {in / "truncated.ply", "truncated"},
-                                                            {in / "missing.off", "no such file"}};
+  const auto cases = fires::test::write_bad_mesh_inputs(in);
   const std::string shared = fires::test::shared_dir();
-  if (!shared.empty()) cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
-  for (const auto& [file, why] : cases) {
-    for (const std::vector<std::string>& args : {std::vector<std::string>{file, "--snapshot", out / "x.png"},
-                                                 std::vector<std::string>{file, "--pick", "10,10", "--json"}}) {
-      const ToolRun r = meshviz(args);
-      CAPTURE(r.output);
-      CHECK(r.code == 2);
-      CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
-      CHECK(r.output.find(file) != std::string::npos);
-      CHECK(r.output.find(why) != std::string::npos);
-    }
-  }
+  for (const auto& bad : cases)
+    for (const std::vector<std::string>& args : {std::vector<std::string>{bad.path, "--snapshot", out / "x.png"},
+                                                 std::vector<std::string>{bad.path, "--pick", "10,10", "--json"}})
+      fires::test::check_refused(meshviz(args), bad);
   CHECK(fs::is_empty(out.path()));
   // A scan's points that no face refers to are not a defect: bunny (1113 of them, open boundaries) is shown.
   if (!shared.empty()) {

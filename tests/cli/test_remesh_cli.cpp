@@ -11,6 +11,7 @@
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
+#include "bad_mesh_inputs.hpp"
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
@@ -25,32 +26,14 @@ ToolRun meshproc(std::vector<std::string> args, double timeout = 240) {
   return fires::test::run_tool("meshproc", std::move(args), timeout);
 }
 
-void make_bad_inputs(const TempDir& dir) {
-  fires::test::write_file(dir / "empty.obj", "");
-  fires::test::write_file(dir / "nan.obj",
-                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\nv 0.5 NaN 0.5\n"
-                          "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 3 2\nf 1 4 3\nf 2 6 3\n");
-  fires::geometry::write_mesh(fires::geometry::make_icosphere(3), dir / "full.ply", {.binary = true});
-  const std::string bytes = fires::test::read_file(dir / "full.ply");
-  fires::test::write_file(dir / "truncated.ply", bytes.substr(0, bytes.size() * 2 / 3));
-}
-
 }  // namespace
 
 TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output file") {
   TempDir in_dir, out_dir;
-  make_bad_inputs(in_dir);
-  std::vector<std::pair<std::string, std::string>> cases = {{in_dir / "empty.obj", "empty"},
-                                                            {in_dir / "nan.obj", "NaN"},
-                                                            {in_dir / "truncated.ply", "truncated"},
-                                                            {in_dir / "missing.off", "no such file"}};
+  const auto cases = fires::test::write_bad_mesh_inputs(in_dir);
   const std::string shared = fires::test::shared_dir();
-  if (!shared.empty()) {
-    cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
-  } else {
-    MESSAGE("cube_40k-nonmanifold.obj skipped: ../shared/meshes not found");
-  }
-  for (const auto& [input, why] : cases) {
+  for (const auto& bad : cases) {
+    const std::string& input = bad.path;
     CAPTURE(input);
     for (const std::vector<std::string>& cmd :
          {std::vector<std::string>{"remesh", input, out_dir / "out.ply"},
@@ -58,12 +41,8 @@ TEST_CASE("remesh and quality: bad inputs give one sentence, exit 2, no output f
           std::vector<std::string>{"quality", input},
           std::vector<std::string>{"quality", in_dir / "full.ply", "--reference", input}}) {
       CAPTURE(cmd[0]);
-      const ToolRun r = meshproc(cmd);
-      CHECK(r.code == 2);
-      CHECK(r.output.find(input) != std::string::npos);                // names the input
-      CHECK(r.output.find(why) != std::string::npos);                  // and the problem
-      CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);  // one line
-      CHECK(count_entries(out_dir.path()) == 0);                       // no output, no temp file
+      fires::test::check_refused(meshproc(cmd), bad);
+      CHECK(count_entries(out_dir.path()) == 0);  // no output, no temp file
     }
   }
   // A scan is not a defect: bunny's unused vertices are dropped with a notice, no flag needed.
