@@ -5,87 +5,53 @@
 // during a long run stops the remesher at its next pass boundary and leaves the mesh as it was.
 #include <doctest/doctest.h>
 
-#include <imgui.h>
-#include <backends/imgui_impl_opengl3.h>
-
 #include <chrono>
 #include <thread>
 
-#include "app.hpp"
+#include "app_harness.hpp"
 #include "fires/geometry/mesh_io.hpp"
 #include "fires/geometry/mesh_measures.hpp"
 #include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/noise.hpp"
 #include "fires/geometry/primitives.hpp"
-#include "fires/render/context.hpp"
-#include "fires/render/renderer.hpp"
 #include "fires/test/support.hpp"
 #include "panel_remeshing.hpp"
 #include "widgets.hpp"
 
 using namespace fires;
 using namespace fires::meshviz;
+using fires::test::AppHarness;
 using fires::test::TempDir;
 
 namespace {
 
-constexpr int kWidth = 1280, kHeight = 800;
+// Frames until no job is active, recording the largest fraction strictly inside (0, 1) and the
+// stages the progress bar showed.
+void run_recording(AppHarness& h, double* fraction_seen, std::vector<std::string>* stages) {
+  const auto t0 = std::chrono::steady_clock::now();
+  do {
+    const double f = h.app->jobs().fraction();
+    if (f > 0 && f < 1) *fraction_seen = std::max(*fraction_seen, f);
+    if (h.app->jobs().active() && (stages->empty() || stages->back() != h.app->jobs().stage()))
+      stages->push_back(h.app->jobs().stage());
+    h.frame();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  } while (h.app->jobs().active() &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 600);
+  h.frame();
+}
 
-struct Harness {
-  render::HeadlessContext context;
-  ImGuiContext* imgui;
-  render::Framebuffer target{kWidth, kHeight};
-  std::unique_ptr<App> app;
-  Harness() {
-    imgui = ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;
-    ImGui::GetIO().DisplaySize = ImVec2(kWidth, kHeight);
-    ImGui_ImplOpenGL3_Init("#version 330 core");
-    app = std::make_unique<App>();
-  }
-  ~Harness() {
-    app.reset();
-    ImGui_ImplOpenGL3_Shutdown();
-    ImGui::DestroyContext(imgui);
-  }
-  void frame() {
-    ImGuiIO& io = ImGui::GetIO();
-    io.DisplaySize = ImVec2(kWidth, kHeight);
-    io.DeltaTime = 1.0f / 30.0f;
-    ImGui_ImplOpenGL3_NewFrame();
-    ImGui::NewFrame();
-    target.bind();
-    app->frame(kWidth, kHeight, io.DeltaTime);
-    ImGui::Render();
-    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-  }
-  // Frames until no job is active; records the largest fraction strictly inside (0, 1) and the
-  // stages seen.
-  void run_until_idle(double* fraction_seen = nullptr, std::vector<std::string>* stages = nullptr) {
-    const auto t0 = std::chrono::steady_clock::now();
-    do {
-      const double f = app->jobs().fraction();
-      if (fraction_seen && f > 0 && f < 1) *fraction_seen = std::max(*fraction_seen, f);
-      if (stages && app->jobs().active() && (stages->empty() || stages->back() != app->jobs().stage()))
-        stages->push_back(app->jobs().stage());
-      frame();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (app->jobs().active() &&
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 600);
-    frame();
-  }
-  RemeshingPanel& open_panel() {
-    const auto& names = app->panel_names();
-    const auto it = std::find(names.begin(), names.end(), "Remeshing");
-    REQUIRE(it != names.end());
-    app->set_current_panel(static_cast<int>(it - names.begin()));
-    app->select_tab("Model");
-    run_until_idle();  // the panel's Operator field
-    auto* panel = dynamic_cast<RemeshingPanel*>(app->panel(app->current_panel()));
-    REQUIRE(panel != nullptr);
-    return *panel;
-  }
-};
+// Selects the Remeshing panel in the Model tab; returns it.
+RemeshingPanel& open_remeshing(AppHarness& h) {
+  const int index = h.panel_index("Remeshing");
+  REQUIRE(index < static_cast<int>(h.app->panel_names().size()));
+  h.app->set_current_panel(index);
+  h.app->select_tab("Model");
+  h.run_until_idle();  // the panel's Operator field
+  auto* panel = dynamic_cast<RemeshingPanel*>(h.app->panel(h.app->current_panel()));
+  REQUIRE(panel != nullptr);
+  return *panel;
+}
 
 bool same_mesh(const geometry::TriMesh& a, const geometry::TriMesh& b) {
   if (a.n_vertices() != b.n_vertices() || a.n_faces() != b.n_faces()) return false;
@@ -115,15 +81,15 @@ bool valid(const geometry::TriMesh& m) {
 }  // namespace
 
 TEST_CASE("Remeshing panel: uniform and adaptive runs give the asked size, valid; Undo restores the input exactly") {
-  Harness h;
+  AppHarness h;
   TempDir dir;
   geometry::TriMesh noisy = geometry::make_icosphere(4);  // 2562 vertices
   geometry::add_noise(noisy, {0.1, 0.1, 7});
   geometry::write_mesh(noisy, dir / "sphere.off");
   h.app->open(dir / "sphere.off");
-  h.run_until_idle();
+  h.run_until_idle(nullptr, 600);
   REQUIRE(h.app->has_document());
-  RemeshingPanel& panel = h.open_panel();
+  RemeshingPanel& panel = open_remeshing(h);
   // Its controls are drawn in the Model tab, each with a tooltip.
   h.frame();
   CHECK(ui::counters().controls > 12);
@@ -142,7 +108,7 @@ TEST_CASE("Remeshing panel: uniform and adaptive runs give the asked size, valid
   CHECK_FALSE(panel.run(*h.app));  // one job at a time
   double seen = 0;
   std::vector<std::string> stages;
-  h.run_until_idle(&seen, &stages);
+  run_recording(h, &seen, &stages);
   const auto uniform = h.app->document()->state();
   REQUIRE(uniform != input);
   const geometry::TriMesh& out = uniform->mesh();
@@ -175,7 +141,7 @@ TEST_CASE("Remeshing panel: uniform and adaptive runs give the asked size, valid
   panel.settings.size = RemeshingPanel::Size::Vertices;
   panel.settings.vertices = 1500;
   REQUIRE(panel.run(*h.app));
-  h.run_until_idle();
+  h.run_until_idle(nullptr, 600);
   const auto adaptive = h.app->document()->state();
   REQUIRE(adaptive != input);
   MESSAGE("adaptive, 1500 asked: " << adaptive->mesh().n_vertices() << " vertices");
@@ -193,15 +159,15 @@ TEST_CASE("Remeshing panel: uniform and adaptive runs give the asked size, valid
 }
 
 TEST_CASE("Remeshing panel: Cancel stops the remesher at its next pass boundary; the mesh stays as it was") {
-  Harness h;
+  AppHarness h;
   TempDir dir;
   geometry::TriMesh noisy = geometry::make_icosphere(5);  // 10242 vertices
   geometry::add_noise(noisy, {0.1, 0.1, 5});
   geometry::write_mesh(noisy, dir / "big.off");
   h.app->open(dir / "big.off");
-  h.run_until_idle();
+  h.run_until_idle(nullptr, 600);
   REQUIRE(h.app->has_document());
-  RemeshingPanel& panel = h.open_panel();
+  RemeshingPanel& panel = open_remeshing(h);
   const auto input = h.app->document()->state();
   const geometry::TriMesh loaded = input->mesh();
   // A long run: uniform at half the edge length (four times the vertices), 40 iterations.
@@ -220,7 +186,7 @@ TEST_CASE("Remeshing panel: Cancel stops the remesher at its next pass boundary;
   REQUIRE(h.app->jobs().active());
   const std::string stage_at_cancel = h.app->jobs().stage();
   h.app->jobs().cancel();  // what the Model tab's Cancel button does
-  h.run_until_idle();
+  h.run_until_idle(nullptr, 600);
   MESSAGE("cancelled at '" << stage_at_cancel << "'");
   CHECK(stage_at_cancel.find("iteration 40/40") == std::string::npos);
   const std::string log = h.app->log().text();
@@ -235,7 +201,7 @@ TEST_CASE("Remeshing panel: Cancel stops the remesher at its next pass boundary;
   panel.settings.options.iterations = 2;
   panel.settings.edge_length = 2 * geometry::edge_lengths(input->mesh()).mean;
   REQUIRE(panel.run(*h.app));
-  h.run_until_idle();
+  h.run_until_idle(nullptr, 600);
   CHECK(h.app->document()->state() != input);
   CHECK(valid(h.app->state()->mesh()));
 }
