@@ -67,6 +67,8 @@ RemeshOptions RemeshingPanel::options_for(double mean_edge) const {
   o.progress = nullptr;
   o.observer = nullptr;
   o.cancel = nullptr;
+  // AR and LF keep the connectivity: the size controls (disabled for them) do not apply.
+  if (o.method == RemeshMethod::AR || o.method == RemeshMethod::LF) return o;
   switch (settings.size) {
     case Size::EdgeLength:
       o.edge_length = settings.edge_length > 0 ? settings.edge_length : mean_edge;

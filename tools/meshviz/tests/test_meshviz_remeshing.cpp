@@ -150,7 +150,22 @@ TEST_CASE("Remeshing panel: uniform and adaptive runs give the asked size, valid
   CHECK(h.app->undo());
   CHECK(same_mesh(h.app->state()->mesh(), loaded));
 
+  // AR alone (the size setting left at "vertices" does not apply): same connectivity, moved vertices.
+  panel.settings.options.method = geometry::RemeshMethod::AR;
+  REQUIRE(panel.run(*h.app));
+  h.run_until_idle(nullptr, 600);
+  const auto ar = h.app->document()->state();
+  REQUIRE(ar != input);
+  CHECK(ar->mesh().n_vertices() == in.n_vertices());
+  CHECK(ar->mesh().n_faces() == in.n_faces());
+  double moved = 0;
+  for (const auto v : in.vertices()) moved = std::max(moved, (ar->mesh().point(v) - in.point(v)).norm());
+  CHECK(moved > 1e-4);
+  CHECK(valid(ar->mesh()));
+  CHECK(h.app->undo());
+
   // A bad size is one sentence in the Log, no job.
+  panel.settings.options.method = geometry::RemeshMethod::Adaptive;
   panel.settings.size = RemeshingPanel::Size::Error;
   panel.settings.error = -1;
   CHECK_FALSE(panel.run(*h.app));
