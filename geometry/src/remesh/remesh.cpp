@@ -143,7 +143,8 @@ class Remesher {
   /// A collapse may not create an edge longer than this times its target: 4/3 in STEP 0 (so
   /// that no collapse undoes a split), more in the quality pass, where splits no longer run.
   double collapse_long_ = 4.0 / 3.0;
-  std::vector<int> vpatch_;  // per vertex during relax()
+  bool project_collapses_ = true;  ///< false in STEP 0's collapse pass (collapse_point)
+  std::vector<int> vpatch_;        // per vertex during relax()
 
   OpenMesh::VPropHandleT<double> target_;
   OpenMesh::VPropHandleT<std::uint8_t> role_;
@@ -445,9 +446,11 @@ std::size_t Remesher::split_long_edges() {
   return total;
 }
 
-// Where the kept vertex goes: the midpoint of the edge on the surface when both ends are free
-// (collapsing into an end blocks many collapses of anisotropic meshes: the far neighbours of the
-// removed vertex end up too far away), else the kept, more constrained end.
+// Where the kept vertex goes: the midpoint of the edge when both ends are free (collapsing into
+// an end blocks many collapses of anisotropic meshes: the far neighbours of the removed vertex end
+// up too far away), else the kept, more constrained end. The quality pass projects the midpoint
+// onto the surface; STEP 0 does not (projecting every collapse cost 15 % of a run, and its relax
+// pass projects every free vertex anyway).
 Remesher::Hit Remesher::collapse_point(HH h) const {
   const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
   Hit out;
@@ -455,6 +458,13 @@ Remesher::Hit Remesher::collapse_point(HH h) const {
   out.sizing = m_.property(target_, to);
   out.triangle = m_.property(hint_, to);
   if (role(from) != FeatureRole::Free || role(to) != FeatureRole::Free) return out;
+  if (!project_collapses_) {
+    // STEP 0: the midpoint itself; the relax pass of the same iteration projects every free
+    // vertex onto the surface (and reads its target there) before anything else is measured.
+    out.point = 0.5 * (m_.point(from) + m_.point(to));
+    out.sizing = 0.5 * (m_.property(target_, from) + m_.property(target_, to));
+    return out;
+  }
   const Hit hit = closest_in_patch(vertex_patch(to), 0.5 * (m_.point(from) + m_.point(to)), out.triangle);
   return hit.triangle >= 0 ? hit : out;
 }
@@ -544,6 +554,7 @@ void Remesher::collapse(HH h, const Hit& at) {
 
 std::size_t Remesher::collapse_short_edges() {
   std::size_t total = 0;
+  project_collapses_ = false;
   const std::size_t ne = m_.n_edges();
   for (std::size_t i = 0; i < ne; ++i) {
     const EH e(static_cast<int>(i));
@@ -564,6 +575,7 @@ std::size_t Remesher::collapse_short_edges() {
       break;
     }
   }
+  project_collapses_ = true;
   m_.garbage_collection();
   return total;
 }
