@@ -283,8 +283,9 @@ def main():
         json.dump(records, f, indent=1)
     with open(os.path.join(a.out, "table.md"), "w") as f:
         f.write("\n".join(tables) + "\n")
-    met = all(all(c.values()) for _, c, _, _ in verdicts)
-    print("goal %s on %s" % ("met" if met else "NOT met", ", ".join(n for n, _, _, _ in verdicts)))
+    met = [n for n, c, _, _ in verdicts if all(c.values())]
+    missed = [n for n, c, _, _ in verdicts if not all(c.values())]
+    print("goal met on %s; NOT met on %s" % (", ".join(met) or "none", ", ".join(missed) or "none"))
 
 
 if __name__ == "__main__":
