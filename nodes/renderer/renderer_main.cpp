@@ -4,12 +4,12 @@
 // wiring only; the stage is fires/renderer/live_view.hpp.
 #include <map>
 #include <memory>
-#include <type_traits>
 
 #include "fires/graph_file/run_node.hpp"
 #include "fires/renderer/from_msgs.hpp"
 #include "fires/renderer/live_view.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 
 namespace {
 using namespace fires;
@@ -39,13 +39,10 @@ int main(int argc, char** argv) {
       .output<m::Command>("commands",
                           "the panel's commands to the ISS editor: tools, confirm, cancel, undo, redo, "
                           "save, select_near (a clicked curve), set_sharpness");
-  renderer::Params defaults;
-  defaults.visit([&](const char* name, const auto& field, const char* doc) { iface.param(name, field, doc); });
+  declare_params<renderer::Params>(iface);
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    renderer::Params p;
-    p.visit(
-        [&](const char* name, auto& field, const char*) { field = node.param<std::decay_t<decltype(field)>>(name); });
-    auto view = std::make_shared<renderer::LiveView>(p);  // validates p (one sentence, exit 2)
+    // Validated (one sentence naming the parameter, exit 2).
+    auto view = std::make_shared<renderer::LiveView>(read_params<renderer::Params>(node));
     auto blobs = std::make_shared<std::map<std::string, std::vector<std::uint8_t>>>();
     for (const std::string side : {"left", "right"}) {
       if (node.input_connected(side + "_blobs"))
@@ -96,8 +93,14 @@ int main(int argc, char** argv) {
           "diagnostics", [view](const auto& msg) { view->push_diagnostic(renderer::diagnostic_line(msg.msg)); });
     view->on_finished([&node](int code) { node.request_stop(code); });
     auto commands = node.output<m::Command>("commands");
-    node.every(0.02, [view, commands]() mutable {
+    const bool scripted = !node.params().get<std::vector<std::string>>("script").empty();
+    auto reported = std::make_shared<bool>(false);
+    node.every(0.02, [view, commands, &node, scripted, reported]() mutable {
       for (const auto& c : view->take_commands()) commands.publish(c, c.time_ns);
+      if (scripted && !*reported && view->script_finished()) {
+        *reported = true;
+        node.log().info("renderer: script finished");
+      }
     });
     node.on_start([view] { view->start(); });
     node.on_stop([view, &node] {

@@ -41,6 +41,50 @@ void Params::validate() const {
   if (!(navigate_behind >= 0)) fail("renderer parameter navigate_behind must not be negative.");
   if (!r::parse_view_preset(view))
     fail("renderer parameter view must be free, rotating, top or side, not '" + view + "'.");
+  parse_script(script);
+}
+
+std::vector<ScriptStep> parse_script(const std::vector<std::string>& script) {
+  std::vector<ScriptStep> steps;
+  for (const std::string& item : script) {
+    const auto bad = [&](const std::string& why) {
+      return std::invalid_argument("renderer parameter script: step '" + item + "' " + why + ".");
+    };
+    const std::size_t colon = item.find(':');
+    if (colon == std::string::npos) throw bad("is not KIND:ARGUMENT");
+    const std::string kind = item.substr(0, colon), arg = item.substr(colon + 1);
+    const auto number = [&](bool integer) {
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(arg, &used);
+      } catch (const std::logic_error&) {
+        used = 0;
+      }
+      if (used == 0 || used != arg.size() || !std::isfinite(v) || v < 0 || (integer && v != std::floor(v)))
+        throw bad(integer ? "needs a whole number >= 0" : "needs a number of seconds >= 0");
+      return v;
+    };
+    ScriptStep st;
+    if (kind == "wait") {
+      st.kind = ScriptStep::Kind::Wait;
+      st.seconds = number(false);
+    } else if (kind == "wait_network") {
+      st.kind = ScriptStep::Kind::WaitNetwork;
+      st.number = static_cast<std::uint64_t>(number(true));
+    } else if (kind == "click") {
+      if (arg.empty()) throw bad("needs a button label");
+      st.kind = ScriptStep::Kind::Click;
+      st.label = arg;
+    } else if (kind == "click_network") {
+      st.kind = ScriptStep::Kind::ClickNetwork;
+      st.number = static_cast<std::uint64_t>(number(true));
+    } else {
+      throw bad("has an unknown kind (wait, wait_network, click, click_network)");
+    }
+    steps.push_back(std::move(st));
+  }
+  return steps;
 }
 
 namespace {
@@ -131,8 +175,18 @@ struct LiveView::Impl {
   std::optional<r::CurvePick> picked;
   float sharpness = 1;
   std::uint64_t command_id = 0;
-  std::map<std::string, std::array<float, 4>> buttons;  // label → x, y, w, h (the last frame's)
+  std::map<std::string, std::array<float, 4>> buttons;           // label → x, y, w, h (the last frame's)
+  std::map<std::string, std::array<float, 4>> previous_buttons;  // the frame before's
   double last_x = 0, last_y = 0;
+  // Scripted panel input (Params::script): the step running, its phase and start.
+  std::vector<ScriptStep> script;
+  std::size_t script_index = 0;
+  int script_phase = 0;
+  std::chrono::steady_clock::time_point step_started;
+  double target_x = 0, target_y = 0;
+  std::atomic<bool> script_done{false};
+  std::atomic<std::uint64_t> network_posted{0};
+  std::uint64_t network_drawn = 0;
 
   void make_gl(bool window) {
     if (window) {
@@ -220,7 +274,9 @@ struct LiveView::Impl {
     } else {
       gl.target->bind();
     }
+    const std::uint64_t network_revision = network_posted.load();  // read first: the applied set is as new
     live.apply(scene);
+    network_drawn = network_revision;
     if (auto s = surface.take()) install_surface(**s);
     if (auto t = tool.take()) current_tool = *t;
     for (auto& d : diagnostics.drain()) last_diagnostic = std::move(d);
@@ -258,7 +314,11 @@ struct LiveView::Impl {
         r::draw_legend(list, r::legend_layout(w, h), gl.renderer->color_map(), *range, "Mean curvature");
     }
     status_box = r::draw_status(list, lines);
-    bool panel = gl.window != nullptr;  // headless only when a caller feeds it mouse input
+    bool panel = gl.window != nullptr;  // headless only when a caller or the script feeds it mouse input
+    if (!script.empty()) {
+      panel = true;
+      run_script(view);
+    }
     {
       std::lock_guard lock(mouse_mutex);
       panel = panel || mouse_injected;
@@ -291,8 +351,79 @@ struct LiveView::Impl {
     return clicked;
   }
 
+  /// Advances the script by one frame: waits, or one phase of a click (move, press, release, settle)
+  /// written into the mouse state the panel reads. Throws std::runtime_error when a step's target
+  /// does not show in time.
+  void run_script(const r::ViewParams& view) {
+    if (script_index >= script.size()) return;
+    const ScriptStep& st = script[script_index];
+    const auto now = std::chrono::steady_clock::now();
+    if (script_phase == 0) {
+      step_started = now;
+      script_phase = 1;
+    }
+    const double elapsed = std::chrono::duration<double>(now - step_started).count();
+    const auto fail = [&](const std::string& what) {
+      throw std::runtime_error("script step " + std::to_string(script_index + 1) + ": " + what + ".");
+    };
+    const auto next = [&] {
+      script_phase = 0;
+      if (++script_index == script.size()) script_done = true;
+    };
+    const auto set_mouse = [&](bool down) {
+      std::lock_guard lock(mouse_mutex);
+      mouse = {target_x, target_y, down};
+    };
+    switch (st.kind) {
+      case ScriptStep::Kind::Wait:
+        if (elapsed >= st.seconds) next();
+        return;
+      case ScriptStep::Kind::WaitNetwork:
+        if (network_drawn >= st.number) return next();
+        if (elapsed > 30) fail("no network of revision " + std::to_string(st.number) + " within 30 s");
+        return;
+      case ScriptStep::Kind::Click:
+      case ScriptStep::Kind::ClickNetwork: break;
+    }
+    if (script_phase == 1) {  // find the target: a button of the last frame, or a curve's projection
+      std::optional<std::pair<double, double>> at;
+      if (st.kind == ScriptStep::Kind::Click) {
+        // Where the button was in the last two frames: the panel resizes itself a frame after its
+        // content changes (a picked curve adds the sharpness controls), moving the buttons.
+        const auto b = buttons.find(st.label), b0 = previous_buttons.find(st.label);
+        if (b != buttons.end() && b0 != previous_buttons.end() && b->second == b0->second)
+          at = {b->second[0] + b->second[2] / 2.0, b->second[1] + b->second[3] / 2.0};
+      } else if (const auto it = scene.polylines().find("network");
+                 it != scene.polylines().end() && it->second.data && st.number < it->second.data->lines.size()) {
+        const auto& pts = it->second.data->lines[st.number].points;
+        if (!pts.empty()) {
+          const Eigen::Vector3d px = view.project(pts[pts.size() / 2].cast<double>());
+          if (px.x() >= 0 && px.y() >= 0 && px.x() < view.width && px.y() < view.height) at = {px.x(), px.y()};
+        }
+      }
+      if (!at) {
+        if (elapsed > 10)
+          fail(st.kind == ScriptStep::Kind::Click
+                   ? "no panel button '" + st.label + "' within 10 s"
+                   : "network curve " + std::to_string(st.number) + " not in view within 10 s");
+        return;
+      }
+      std::tie(target_x, target_y) = *at;
+      set_mouse(false);
+    } else if (script_phase == 2) {
+      set_mouse(true);
+    } else if (script_phase == 3) {
+      set_mouse(false);
+    } else {
+      return next();
+    }
+    ++script_phase;
+  }
+
   /// The command panel (top-right, under the legend's space) and picking by click.
   void draw_panel(const r::ViewParams& view, int w) {
+    previous_buttons = std::move(buttons);
+    buttons.clear();  // the buttons of this frame only
     Mouse m;
     {
       std::lock_guard lock(mouse_mutex);
@@ -391,6 +522,9 @@ struct LiveView::Impl {
                                          {"picked", picked ? nlohmann::json(picked->id) : nlohmann::json()},
                                          {"status_box", {status_box.x, status_box.y, status_box.w, status_box.h}},
                                          {"surface_revision", surface_revision},
+                                         {"network_revision", network_drawn},
+                                         {"tool", current_tool},
+                                         {"diagnostic", last_diagnostic},
                                          {"navigating", navigate->load()},
                                          {"posted", c.posted},
                                          {"skipped", c.skipped},
@@ -463,6 +597,8 @@ LiveView::LiveView(Params params) {
     return o;
   }());
   impl_->navigate = &navigate_;
+  impl_->script = parse_script(impl_->p.script);
+  if (!impl_->script.empty()) impl_->mouse_injected = true;  // the script's input replaces the mouse
 }
 
 LiveView::~LiveView() { stop(); }
@@ -528,6 +664,7 @@ void LiveView::post_network(const Network& network) {
   s->width_px = 3;
   s->on_top = true;
   impl_->live.post_polylines("network", std::move(s));
+  impl_->network_posted = network.revision;
 }
 
 void LiveView::post_surface(Surface surface) {
@@ -574,6 +711,8 @@ void LiveView::render_once(const std::string& png) {
 }
 
 Counts LiveView::counts() const { return impl_->counts(); }
+
+bool LiveView::script_finished() const { return impl_->script_done.load(); }
 
 std::vector<msgs::CommandT> LiveView::take_commands() { return impl_->commands.drain(); }
 

@@ -43,6 +43,7 @@ struct Params {
   bool navigate = false;              // start in navigation by the pen
   double navigate_behind = 0.05;      // m the eye sits behind the tip in navigation mode
   std::string view = "free";          // free | rotating | top | side
+  std::vector<std::string> script;    // scripted panel input (see parse_script); empty: none
 
   template <class V>
   void visit(V&& v) {
@@ -58,10 +59,30 @@ struct Params {
     v("navigate", navigate, "start in navigation by the pen (key N toggles it in the window)");
     v("navigate_behind", navigate_behind, "navigation: metres the eye sits behind the tip along the pen");
     v("view", view, "camera preset: free, rotating, top or side");
+    v("script", script,
+      "scripted panel input, run in order on the render thread (tests, demos): wait:SECONDS, "
+      "wait_network:REVISION, click:BUTTON, click_network:INDEX");
   }
   /// Throws std::invalid_argument with one sentence naming the parameter.
   void validate() const;
 };
+
+/// One step of a scripted panel input. The script drives the same panel and picking code as the
+/// mouse does (a press and a release on successive frames), so the Commands it produces are
+/// the ones a person clicking would send.
+struct ScriptStep {
+  enum class Kind {
+    Wait,          // `wait:S` — S seconds pass
+    WaitNetwork,   // `wait_network:R` — until a network of revision ≥ R was drawn
+    Click,         // `click:LABEL` — a click on the panel button LABEL (waits up to 10 s for it to show)
+    ClickNetwork,  // `click_network:K` — a click on the view at the middle point of the network's K-th curve
+  } kind = Kind::Wait;
+  double seconds = 0;
+  std::uint64_t number = 0;
+  std::string label;
+};
+/// The steps of `script`. Throws std::invalid_argument naming the first bad step.
+std::vector<ScriptStep> parse_script(const std::vector<std::string>& script);
 
 struct CameraImage {
   std::string camera;  // "left" / "right": left is drawn at the bottom-left, right beside it
@@ -139,6 +160,8 @@ class LiveView {
   bool navigating() const { return navigate_.load(); }
   void set_navigating(bool on) { navigate_.store(on); }
   Counts counts() const;
+  /// True once every step of Params::script ran (false without a script).
+  bool script_finished() const;
   /// Called on the render thread when it ends by itself: 0 the window was closed, 1 it failed
   /// (error() says why).
   void on_finished(std::function<void(int)> cb) { finished_ = std::move(cb); }
