@@ -111,17 +111,30 @@ void Framebuffer::bind_default(int width, int height) {
   glViewport(0, 0, width, height);
 }
 
-Image Framebuffer::read() const {
-  Image image(width_, height_);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+namespace {
+Image read_bound(int width, int height, const char* what) {
+  Image image(width, height);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   std::vector<std::uint8_t> rows(image.rgba.size());
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  check_gl("Framebuffer::read");
-  const std::size_t stride = static_cast<std::size_t>(width_) * 4;
-  for (int y = 0; y < height_; ++y)  // GL rows run bottom to top
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  check_gl(what);
+  const std::size_t stride = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)  // GL rows run bottom to top
     std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * stride,
-                rows.data() + static_cast<std::size_t>(height_ - 1 - y) * stride, stride);
+                rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride);
+  return image;
+}
+}  // namespace
+
+Image Framebuffer::read() const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  return read_bound(width_, height_, "Framebuffer::read");
+}
+
+Image Framebuffer::read_default(int width, int height) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  Image image = read_bound(width, height, "Framebuffer::read_default");
   return image;
 }
 

@@ -326,12 +326,14 @@ struct LiveView::Impl {
     if (panel) draw_panel(view, w);
     gl.overlay->end();
     ++frames;
+    // The window's PNG is its back buffer, read before the swap shows it.
+    if (gl.window && !png.empty()) write_snapshot(png, view, r::Framebuffer::read_default(w, h));
     if (gl.window) gl.window->swap_buffers();
     if (gl.target && surface_new) {
       surface_new = false;
-      write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view);
+      write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view, gl.target->read());
     }
-    if (gl.target && !png.empty()) write_snapshot(png, view);
+    if (gl.target && !png.empty()) write_snapshot(png, view, gl.target->read());
   }
 
   void send(msgs::CommandT c) {
@@ -503,9 +505,9 @@ struct LiveView::Impl {
     mouse_prev = m;
   }
 
-  void write_snapshot(const std::string& path, const r::ViewParams& view) {
+  void write_snapshot(const std::string& path, const r::ViewParams& view, const r::Image& image) {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-    r::write_png(gl.target->read(), path);
+    r::write_png(image, path);
     nlohmann::json ids = nlohmann::json::array();
     if (const auto it = scene.polylines().find("curves"); it != scene.polylines().end() && it->second.data)
       for (const auto& l : it->second.data->lines) ids.push_back(l.id);
@@ -526,6 +528,7 @@ struct LiveView::Impl {
                                          {"tool", current_tool},
                                          {"diagnostic", last_diagnostic},
                                          {"navigating", navigate->load()},
+                                         {"window", gl.window != nullptr},
                                          {"posted", c.posted},
                                          {"skipped", c.skipped},
                                          {"events", c.events},
@@ -560,17 +563,28 @@ struct LiveView::Impl {
         }
         draw(png, dt);  // a frame that installs a new surface also writes surface-<revision>.png
         if (gl.window && gl.window->should_close()) {
+          draw(out("final.png"), 0);
           if (finished) finished(0);
-          break;
+          release_gl();  // the window closes now, not when the node gets round to stopping
+          return;
         }
       }
-      if (p.headless) draw(out("final.png"), 0);
+      draw(out("final.png"), 0);  // headless: the offscreen target; a window: its back buffer
     } catch (const std::exception& e) {
       std::lock_guard lock(error_mutex);
       error = e.what();
       if (finished) finished(1);
     }
-    gl = Gl{};
+    release_gl();
+  }
+
+  // GL objects first, while their context is current; the context (window) last.
+  void release_gl() {
+    gl.overlay.reset();
+    gl.target.reset();
+    gl.renderer.reset();
+    gl.window.reset();
+    gl.headless.reset();
   }
 
   Counts counts() const {

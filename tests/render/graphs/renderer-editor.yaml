@@ -5,7 +5,7 @@
 graph: renderer-editor
 nodes:
   - id: source
-    executable: fires-test-curve-source
+    executable: fires-test-scene-source
   - id: editor
     executable: fires-iss-editor
     params: {autosave: ""}

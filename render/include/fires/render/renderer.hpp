@@ -85,6 +85,8 @@ class Framebuffer {
   static void bind_default(int width, int height);
   /// The pixels, top row first (waits for drawing to finish).
   Image read() const;
+  /// The back buffer of the window's framebuffer (0), top row first: what the next swap shows.
+  static Image read_default(int width, int height);
   int width() const { return width_; }
   int height() const { return height_; }
 

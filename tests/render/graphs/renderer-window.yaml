@@ -1,0 +1,11 @@
+# The renderer's window (headless: false) on an X server (tests/render/test_renderer_window.cpp): a
+# scene source publishes a sphere surface, a square boundary and a chord; the renderer draws them in
+# its window and, when it stops, writes final.png read back from the window.
+graph: renderer-window
+nodes:
+  - id: source
+    executable: fires-test-scene-source
+  - id: renderer
+    executable: fires-renderer
+    params: {headless: false, fps: 20, width: 640, height: 480}
+    inputs: {curves: source/curves, surface: source/surface}
