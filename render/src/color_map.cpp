@@ -64,10 +64,10 @@ ScalarRange robust_range(const std::vector<float>& values, const RangeRule& rule
   r.p_lo = quantile(v, rule.lower_quantile);
   r.p_hi = quantile(v, rule.upper_quantile);
   r.median = quantile(v, 0.5);
-  const double magnitude = std::max(std::abs(r.p_lo), std::abs(r.p_hi));
+  const double magnitude = std::max({std::abs(r.p_lo), std::abs(r.p_hi), rule.negligible});
   if (r.p_hi - r.p_lo <= rule.constant_ratio * magnitude) {
     r.constant = true;
-    const double m = std::abs(r.median);
+    const double m = std::max(std::abs(r.median), rule.negligible);
     if (m > 0) {
       r.lo = r.median - m;
       r.hi = r.median + m;

@@ -70,6 +70,11 @@ void add_app_a_fields(MeshData& d, const geometry::TriMesh& mesh, const std::vec
   d.fields[ScalarField::MeanCurvature] = to_float(geometry::mean_curvature(mesh));
   d.fields[ScalarField::GaussianCurvature] = to_float(geometry::gaussian_curvature(mesh));
   d.fields[ScalarField::Area] = to_float(geometry::vertex_areas(mesh));
+  d.boundary.clear();
+  bool open = false;
+  for (const auto v : mesh.vertices()) open = open || mesh.is_boundary(v);
+  if (open)
+    for (const auto v : mesh.vertices()) d.boundary.push_back(mesh.is_boundary(v) ? 1 : 0);
   if (operator_values) {
     if (operator_values->size() != mesh.n_vertices())
       throw std::invalid_argument("the operator field has " + std::to_string(operator_values->size()) + " values for " +

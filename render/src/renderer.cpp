@@ -499,7 +499,8 @@ struct Renderer::Impl {
     } else {
       if (!g.scalar_buffer) glGenBuffers(1, &g.scalar_buffer);
       glBindBuffer(GL_ARRAY_BUFFER, g.scalar_buffer);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(it->second.size() * sizeof(float)), it->second.data(),
+      const std::vector<float> shown = shown_values(m, *field);  // boundary vertices: their neighbours' mean
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shown.size() * sizeof(float)), shown.data(),
                    GL_STATIC_DRAW);
       glEnableVertexAttribArray(2);
       glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
@@ -537,7 +538,7 @@ struct Renderer::Impl {
     auto it = m.fields.find(field);
     if (it == m.fields.end()) return std::nullopt;
     auto r = g.ranges.find(field);
-    if (r == g.ranges.end()) r = g.ranges.emplace(field, robust_range(it->second, o.range_rule)).first;
+    if (r == g.ranges.end()) r = g.ranges.emplace(field, *automatic_range(m, field, o.range_rule)).first;
     return r->second;
   }
 
@@ -860,7 +861,7 @@ std::optional<ScalarRange> Renderer::scalar_range(const Scene& scene, const std:
   auto g = impl_->meshes.find(name);
   // Not drawn yet at this revision: computed without uploading (and without caching).
   if (g == impl_->meshes.end() || g->second.revision != it->second.revision)
-    return robust_range(m.fields.at(*field), o.range_rule);
+    return automatic_range(m, *field, o.range_rule);
   return impl_->range_of(g->second, m, *field, o);
 }
 

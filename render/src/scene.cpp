@@ -1,6 +1,7 @@
 #include "fires/render/scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace fires::render {
@@ -128,6 +129,65 @@ void MeshData::validate() const {
     if (values.size() != n)
       throw std::invalid_argument(std::string("mesh field '") + to_string(field) + "' has " +
                                   std::to_string(values.size()) + " values for " + std::to_string(n) + " vertices");
+  if (!boundary.empty() && boundary.size() != n)
+    throw std::invalid_argument("mesh has " + std::to_string(boundary.size()) + " boundary flags for " +
+                                std::to_string(n) + " vertices");
+}
+
+namespace {
+bool is_curvature(ScalarField f) { return f == ScalarField::MeanCurvature || f == ScalarField::GaussianCurvature; }
+
+// The finite values of `values` at vertices that are not boundary vertices.
+std::vector<float> interior_values(const MeshData& m, const std::vector<float>& values) {
+  std::vector<float> out;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!m.boundary[i] && std::isfinite(values[i])) out.push_back(values[i]);
+  return out;
+}
+
+bool flags_apply(const MeshData& m, ScalarField f, std::size_t n) {
+  return is_curvature(f) && m.boundary.size() == n && n > 0;
+}
+}  // namespace
+
+std::vector<float> shown_values(const MeshData& m, ScalarField field) {
+  const auto it = m.fields.find(field);
+  if (it == m.fields.end()) return {};
+  std::vector<float> shown = it->second;
+  const std::size_t n = shown.size();
+  if (!flags_apply(m, field, n)) return shown;
+  std::vector<float> interior = interior_values(m, it->second);
+  if (interior.empty()) return shown;
+  std::nth_element(interior.begin(), interior.begin() + interior.size() / 2, interior.end());
+  const float median = interior[interior.size() / 2];
+  std::vector<double> sum(n, 0.0);
+  std::vector<int> count(n, 0);
+  const std::vector<std::uint32_t> e = m.edges();
+  for (std::size_t k = 0; k + 1 < e.size(); k += 2)
+    for (const auto& [a, b] : {std::pair{e[k], e[k + 1]}, std::pair{e[k + 1], e[k]}})
+      if (m.boundary[a] && !m.boundary[b] && std::isfinite(it->second[b])) {
+        sum[a] += it->second[b];
+        ++count[a];
+      }
+  for (std::size_t i = 0; i < n; ++i)
+    if (m.boundary[i]) shown[i] = count[i] ? static_cast<float>(sum[i] / count[i]) : median;
+  return shown;
+}
+
+std::optional<ScalarRange> automatic_range(const MeshData& m, ScalarField field, const RangeRule& rule) {
+  const auto it = m.fields.find(field);
+  if (it == m.fields.end()) return std::nullopt;
+  RangeRule r = rule;
+  if (is_curvature(field) && !m.positions.empty()) {
+    const double radius = std::max(m.bounding_sphere().radius, 1e-12);
+    r.negligible =
+        std::max(r.negligible, field == ScalarField::MeanCurvature ? 1e-6 / radius : 1e-6 / (radius * radius));
+  }
+  if (flags_apply(m, field, it->second.size())) {
+    const std::vector<float> interior = interior_values(m, it->second);
+    if (!interior.empty()) return robust_range(interior, r);
+  }
+  return robust_range(it->second, r);
 }
 
 // --- Scene ---------------------------------------------------------------------------------

@@ -88,3 +88,19 @@ TEST_CASE("a fixed range replaces the rule and needs finite MIN < MAX") {
   CHECK_THROWS_AS(fixed_range(3, 3), std::invalid_argument);
   CHECK_THROWS_AS(fixed_range(0, std::numeric_limits<double>::infinity()), std::invalid_argument);
 }
+
+TEST_CASE("negligible magnitudes count as zero: rounding noise around 0 is one colour, a real spread is not") {
+  const std::vector<float> noise{1e-13f, -2e-13f, 3e-14f, 0.0f, -1e-13f, 2e-13f};
+  const ScalarRange raw = robust_range(noise);  // without ε the noise spans the whole map
+  CHECK(!raw.constant);
+  RangeRule rule;
+  rule.negligible = 1e-6;
+  const ScalarRange r = robust_range(noise, rule);
+  CHECK(r.constant);
+  CHECK(r.lo == doctest::Approx(-1e-6).epsilon(1e-3));
+  CHECK(r.hi == doctest::Approx(1e-6).epsilon(1e-3));
+  for (const float v : noise) CHECK(std::abs(r.fraction(v) - 0.5) < 1e-6);
+  const ScalarRange spread = robust_range({-1.0f, 0.0f, 1.0f, 2.0f}, rule);
+  CHECK(!spread.constant);
+  CHECK(spread.lo < -0.9);
+}

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <imgui.h>
 
+#include "fires/geometry/mesh_io.hpp"
+#include "fires/geometry/mesh_validation.hpp"
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/context.hpp"
 #include "fires/render/gl.hpp"
@@ -244,6 +246,101 @@ TEST_CASE("false colours: a constant field is one colour; a fixed range gives th
   CHECK(std::abs(c[0] - expected[0]) <= 2);
   CHECK(std::abs(c[1] - expected[1]) <= 2);
   CHECK(std::abs(c[2] - expected[2]) <= 2);
+}
+
+// Colours of a field drawn in `mode` over the mesh's pixels: how many pixels are drawn, and how many
+// are further than 4 levels from the map's centre colour.
+std::pair<int, int> off_centre_pixels(const Shot& shot, const Color& background) {
+  const auto centre = ColorMap::rainbow().at_8bit(0.5);
+  int drawn = 0, off = 0;
+  for (int y = 0; y < shot.image.height; ++y)
+    for (int x = 0; x < shot.image.width; ++x) {
+      if (is_background(shot.image, x, y, background)) continue;
+      ++drawn;
+      const auto c = shot.image.rgb(x, y);
+      if (std::abs(c[0] - centre[0]) > 4 || std::abs(c[1] - centre[1]) > 4 || std::abs(c[2] - centre[2]) > 4) ++off;
+    }
+  return {drawn, off};
+}
+
+TEST_CASE("curvature colour rule: boundary vertices leave the range; a flat square and a sphere cap are one colour") {
+  namespace g = fires::geometry;
+  RenderOptions o;
+  o.mode = RenderMode::MeanCurvature;
+  context().make_current();
+  Renderer renderer;
+  const auto draw = [&](const g::TriMesh& mesh, const std::string& png) {
+    auto data = std::make_shared<MeshData>(mesh_data(mesh));
+    add_app_a_fields(*data, mesh);
+    Scene scene;
+    scene.set_mesh(png, data);  // shoot()'s renderer keeps meshes by name: one name per mesh
+    Camera camera;
+    camera.fit(data->bounding_sphere());
+    const auto range = renderer.scalar_range(scene, png, o);
+    const Shot shot = shoot(scene, o, camera, 240, 240);
+    keep(shot.image, png);
+    return std::tuple{data, *range, shot};
+  };
+  SUBCASE("a flat 1 m square: H is rounding noise inside and large on the boundary") {
+    const auto [data, range, shot] = draw(g::make_grid(16, 16, 1.0, 1.0), "mean-flat-square.png");
+    const auto& h = data->fields.at(ScalarField::MeanCurvature);
+    float largest = 0;
+    for (const float x : h) largest = std::max(largest, std::abs(x));
+    CHECK(largest > 10);  // the boundary's, at 16 × 16 vertices
+    CHECK(std::count(data->boundary.begin(), data->boundary.end(), 1) == 4 * 15);
+    CAPTURE(range.lo);
+    CAPTURE(range.hi);
+    CHECK(range.constant);
+    CHECK(std::abs(range.lo) < 1e-5);  // ≈ 0: ε = 1e-6 / R around a median of ~0
+    CHECK(std::abs(range.hi) < 1e-5);
+    const auto [drawn, off] = off_centre_pixels(shot, o.background);
+    CHECK(drawn > 15000);
+    CHECK(off == 0);
+  }
+  SUBCASE("an open cap of a sphere (R = 0.5): H = 4 inside, one colour; its boundary would not be") {
+    const g::TriMesh ico = g::make_icosphere(3, 0.5);
+    g::PolygonSoup soup;
+    std::vector<int> index(ico.n_vertices(), -1);
+    for (const auto f : ico.faces()) {
+      std::vector<int> face;
+      bool keep_face = true;
+      for (const auto v : ico.fv_range(f)) keep_face = keep_face && ico.point(v)[2] > 0.1;
+      if (!keep_face) continue;
+      for (const auto v : ico.fv_range(f)) {
+        if (index[v.idx()] < 0) {
+          index[v.idx()] = static_cast<int>(soup.points.size());
+          soup.points.push_back(ico.point(v));
+        }
+        face.push_back(index[v.idx()]);
+      }
+      soup.faces.push_back(face);
+    }
+    const auto [data, range, shot] = draw(g::build_trimesh(soup, "cap"), "mean-sphere-cap.png");
+    CHECK(std::count(data->boundary.begin(), data->boundary.end(), 1) > 10);
+    CAPTURE(range.median);
+    CHECK(range.constant);
+    CHECK(range.median == doctest::Approx(4.0).epsilon(0.05));
+    const auto [drawn, off] = off_centre_pixels(shot, o.background);
+    CHECK(drawn > 10000);
+    CHECK(off == 0);
+    // Over every vertex, as before this rule, the boundary's values would spread the range.
+    const ScalarRange all = robust_range(data->fields.at(ScalarField::MeanCurvature));
+    CHECK(!all.constant);
+  }
+  SUBCASE("bumpy-cube (closed, no boundary flags) is not one colour") {
+    const std::string shared = fires::test::shared_dir();
+    if (shared.empty() || !fs::exists(shared + "/meshes/bumpy-cube.obj")) {
+      MESSAGE("bumpy-cube.obj skipped: ../shared/meshes not found");
+      return;
+    }
+    const g::TriMesh bumpy = g::build_trimesh(g::read_polygon_soup(shared + "/meshes/bumpy-cube.obj"), "bumpy-cube");
+    const auto [data, range, shot] = draw(bumpy, "mean-bumpy-cube.png");
+    CHECK(data->boundary.empty());
+    CHECK(!range.constant);
+    const auto [drawn, off] = off_centre_pixels(shot, o.background);
+    CHECK(drawn > 10000);
+    CHECK(off > drawn / 4);
+  }
 }
 
 TEST_CASE("normals mode shows (n + 1)/2; polylines, points, pen and frames land where they should") {

@@ -9,12 +9,16 @@
 // Range rule (robust_range), documented in docs/rendering.md:
 //  1. lo, hi = the 2nd and 98th percentiles of the finite values (linear interpolation between
 //     order statistics), so a few spikes do not wash out the map;
-//  2. if the robust span hi − lo is at most 5 % of the robust magnitude max(|lo|, |hi|) — a
+//  2. if the robust span hi − lo is at most 5 % of the robust magnitude max(|lo|, |hi|, ε) — a
 //     field that is constant but for discretisation noise, like a sphere's mean curvature — the
-//     field is "constant": the range becomes [m − |m|, m + |m|] around its median m (or [−1, 1]
-//     when m = 0), which puts every value at the map's centre colour to within 1.25 % of the
-//     scale, i.e. one colour;
+//     field is "constant": the range becomes [m − s, m + s] around its median m with
+//     s = max(|m|, ε) (or [−1, 1] when both are 0), which puts every value at the map's centre
+//     colour to within 1.25 % of the scale, i.e. one colour. ε (RangeRule::negligible, default 0)
+//     is the magnitude below which a value counts as zero: the renderer sets it for the curvature
+//     fields from the mesh's size, so a plane's H (rounding noise around 0) is one colour too;
 //  3. a fixed range given by the user replaces both (values outside are clamped to the ends).
+// The curvature fields of an open mesh leave their boundary vertices out (automatic_range and
+// shown_values in scene.hpp).
 #pragma once
 
 #include <array>
@@ -61,6 +65,8 @@ struct RangeRule {
   double upper_quantile = 0.98;
   /// Rule 2's threshold on span / magnitude.
   double constant_ratio = 0.05;
+  /// Rule 2's ε: magnitudes below it count as zero (0: none do).
+  double negligible = 0;
 };
 
 /// The robust range of `values` by the rule above. Non-finite values are ignored; no finite

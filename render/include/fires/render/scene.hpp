@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,12 @@ struct MeshData {
   std::vector<Color> vertex_colors;
   /// Optional per-vertex scalar fields (one value per vertex).
   std::map<ScalarField, std::vector<float>> fields;
+  /// Optional per-vertex flags (empty, or one per vertex): 1 for a vertex on the boundary of an
+  /// open mesh, whose one-ring is incomplete, so its curvature values (MeanCurvature,
+  /// GaussianCurvature) are not the surface's — a flat square's boundary has |H| in the hundreds.
+  /// The curvature fields' automatic range ignores these vertices, and they are drawn with the
+  /// mean of their interior neighbours' values (shown_values); `fields` keep the library's values.
+  std::vector<std::uint8_t> boundary;
 
   std::size_t face_count() const { return face_offsets.empty() ? 0 : face_offsets.size() - 1; }
   void add_face(std::initializer_list<std::uint32_t> corners);
@@ -52,6 +59,19 @@ struct MeshData {
   /// fewer than 3 corners, non-finite positions, a normal/colour/field array of the wrong size.
   void validate() const;
 };
+
+/// The values of `field` as drawn: the field itself, except for the curvature fields of a mesh
+/// with boundary flags, where a boundary vertex shows the mean of its interior neighbours (through
+/// polygon edges), or the median of the interior values when it has none, or its own value when
+/// the mesh has no interior vertex. Empty when the mesh lacks the field.
+std::vector<float> shown_values(const MeshData& mesh, ScalarField field);
+
+/// The automatic colour range of `field` (robust_range with `rule`, docs/rendering.md): over the
+/// interior vertices only for the curvature fields of a mesh with boundary flags (over every
+/// vertex if none is interior), and with ε = rule.negligible raised to 1e-6 / R for MeanCurvature
+/// and 1e-6 / R² for GaussianCurvature, R the mesh's bounding radius: a curvature whose radius is a
+/// million times the mesh's size is flat. Nullopt when the mesh lacks the field.
+std::optional<ScalarRange> automatic_range(const MeshData& mesh, ScalarField field, const RangeRule& rule = {});
 
 struct Polyline {
   std::uint64_t id = 0;
