@@ -20,36 +20,21 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/color_map.hpp"
 #include "fires/render/image.hpp"
+#include "bad_mesh_inputs.hpp"
 #include "fires/test/process.hpp"
 
 namespace fs = std::filesystem;
 using Eigen::Matrix4d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using fires::test::Running;
+using fires::test::last_json_line;
 using fires::test::TempDir;
+using fires::test::ToolRun;
 using nlohmann::json;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr, merged
-};
-
-Result meshviz(std::vector<std::string> args) {
-  args.insert(args.begin(), fires::test::bin("meshviz"));
-  Running r(args);
-  const int code = r.wait_exit(120);
-  return {code, r.output()};
-}
-
-json last_json_line(const std::string& out) {
-  std::string s = out;
-  while (!s.empty() && s.back() == '\n') s.pop_back();
-  const auto nl = s.rfind('\n');
-  return json::parse(nl == std::string::npos ? s : s.substr(nl + 1));
-}
+ToolRun meshviz(std::vector<std::string> args) { return fires::test::run_tool("meshviz", std::move(args), 120); }
 
 // Runs a snapshot and returns its JSON (with the image read back).
 struct Snapshot {
@@ -59,7 +44,7 @@ struct Snapshot {
 Snapshot snapshot(const std::string& file, const std::string& png, std::vector<std::string> extra) {
   std::vector<std::string> args = {file, "--snapshot", png, "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
-  const Result r = meshviz(args);
+  const ToolRun r = meshviz(args);
   INFO(r.output);
   REQUIRE(r.code == 0);
   Snapshot s{last_json_line(r.output), fires::render::read_png(png)};
@@ -139,7 +124,7 @@ std::string sphere_file(const TempDir& dir) {
 }  // namespace
 
 TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
-  const Result help = meshviz({"--help"});
+  const ToolRun help = meshviz({"--help"});
   CHECK(help.code == 0);
   CHECK(help.output.find("--snapshot") != std::string::npos);
   TempDir dir;
@@ -153,7 +138,7 @@ TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
         {dir / "s.off", "--snapshot", dir / "a.jpg"},
         {dir / "s.off", "--snapshot", dir / "missing/a.png"},
         {"--pick", "1,1"}}) {
-    const Result r = meshviz(args);
+    const ToolRun r = meshviz(args);
     CAPTURE(args[1]);
     CAPTURE(r.output);
     CHECK(r.code == 2);
@@ -165,34 +150,16 @@ TEST_CASE("meshviz: --help, and bad usage is one sentence with exit 2") {
 
 TEST_CASE("meshviz: a bad file in --snapshot or --pick is one sentence naming it, exit 2, no PNG") {
   TempDir in, out;
-  fires::test::write_file(in / "empty.obj", "");
-  fires::test::write_file(in / "nan.obj",
-                          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\nv 0.5 NaN 0.5\n"
-                          "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nf 1 3 2\nf 1 4 3\nf 2 6 3\n");
-  fires::geometry::write_mesh(fires::geometry::make_icosphere(3), in / "full.ply", {.binary = true});
-  const std::string bytes = fires::test::read_file(in / "full.ply");
-  fires::test::write_file(in / "truncated.ply", bytes.substr(0, bytes.size() * 2 / 3));
-  std::vector<std::pair<std::string, std::string>> cases = {{in / "empty.obj", "empty"},
-                                                            {in / "nan.obj", "NaN"},
-                                                            {in / "truncated.ply", "truncated"},
-                                                            {in / "missing.off", "no such file"}};
+  const auto cases = fires::test::write_bad_mesh_inputs(in);
   const std::string shared = fires::test::shared_dir();
-  if (!shared.empty()) cases.push_back({shared + "/meshes/cube_40k-nonmanifold.obj", "non-manifold edges"});
-  for (const auto& [file, why] : cases) {
-    for (const std::vector<std::string>& args : {std::vector<std::string>{file, "--snapshot", out / "x.png"},
-                                                 std::vector<std::string>{file, "--pick", "10,10", "--json"}}) {
-      const Result r = meshviz(args);
-      CAPTURE(r.output);
-      CHECK(r.code == 2);
-      CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 1);
-      CHECK(r.output.find(file) != std::string::npos);
-      CHECK(r.output.find(why) != std::string::npos);
-    }
-  }
+  for (const auto& bad : cases)
+    for (const std::vector<std::string>& args : {std::vector<std::string>{bad.path, "--snapshot", out / "x.png"},
+                                                 std::vector<std::string>{bad.path, "--pick", "10,10", "--json"}})
+      fires::test::check_refused(meshviz(args), bad);
   CHECK(fs::is_empty(out.path()));
   // A scan's points that no face refers to are not a defect: bunny (1113 of them, open boundaries) is shown.
   if (!shared.empty()) {
-    const Result r = meshviz({shared + "/meshes/bunny.obj", "--snapshot", out / "bunny.png", "--size", "200x200"});
+    const ToolRun r = meshviz({shared + "/meshes/bunny.obj", "--snapshot", out / "bunny.png", "--size", "200x200"});
     CHECK(r.code == 0);
     CHECK(fs::exists(out / "bunny.png"));
   }
@@ -446,7 +413,7 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
       const Vector2d px = project(s.info, p);
       char at[64];
       std::snprintf(at, sizeof at, "%.6f,%.6f", px.x(), px.y());
-      const Result r = meshviz({file, "--pick", at, "--size", "800x600", "--json"});
+      const ToolRun r = meshviz({file, "--pick", at, "--size", "800x600", "--json"});
       REQUIRE(r.code == 0);
       const json pick = last_json_line(r.output)["pick"];
       REQUIRE(pick["hit"] == true);
@@ -486,9 +453,9 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
     CHECK(checked >= 4);
   }
   // Human output and a miss.
-  const Result text = meshviz({dir / "torus.off", "--pick", "400,300", "--size", "800x600"});
+  const ToolRun text = meshviz({dir / "torus.off", "--pick", "400,300", "--size", "800x600"});
   CHECK(text.code == 0);
-  const Result miss = meshviz({dir / "torus.off", "--pick", "1,1", "--size", "800x600", "--json"});
+  const ToolRun miss = meshviz({dir / "torus.off", "--pick", "1,1", "--size", "800x600", "--json"});
   CHECK(miss.code == 0);
   CHECK(last_json_line(miss.output)["pick"]["hit"] == false);
 }
