@@ -323,7 +323,8 @@ struct LiveView::Impl {
       std::lock_guard lock(mouse_mutex);
       panel = panel || mouse_injected;
     }
-    if (panel) draw_panel(view, w);
+    // The panel sits at the top-right, left of the legend when there is one.
+    if (panel) draw_panel(view, has_surface ? r::legend_layout(w, h).x - 60 : static_cast<float>(w) - 10);
     gl.overlay->end();
     ++frames;
     // The window's PNG is its back buffer, read before the swap shows it.
@@ -423,7 +424,7 @@ struct LiveView::Impl {
   }
 
   /// The command panel (top-right, under the legend's space) and picking by click.
-  void draw_panel(const r::ViewParams& view, int w) {
+  void draw_panel(const r::ViewParams& view, float right) {
     previous_buttons = std::move(buttons);
     buttons.clear();  // the buttons of this frame only
     Mouse m;
@@ -434,7 +435,7 @@ struct LiveView::Impl {
     ImGuiIO& io = ImGui::GetIO();  // the overlay's context: read at its next frame
     io.MousePos = ImVec2(static_cast<float>(m.x), static_cast<float>(m.y));
     io.MouseDown[0] = m.down;
-    ImGui::SetNextWindowPos(ImVec2(static_cast<float>(w) - 10, 10), ImGuiCond_Always, ImVec2(1, 0));
+    ImGui::SetNextWindowPos(ImVec2(right, 10), ImGuiCond_Always, ImVec2(1, 0));
     ImGui::SetNextWindowBgAlpha(0.6f);
     ImGui::Begin("Commands", nullptr,
                  ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_AlwaysAutoResize |

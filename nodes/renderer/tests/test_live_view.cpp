@@ -117,6 +117,26 @@ TEST_CASE("bad parameters are one sentence naming the parameter") {
   CHECK_THROWS_WITH_AS(LiveView{p}, doctest::Contains("sideways"), std::invalid_argument);
 }
 
+TEST_CASE("a script is parsed whole at construction: each bad step is one sentence naming it") {
+  const auto steps = parse_script({"wait:0.5", "wait_network:3", "click:Apply sharpness", "click_network:0"});
+  REQUIRE(steps.size() == 4);
+  CHECK(steps[0].kind == ScriptStep::Kind::Wait);
+  CHECK(steps[0].seconds == 0.5);
+  CHECK(steps[1].kind == ScriptStep::Kind::WaitNetwork);
+  CHECK(steps[1].number == 3);
+  CHECK(steps[2].kind == ScriptStep::Kind::Click);
+  CHECK(steps[2].label == "Apply sharpness");
+  CHECK(steps[3].kind == ScriptStep::Kind::ClickNetwork);
+  for (const std::string bad :
+       {"wait", "wait:-1", "wait:soon", "wait_network:1.5", "click:", "click_network:x", "press:Undo"}) {
+    CAPTURE(bad);
+    Params p;
+    p.script = {"wait:0", bad};
+    CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains(("script: step '" + bad + "'").c_str()),
+                         std::invalid_argument);
+  }
+}
+
 TEST_CASE("state is keep-last and counted as skipped; events are queued up to the capacity, the rest counted") {
   test::TempDir dir;
   Params p = small(dir.path());
