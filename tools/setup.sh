@@ -26,7 +26,7 @@ packages=(
   libeigen3-dev libopencv-dev libzmq3-dev cppzmq-dev libyaml-cpp-dev doctest-dev
   libopenmesh-dev libbluetooth-dev libv4l-dev flatbuffers-compiler libflatbuffers-dev
   libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
-  libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth libxwiimote-dev
+  libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth x11-utils libxwiimote-dev
   libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   clang libclang-rt-14-dev procps libosd-dev clang-format-14
 )

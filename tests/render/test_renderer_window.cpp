@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kXvfb = "/usr/bin/Xvfb";
+constexpr const char* kXwininfo = "/usr/bin/xwininfo";
 
 // An Xvfb of the test's own; display() is ":N" once it accepts clients ("" if it failed).
 struct XServer {
@@ -55,7 +56,7 @@ struct XServer {
 };
 
 bool window_open(const std::string& display) {
-  test::Running q({"/usr/bin/xwininfo", "-root", "-tree", "-display", display});
+  test::Running q({kXwininfo, "-root", "-tree", "-display", display});
   if (q.wait_exit(10) != 0) return false;
   return q.output().find("\"FIRES renderer\"") != std::string::npos;
 }
@@ -141,8 +142,8 @@ void check_no_leftovers(const std::string& output) {
 }  // namespace
 
 TEST_CASE("renderer window on Xvfb: opens, shows the scene, closes on end-of-stream and on SIGINT") {
-  if (!fs::exists(kXvfb)) {
-    MESSAGE("Xvfb not installed (tools/setup.sh installs it): window test skipped");
+  if (!fs::exists(kXvfb) || !fs::exists(kXwininfo)) {
+    MESSAGE("Xvfb or xwininfo (x11-utils) not installed (tools/setup.sh installs both): window test skipped");
     return;
   }
   XServer x;
