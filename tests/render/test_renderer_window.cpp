@@ -150,12 +150,12 @@ TEST_CASE("renderer window on Xvfb: opens, shows the scene, closes on end-of-str
   REQUIRE_MESSAGE(!x.display.empty(), "Xvfb did not report a display: " << x.server.output());
   const std::map<std::string, std::string> env{{"DISPLAY", x.display}};
 
-  SUBCASE("end of stream: the source ends after 4 s, the graph exits 0 by itself") {
+  SUBCASE("end of stream: the source ends after 8 s, the graph exits 0 by itself") {
     test::TempDir tmp;
     const std::string out = tmp / "renderer";
     test::Running launch(
         {test::bin("fires"), "launch", test::source("tests/render/graphs/renderer-window.yaml"), "--namespace",
-         test::unique_namespace("rwin"), "--set", "source.linger_s=4", "--set", "renderer.out_dir=" + out},
+         test::unique_namespace("rwin"), "--set", "source.linger_s=8", "--set", "renderer.out_dir=" + out},
         env);
     CHECK(wait_window(x.display, 30));
     const int code = launch.wait_exit(60);
