@@ -145,6 +145,15 @@ TEST_CASE("sphere from three great circles: the flow inflates the flat 16n mesh 
   CHECK(r.max_constraint_residual < 0.001 * R);
   // Symbolic analysis once per system, numeric refactorisation every later outer iteration.
   CHECK(r.pattern_reuses == 2 * (o.outer_iterations - 1));
+  // The phase profile: every phase ran, and one thread's CPU time cannot exceed the wall time.
+  const double phases = r.cpu_seconds_setup + r.cpu_seconds_assemble + r.cpu_seconds_step_one +
+                        r.cpu_seconds_step_two_assemble + r.cpu_seconds_step_two_factorise +
+                        r.cpu_seconds_step_two_solve;
+  CHECK(r.cpu_seconds_assemble > 0);
+  CHECK(r.cpu_seconds_step_one > 0);
+  CHECK(r.cpu_seconds_step_two_factorise > 0);
+  CHECK(r.cpu_seconds_step_two_solve > 0);
+  CHECK(phases <= r.seconds + 1e-3);
   // The same network in metres gives the same shape (λ, σ, τ act on the unit-diagonal copy).
   OctantSphere m = octant_sphere(R / 1000, 3);
   surface_diffusion(m.mesh, m.constrained, m.targets, o);

@@ -37,27 +37,33 @@ double diagonal_ac_weight(const Eigen::Vector3d p[4], QuadTriangulation mode) {
   return std::clamp(0.5 + delta / (2 * kBlend), 0.0, 1.0);
 }
 
-// Corner i of triangle (i, j, k): the guarded cotangents at j and k (the weights of edges ik and
-// ij), the circumcentric (Voronoi) dual area of i and Meyer's mixed area of i.
-struct CornerTerms {
-  double cot_j = 0, cot_k = 0, voronoi = 0, mixed = 0;
+// Triangle p[0..2]: the guarded cotangents at its corners (the weights of the opposite edges) and,
+// per corner, the circumcentric (Voronoi) dual area and Meyer's mixed area.
+struct TriangleTerms {
+  std::array<double, 3> cot{}, voronoi{}, mixed{};
 };
-CornerTerms corner_terms(const Vec3& pi, const Vec3& pj, const Vec3& pk) {
-  const auto cot = triangle_cotangents(pi, pj, pk);  // at i, j, k
-  CornerTerms c;
-  c.cot_j = cot[1];
-  c.cot_k = cot[2];
-  const double twice = cross(pj - pi, pk - pi).norm();
-  if (!(twice > 0)) return c;
-  const double cj = dot(pi - pj, pk - pj) / twice, ck = dot(pi - pk, pj - pk) / twice;
-  c.voronoi = 0.125 * ((pk - pi).sqrnorm() * cj + (pj - pi).sqrnorm() * ck);
-  if (dot(pj - pi, pk - pi) < 0)
-    c.mixed = 0.25 * twice;  // obtuse at i: half the triangle
-  else if (cj < 0 || ck < 0)
-    c.mixed = 0.125 * twice;  // obtuse elsewhere: a quarter
-  else
-    c.mixed = c.voronoi;
-  return c;
+TriangleTerms triangle_terms(const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+  const Vec3 p[3] = {p0, p1, p2};
+  TriangleTerms t;
+  t.cot = triangle_cotangents(p0, p1, p2);
+  const double twice = cross(p1 - p0, p2 - p0).norm();
+  if (!(twice > 0)) return t;
+  double dots[3], exact[3];
+  for (int r = 0; r < 3; ++r) {
+    dots[r] = dot(p[(r + 1) % 3] - p[r], p[(r + 2) % 3] - p[r]);
+    exact[r] = dots[r] / twice;
+  }
+  for (int r = 0; r < 3; ++r) {
+    const int j = (r + 1) % 3, k = (r + 2) % 3;
+    t.voronoi[r] = 0.125 * ((p[k] - p[r]).sqrnorm() * exact[j] + (p[j] - p[r]).sqrnorm() * exact[k]);
+    if (dots[r] < 0)
+      t.mixed[r] = 0.25 * twice;  // obtuse at r: half the triangle
+    else if (dots[j] < 0 || dots[k] < 0)
+      t.mixed[r] = 0.125 * twice;  // obtuse elsewhere: a quarter
+    else
+      t.mixed[r] = t.voronoi[r];
+  }
+  return t;
 }
 
 // The circumcentric area where it is not much smaller than the mixed one (see the header).
@@ -90,10 +96,8 @@ QuadLaplacian::QuadLaplacian(const ControlMesh& topology, QuadTriangulation mode
     faces_.emplace_back(loop.begin(), loop.end());
     const int m = static_cast<int>(loop.size());
     for (int k = 0; k < m; ++k) ++edge_use[std::minmax(loop[k], loop[(k + 1) % m])];
-    auto add_triangle = [&](int a, int b, int c, double w, int quad, int diagonal) {  // the three rows of abc
-      triangles_.push_back({a, b, c, w, quad, diagonal, 0, 0, 0});
-      triangles_.push_back({b, c, a, w, quad, diagonal, 0, 0, 0});
-      triangles_.push_back({c, a, b, w, quad, diagonal, 0, 0, 0});
+    auto add_triangle = [&](int a, int b, int c, double w, int quad, int diagonal) {
+      triangles_.push_back({{a, b, c}, w, quad, diagonal, {}});
     };
     if (m == 3) {
       add_triangle(loop[0], loop[1], loop[2], 1.0, -1, 0);
@@ -115,11 +119,9 @@ QuadLaplacian::QuadLaplacian(const ControlMesh& topology, QuadTriangulation mode
   lbar_.resize(n, n);
   lbar_.setFromTriplets(pattern.begin(), pattern.end());
   lbar_.makeCompressed();
-  for (auto& t : triangles_) {
-    t.slot_ij = slot_of(lbar_, t.i, t.j);
-    t.slot_ik = slot_of(lbar_, t.i, t.k);
-    t.slot_ii = slot_of(lbar_, t.i, t.i);
-  }
+  for (auto& t : triangles_)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t.slot[r][c] = slot_of(lbar_, t.v[r], t.v[c]);
   boundary_.assign(n, 0);
   for (const auto& [e, uses] : edge_use)
     if (uses == 1) boundary_[e.first] = boundary_[e.second] = 1;
@@ -141,17 +143,20 @@ void QuadLaplacian::assemble(const Coordinates& x) {
                                   row(x, quads_[q][3])};
     quad_weight_[q] = diagonal_ac_weight(p, mode_);
   }
-  for (const auto& tri : triangles_) {
-    RowTriangle t = tri;
-    if (t.quad >= 0) t.weight = t.diagonal == 0 ? quad_weight_[t.quad] : 1.0 - quad_weight_[t.quad];
-    if (t.weight == 0) continue;
-    const Vec3 pi = to_vec3(row(x, t.i)), pj = to_vec3(row(x, t.j)), pk = to_vec3(row(x, t.k));
-    const CornerTerms c = corner_terms(pi, pj, pk);
-    value[t.slot_ij] += t.weight * c.cot_k;
-    value[t.slot_ik] += t.weight * c.cot_j;
-    value[t.slot_ii] -= t.weight * (c.cot_j + c.cot_k);
-    voronoi_[t.i] += t.weight * c.voronoi;
-    area_[t.i] += t.weight * c.mixed;
+  // Each triangle once, for its three rows.
+  for (const auto& t : triangles_) {
+    const double w = t.quad < 0 ? t.weight : t.diagonal == 0 ? quad_weight_[t.quad] : 1.0 - quad_weight_[t.quad];
+    if (w == 0) continue;
+    const TriangleTerms terms =
+        triangle_terms(to_vec3(row(x, t.v[0])), to_vec3(row(x, t.v[1])), to_vec3(row(x, t.v[2])));
+    for (int r = 0; r < 3; ++r) {
+      const int j = (r + 1) % 3, k = (r + 2) % 3;
+      value[t.slot[r][j]] += w * terms.cot[k];
+      value[t.slot[r][k]] += w * terms.cot[j];
+      value[t.slot[r][r]] -= w * (terms.cot[j] + terms.cot[k]);
+      voronoi_[t.v[r]] += w * terms.voronoi[r];
+      area_[t.v[r]] += w * terms.mixed[r];
+    }
   }
   for (int i = 0; i < n; ++i) area_[i] = vertex_area(voronoi_[i], area_[i]);
   const double mean = area_.sum() / std::max(1, n);
@@ -200,22 +205,12 @@ Eigen::VectorXd quad_mean_curvature(const ControlMesh& mesh, QuadTriangulation m
   auto triangle = [&](int a, int b, int c, double w) {
     if (w == 0) return;
     const int t[3] = {a, b, c};
-    const Vec3 p[3] = {mesh.points[a], mesh.points[b], mesh.points[c]};
-    const auto cot = triangle_cotangents(p[0], p[1], p[2]);  // guarded: the weights
-    const double twice = cross(p[1] - p[0], p[2] - p[0]).norm();
-    double exact[3] = {0, 0, 0}, dots[3];
-    for (int r = 0; r < 3; ++r) {
-      dots[r] = dot(p[(r + 1) % 3] - p[r], p[(r + 2) % 3] - p[r]);
-      if (twice > 0) exact[r] = dots[r] / twice;
-    }
+    const TriangleTerms terms = triangle_terms(mesh.points[a], mesh.points[b], mesh.points[c]);
     for (int r = 0; r < 3; ++r) {
       const int j = (r + 1) % 3, k = (r + 2) % 3;
-      lx[t[r]] += w * (cot[k] * (P(t[j]) - P(t[r])) + cot[j] * (P(t[k]) - P(t[r])));
-      if (!(twice > 0)) continue;
-      const double vor = 0.125 * ((p[k] - p[r]).sqrnorm() * exact[j] + (p[j] - p[r]).sqrnorm() * exact[k]);
-      const double mix = dots[r] < 0 ? 0.25 * twice : (dots[j] < 0 || dots[k] < 0) ? 0.125 * twice : vor;
-      voronoi[t[r]] += w * vor;
-      mixed[t[r]] += w * mix;
+      lx[t[r]] += w * (terms.cot[k] * (P(t[j]) - P(t[r])) + terms.cot[j] * (P(t[k]) - P(t[r])));
+      voronoi[t[r]] += w * terms.voronoi[r];
+      mixed[t[r]] += w * terms.mixed[r];
     }
   };
   // Out-neighbours of every vertex (CSR): a directed edge a→b is on the boundary when b→a is absent.

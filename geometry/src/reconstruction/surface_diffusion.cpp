@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <stdexcept>
 
@@ -12,6 +13,13 @@
 namespace fires::geometry {
 
 namespace {
+
+// CPU time of the calling thread: the phase profile stays meaningful on a loaded machine.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 void check_options(const SurfaceDiffusionOptions& o) {
   if (!(o.sigma > 0)) throw std::invalid_argument("surface diffusion: sigma must be positive");
@@ -23,27 +31,41 @@ void check_options(const SurfaceDiffusionOptions& o) {
   if (!(o.stop_displacement >= 0)) throw std::invalid_argument("surface diffusion: stop_displacement must be >= 0");
 }
 
-// L_w^s: L̄'s pattern, off-diagonal weights max(w_ij, 0)·K_ij, rows summing to zero; rows and columns
-// of boundary vertices empty (structurally kept, so the pattern never changes).
-SparseMatrix weighted_laplacian(const SparseMatrix& lbar, const std::vector<double>& S,
-                                const std::vector<char>& boundary, double sigma) {
-  SparseMatrix lw = lbar;
+// The kernel of L_w^s per stored entry of L̄: K_ij = exp(−|S(X_i) − S(X_j)|/σ²) off the diagonal, 0
+// on it and on the rows and columns of boundary vertices (which take no part in STEP 1). Fixed for
+// a flow: the sharpness does not move.
+std::vector<double> step_one_kernel(const SparseMatrix& lbar, const std::vector<double>& S,
+                                    const std::vector<char>& boundary, double sigma) {
+  std::vector<double> kernel(static_cast<std::size_t>(lbar.nonZeros()), 0.0);
   const double inv_s2 = 1.0 / (sigma * sigma);
-  Eigen::VectorXd diag = Eigen::VectorXd::Zero(lw.rows());
-  for (int c = 0; c < lw.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator it(lw, c); it; ++it) {
-      const int r = static_cast<int>(it.row());
-      if (r == c) continue;
-      double w = std::max(it.value(), 0.0);
-      if (boundary[r] || boundary[c]) w = 0;
-      w *= std::exp(-std::abs(S[r] - S[c]) * inv_s2);
-      it.valueRef() = w;
-      diag[c] += w;
+  for (int c = 0; c < lbar.outerSize(); ++c)
+    for (int e = lbar.outerIndexPtr()[c]; e < lbar.outerIndexPtr()[c + 1]; ++e) {
+      const int r = lbar.innerIndexPtr()[e];
+      if (r != c && !boundary[r] && !boundary[c]) kernel[e] = std::exp(-std::abs(S[r] - S[c]) * inv_s2);
     }
-  for (int c = 0; c < lw.outerSize(); ++c)
-    for (SparseMatrix::InnerIterator it(lw, c); it; ++it)
-      if (it.row() == c) it.valueRef() = -diag[c];
-  return lw;
+  return kernel;
+}
+
+// D⁻¹ − τ L_w^s into `out` (L̄'s pattern): L_w^s has the off-diagonal weights max(w_ij, 0)·K_ij and
+// rows summing to zero; filled in place, so the matrix is never reallocated.
+void fill_step_one(const SparseMatrix& lbar, const std::vector<double>& kernel, const Eigen::VectorXd& dinv, double tau,
+                   SparseMatrix& out) {
+  const double* lv = lbar.valuePtr();
+  double* v = out.valuePtr();
+  for (int c = 0; c < lbar.outerSize(); ++c) {
+    double sum = 0;
+    int diagonal = -1;
+    for (int e = lbar.outerIndexPtr()[c]; e < lbar.outerIndexPtr()[c + 1]; ++e) {
+      if (lbar.innerIndexPtr()[e] == c) {
+        diagonal = e;
+        continue;
+      }
+      const double w = std::max(lv[e], 0.0) * kernel[e];
+      v[e] = -tau * w;
+      sum += w;
+    }
+    v[diagonal] = dinv[c] + tau * sum;  // QuadLaplacian stores every diagonal entry
+  }
 }
 
 // G = L̄ᵀ diag(w) L̄ on a fixed sparsity pattern (L̄ symmetric, as QuadLaplacian's is): the pattern
@@ -53,13 +75,27 @@ class WeightedGram {
  public:
   explicit WeightedGram(const SparseMatrix& lbar) {
     const int n = static_cast<int>(lbar.rows());
-    std::vector<Eigen::Triplet<double>> pattern;
-    for (int r = 0; r < n; ++r)
-      for (SparseMatrix::InnerIterator a(lbar, r); a; ++a)
-        for (SparseMatrix::InnerIterator b(lbar, r); b; ++b) pattern.emplace_back(a.row(), b.row(), 0.0);
+    // Column b of G holds every a two steps from b in L̄'s graph: gathered with a marker array
+    // straight into compressed storage (a triplet list would hold nnz(L̄ row)² entries per row).
+    std::vector<int> outer(n + 1, 0), inner, mark(n, -1);
+    inner.reserve(static_cast<std::size_t>(3) * lbar.nonZeros());
+    const int* lo = lbar.outerIndexPtr();
+    const int* li = lbar.innerIndexPtr();
+    for (int b = 0; b < n; ++b) {
+      const std::size_t begin = inner.size();
+      for (int e = lo[b]; e < lo[b + 1]; ++e) {
+        const int r = li[e];
+        for (int f = lo[r]; f < lo[r + 1]; ++f)
+          if (mark[li[f]] != b) mark[li[f]] = b, inner.push_back(li[f]);
+      }
+      std::sort(inner.begin() + static_cast<std::ptrdiff_t>(begin), inner.end());
+      outer[b + 1] = static_cast<int>(inner.size());
+    }
     gram_.resize(n, n);
-    gram_.setFromTriplets(pattern.begin(), pattern.end());
-    gram_.makeCompressed();
+    gram_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+    std::copy(outer.begin(), outer.end(), gram_.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), gram_.innerIndexPtr());
+    std::fill(gram_.valuePtr(), gram_.valuePtr() + inner.size(), 0.0);
     row_start_.push_back(0);
     for (int r = 0; r < n; ++r) {
       for (SparseMatrix::InnerIterator a(lbar, r); a; ++a)
@@ -107,6 +143,7 @@ struct SurfaceDiffusionWorkspace::State {
   SolverKind kind = SolverKind::Auto;
   std::unique_ptr<QuadLaplacian> lap;
   std::unique_ptr<WeightedGram> gram;
+  SparseMatrix step_one_matrix;  // L̄'s pattern, refilled per outer iteration
   LinearSolver step_one, step_two;
   State(const ControlMesh& mesh, const SolverOptions& solver)
       : offsets(mesh.face_offsets),
@@ -114,6 +151,7 @@ struct SurfaceDiffusionWorkspace::State {
         kind(solver.kind),
         lap(std::make_unique<QuadLaplacian>(mesh)),
         gram(std::make_unique<WeightedGram>(lap->Lbar())),
+        step_one_matrix(lap->Lbar()),
         step_one(solver),
         step_two(solver) {}
   bool fits(const ControlMesh& mesh, SolverKind k) const {
@@ -135,7 +173,14 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
 SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<int>& constrained,
                                          const std::vector<Vec3>& targets, const SurfaceDiffusionOptions& options,
                                          SurfaceDiffusionWorkspace& workspace) {
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto lap_time = [last = thread_cpu_seconds()]() mutable {  // CPU seconds since the previous call
+    const double now = thread_cpu_seconds();
+    const double s = now - last;
+    last = now;
+    return s;
+  };
   check_options(options);
   const int n = mesh.num_vertices();
   if (constrained.size() != targets.size())
@@ -194,31 +239,34 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
 
   SurfaceDiffusionReport report;
   const std::vector<char>& boundary = lap.boundary();
+  const std::vector<double> kernel = step_one_kernel(lap.Lbar(), S, boundary, options.sigma);
+  SparseMatrix& step_one_matrix = workspace.state_->step_one_matrix;
+  report.cpu_seconds_setup = lap_time();
 
   for (int k = 0; k < options.outer_iterations; ++k) {
     lap.assemble(X);
     const SparseMatrix& lbar = lap.Lbar();
+    const Eigen::VectorXd lbar_diagonal = lbar.diagonal();
     Eigen::VectorXd H = lap.mean_curvature(X);
     for (int i = 0; i < n; ++i)
       if (boundary[i]) H[i] = 0;
+    report.cpu_seconds_assemble += lap_time();
 
     // STEP 1: n_MAX implicit diffusion steps of the scalar mean curvature.
     if (options.n_max > 0) {
-      const SparseMatrix& lsym = lbar;
-      const SparseMatrix lw = weighted_laplacian(lsym, S, boundary, options.sigma);
       Eigen::VectorXd dinv(n);
       if (options.step_one_scaling == StepOneScaling::Geometric) {
         dinv = 2 * lap.areas();
       } else {
-        for (int i = 0; i < n; ++i) dinv[i] = -lsym.coeff(i, i);
+        dinv = -lbar_diagonal;
         const double mean = dinv.cwiseAbs().mean();
         for (int i = 0; i < n; ++i) dinv[i] = std::max(dinv[i], 1e-6 * (mean > 0 ? mean : 1.0));
       }
-      SparseMatrix M1 = -options.tau * lw;
-      for (int i = 0; i < n; ++i) M1.coeffRef(i, i) += dinv[i];
-      step_one.compute_same_pattern(M1, true);
+      fill_step_one(lbar, kernel, dinv, options.tau, step_one_matrix);
+      step_one.compute_same_pattern(step_one_matrix, true);
       for (int s = 0; s < options.n_max; ++s) H = step_one.solve_factorised(Eigen::MatrixXd(dinv.cwiseProduct(H)));
     }
+    report.cpu_seconds_step_one += lap_time();
 
     // STEP 2: least-squares fit of L̄ X = b (b = −2A H N) and the positional constraints.
     // b = −2A H N in the normal direction; the tangential part of L̄X is kept as it is (no
@@ -238,7 +286,7 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
     // of its size instead of staying planar). Those vertices are held by their positional term.
     Eigen::VectorXd row_weight(n);
     for (int i = 0; i < n; ++i) {
-      const double sum = -lbar.coeff(i, i);
+      const double sum = -lbar_diagonal[i];
       row_weight[i] = boundary[i] || S[i] > 0 || !(sum > 0) ? 0.0 : 1.0 / (sum * sum);
     }
     // L̄ is symmetric: L̄ᵀ v = L̄ v.
@@ -247,7 +295,9 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
     if (!options.hard_constraints) {
       const SparseMatrix& A2 = gram.fill(lbar, row_weight, options.lambda * mask);
       rhs += options.lambda * Eigen::MatrixXd(mask.asDiagonal() * (target_full - X));
+      report.cpu_seconds_step_two_assemble += lap_time();
       step_two.compute_same_pattern(A2, true);
+      report.cpu_seconds_step_two_factorise += lap_time();
       delta = step_two.solve(rhs);
     } else if (!free_vertices.empty()) {
       const SparseMatrix& A2 = gram.fill(lbar, row_weight, Eigen::VectorXd::Zero(n));
@@ -258,12 +308,15 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
       P.setFromTriplets(t.begin(), t.end());
       SparseMatrix Aff = P * A2 * SparseMatrix(P.transpose());
       Aff.makeCompressed();
+      report.cpu_seconds_step_two_assemble += lap_time();
       step_two.compute_same_pattern(Aff, true);
+      report.cpu_seconds_step_two_factorise += lap_time();
       const Eigen::MatrixXd df = step_two.solve(P * rhs);
       for (int j = 0; j < nf; ++j) delta.row(free_vertices[j]) = df.row(j);
     }
     if (!delta.allFinite()) throw SolverError("surface diffusion: STEP 2 produced non-finite positions");
     X += delta;
+    report.cpu_seconds_step_two_solve += lap_time();
     report.displacement.push_back(delta.rowwise().norm().maxCoeff() * (scale > 0 ? 1.0 : 1.0) /
                                   (options.scale_to_unit_diagonal || diagonal <= 0 ? 1.0 : diagonal));
     report.outer_iterations = k + 1;
@@ -279,7 +332,7 @@ SurfaceDiffusionReport surface_diffusion(ControlMesh& mesh, const std::vector<in
     report.max_constraint_residual =
         std::max(report.max_constraint_residual, (X.row(constrained[k]) - target.row(k)).norm());
   mesh.points = to_points(X);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;
 }
 

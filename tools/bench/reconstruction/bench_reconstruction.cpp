@@ -7,7 +7,9 @@
 //     creases) 2 levels from scratch (TopologyDescriptor → TopologyRefinerFactory::Create →
 //     RefineUniform → PrimvarRefiner::Interpolate), and our subdivision step alone on that cage;
 //   * wall and thread-CPU p50/p99 over the repetitions (the machine is shared: CPU time is the
-//     steadier number).
+//     steadier number);
+//   * where V2's flow spends its CPU time (SurfaceDiffusionReport's phase profile, medians over the
+//     repetitions), printed as a second table after the first.
 // Networks: an open quad sheet of nu × nv faces on a wavy surface, its curves sampled with 17
 // points each (what the curve smoother hands the ISS editor), two curves sharp.
 #include <CLI/CLI.hpp>
@@ -25,6 +27,8 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "fires/args/parse.hpp"
 #include "fires/geometry/reconstruction/example_networks.hpp"
@@ -127,6 +131,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "print every row as one JSON object on the last line");
   if (const int code = fires::args::parse(app, argc, argv); code >= 0) return code;
   nlohmann::json rows = nlohmann::json::array();
+  std::vector<std::string> profile_rows;
   std::printf(
       "| faces | method | out faces | wall p50 ms | wall p99 ms | CPU p50 ms | CPU p99 ms | OpenSubdiv 2 levels CPU "
       "p50 ms | "
@@ -161,7 +166,33 @@ int main(int argc, char** argv) {
         // An edit that keeps the topology: the same network again with a cache (analysis reused).
         ReconstructionCache cache;
         (void)reconstruct(net, o, &cache);
-        const Stats cached = measure(reps, [&] { last = reconstruct(net, o, &cache); });
+        std::vector<SurfaceDiffusionReport> flows;
+        const Stats cached = measure(reps, [&] {
+          last = reconstruct(net, o, &cache);
+          flows.push_back(last.stats.diffusion);
+        });
+        auto median_ms = [&](double SurfaceDiffusionReport::*field) {
+          std::vector<double> v;
+          for (const auto& f : flows) v.push_back(f.*field);
+          return 1e3 * percentile(v, 0.5);
+        };
+        char line[512];
+        std::snprintf(line, sizeof line, "| %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f |", n,
+                      static_cast<int>(last.refined.vertices.size()),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_setup),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_assemble),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_step_one),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_step_two_assemble),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_step_two_factorise),
+                      median_ms(&SurfaceDiffusionReport::cpu_seconds_step_two_solve),
+                      1e3 * percentile(
+                                [&] {
+                                  std::vector<double> v;
+                                  for (const auto& f : flows) v.push_back(f.seconds);
+                                  return v;
+                                }(),
+                                0.5));
+        profile_rows.push_back(line);
         cached_cpu_p50 = cached.cpu_p50;
         cached_cpu_p99 = cached.cpu_p99;
         std::printf("| %d | v2, same topology (cache) | %d | %.2f | %.2f | %.2f | %.2f | | | |\n", n,
@@ -186,6 +217,11 @@ int main(int argc, char** argv) {
                       {"repetitions", reps}});
     }
   }
+  std::printf(
+      "\nV2 flow profile, same topology (cache): CPU ms per reconstruction, medians\n"
+      "| faces | flow vertices | setup | assemble L̄, H | STEP 1 | STEP 2 matrix | STEP 2 factorise | STEP 2 solve | "
+      "flow wall |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& line : profile_rows) std::printf("%s\n", line.c_str());
   if (json) std::cout << nlohmann::json{{"rows", rows}}.dump() << std::endl;
   return 0;
 }

@@ -62,18 +62,18 @@ class QuadLaplacian {
   int size() const { return static_cast<int>(area_.size()); }
 
  private:
-  // Triangle (i, j, k) seen from row i: L̄_ij += w cot k, L̄_ik += w cot j, L̄_ii −= both, A_i +=
-  // w · (i's area). A quad's triangles carry the quad and the diagonal they belong to; their
-  // weight is set per assemble(). Slots index lbar_'s value array.
-  struct RowTriangle {
-    int i, j, k;
+  // Triangle v[0..2], assembled once for its three rows: L̄_rj += w cot k, L̄_rk += w cot j, L̄_rr −=
+  // both, A_r += w · (r's area). A quad's triangles carry the quad and the diagonal they belong to;
+  // their weight is set per assemble(). slot[r][c] indexes lbar_'s value array at (v[r], v[c]).
+  struct Triangle {
+    int v[3];
     double weight;
     int quad, diagonal;
-    int slot_ij, slot_ik, slot_ii;
+    int slot[3][3];
   };
   std::vector<std::array<int, 4>> quads_;
   std::vector<double> quad_weight_;  // weight of diagonal a-c
-  std::vector<RowTriangle> triangles_;
+  std::vector<Triangle> triangles_;
   QuadTriangulation mode_;
   std::vector<std::vector<int>> faces_;
   SparseMatrix lbar_;

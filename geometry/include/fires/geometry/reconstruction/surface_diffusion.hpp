@@ -78,6 +78,13 @@ struct SurfaceDiffusionReport {
   double mean_abs_curvature = 0;       ///< mean |H| at the end (unit-diagonal units)
   int pattern_reuses = 0;              ///< numeric-only refactorisations (symbolic analysis reused)
   double seconds = 0;
+  // Where the time went, in CPU seconds of the calling thread summed over the outer iterations:
+  // checks, scaling and the workspace (patterns, for a new topology); L̄, areas, normals and H;
+  // STEP 1 (matrix, numeric factorisation — with the symbolic analysis the first time — and the
+  // n_MAX solves); STEP 2's normal matrix and right-hand side, its factorisation, its solve and
+  // the update.
+  double cpu_seconds_setup = 0, cpu_seconds_assemble = 0, cpu_seconds_step_one = 0;
+  double cpu_seconds_step_two_assemble = 0, cpu_seconds_step_two_factorise = 0, cpu_seconds_step_two_solve = 0;
 };
 
 /// What a flow keeps for the next one on the same faces: the sparsity patterns and the solvers'
