@@ -5,6 +5,7 @@
 // table with two subdivision steps; this test runs one step to stay fast.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "fires/geometry/mesh_io.hpp"
@@ -31,14 +32,26 @@ TEST_CASE("§7.2 validation, the unit cube") {
   const auto rows = validation_table(input, 1);
   print("cube", rows);
   REQUIRE(rows.size() == 4);
-  // V2 meets the max (1 % of the diagonal) on the cube; its mean (0.3 %) and every V1 row
-  // do not reach the targets (mean 0.1 %, max 1 %): a cube face spans a quarter of the
-  // rounded blob, and its bilinear Coons patch sits 3.9 % of the diagonal below the blob's centre
-  // (README of tools/experiments/recon-table). These bounds guard the measured values.
+  // The floor of the measure: the cube's own Catmull–Clark limit surface, which the fine mesh is the
+  // level-3 control mesh of, is 0.17 % (surface → fine, the 384 facets are chords of it) and 0.32 %
+  // (fine → surface, control points lie off their limit) of the diagonal from the fine mesh. No
+  // smooth surface reaches the mean target (0.1 %) on the cube at k = 3.
+  const ValidationRow floor = limit_surface_row(input);
+  print("cube", {floor});
+  CHECK(floor.surface_to_fine_mean > 0.0015);
+  CHECK(floor.fine_to_surface_mean > 0.003);
+  CHECK(floor.max() < 0.005);
+  // V2 meets the max target (1 %) and is within 0.1 % of the floor's mean.
   const ValidationRow& v2 = rows[3];
   CHECK(v2.max() < 0.01);
-  CHECK(v2.mean() < 0.005);
+  CHECK(v2.mean() < floor.mean() + 0.001);
+  // V1 interpolates bilinearly blended Coons patches of the four curves of each face (§6.2), and on
+  // the cube a face is a sixth of the blob: the patch's centre sits 3.9 % of the diagonal inside it,
+  // whatever subdivision follows (README of tools/experiments/recon-table). Guards on the measured
+  // values.
   for (int k = 0; k < 3; ++k) {
+    CAPTURE(rows[k].label);
+    CHECK(rows[k].max() > 0.03);
     CHECK(rows[k].max() < 0.05);
     CHECK(rows[k].mean() < 0.025);
     CHECK(v2.mean() < rows[k].mean());
@@ -46,6 +59,26 @@ TEST_CASE("§7.2 validation, the unit cube") {
   // NULISSmod interpolates the polylines at least as well as NULISS and Catmull-Clark.
   CHECK(rows[2].mean() <= rows[1].mean() + 1e-4);
   CHECK(rows[2].mean() < rows[0].mean());
+}
+
+TEST_CASE("§7.2 validation, the unit cube at k = 5: the floor vanishes, V2's own gap remains") {
+  // With a fine mesh of 6,144 quads the floor drops 16-fold, to 0.02 % of the diagonal; V2 stays
+  // 0.25 % (mean) and 0.76 % (max) away: its surface (harmonic mean curvature through the twelve
+  // curves, eq. 6.1) is not the Catmull–Clark blob, and more outer iterations do not change it.
+  const SyntheticNetwork input = synthetic_network(unit_cube_cage(), 5);
+  const ValidationRow floor = limit_surface_row(input);
+  ReconstructionOptions o;
+  o.method = ReconstructionMethod::V2;
+  const ValidationRow v2 = validate_reconstruction(input, o, "V2");
+  o.diffusion.outer_iterations = 20;
+  const ValidationRow v2_long = validate_reconstruction(input, o, "V2, 20 outer iterations");
+  print("cube k = 5", {floor, v2, v2_long});
+  CHECK(floor.mean() < 0.0003);
+  CHECK(floor.max() < 0.0003);
+  CHECK(v2.max() < 0.01);
+  CHECK(v2.mean() > 0.002);
+  CHECK(v2.mean() < 0.003);
+  CHECK(std::abs(v2_long.mean() - v2.mean()) < 0.0001);
 }
 
 TEST_CASE("§7.2 validation, decimated-knight (1,000 faces)") {

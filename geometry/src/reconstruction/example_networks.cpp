@@ -196,6 +196,8 @@ SyntheticNetwork synthetic_network(const ControlMesh& coarse, int levels) {
   const Refinement r = refine_catmull_clark(coarse, levels, o);
   SyntheticNetwork out;
   out.fine = r.mesh;
+  out.coarse = coarse;
+  out.levels = levels;
   ControlMesh cage = coarse;
   for (int v = 0; v < coarse.num_vertices(); ++v) cage.points[v] = r.mesh.points[r.vertex_image[v]];
   std::vector<EdgePolyline> polylines;

@@ -2,7 +2,9 @@
 // cube; ../shared/meshes/decimated-knight.off), k Catmull–Clark levels make the fine mesh and its
 // polylines, and V1 CC, V1 NULISS, V1 NULISSmod and V2 reconstruct from (cage topology +
 // polylines). Distances are one-sided vertex-to-surface both ways, in % of the fine mesh's
-// bounding-box diagonal. Progress on stderr; --json prints the rows as one JSON object last.
+// bounding-box diagonal; for the cube the first row measures the cage's own Catmull–Clark limit
+// surface the same way (the floor of the measure, README.md). Progress on stderr; --json prints the
+// rows as one JSON object last.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -43,7 +45,14 @@ int main(int argc, char** argv) {
     for (const auto& [name, cage] : cases) {
       std::cerr << "recon-table: " << name << " (" << cage.num_faces() << " faces), " << levels << " levels\n";
       const SyntheticNetwork input = synthetic_network(cage, levels);
-      for (const auto& r : validation_table(input, steps, base)) {
+      std::vector<ValidationRow> rows;
+      // The floor of the measure (the cage's own limit surface) where it is cheap: all-quad cages up
+      // to 100 faces (the knight's has triangles and would need 10^6 faces).
+      bool quads = cage.num_faces() <= 100;
+      for (int f = 0; f < cage.num_faces(); ++f) quads &= cage.face_size(f) == 4;
+      if (quads) rows.push_back(limit_surface_row(input));
+      for (auto& r : validation_table(input, steps, base)) rows.push_back(std::move(r));
+      for (const auto& r : rows) {
         std::printf("| %s | %s | %s | %d | %.4f %% | %.4f %% | %.4f %% | %.4f %% | %.2f |\n", name.c_str(),
                     r.label.c_str(), r.subdivision.c_str(), r.surface_faces, 100 * r.surface_to_fine_mean,
                     100 * r.surface_to_fine_max, 100 * r.fine_to_surface_mean, 100 * r.fine_to_surface_max, r.seconds);

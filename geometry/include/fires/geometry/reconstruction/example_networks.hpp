@@ -43,6 +43,8 @@ PolylineMesh handle_network(double scale = 1.0, int samples = 9);
 struct SyntheticNetwork {
   PolylineMesh network;
   ControlMesh fine;
+  ControlMesh coarse;  ///< the cage as given (before its vertices moved to their images)
+  int levels = 0;      ///< Catmull–Clark levels from `coarse` to `fine`
 };
 SyntheticNetwork synthetic_network(const ControlMesh& coarse, int levels = 3);
 

@@ -34,6 +34,15 @@ ValidationRow validate_reconstruction(const SyntheticNetwork& input, const Recon
 std::vector<ValidationRow> validation_table(const SyntheticNetwork& input, int steps = 2,
                                             const ReconstructionOptions& base = {});
 
+/// The floor of the measure: the coarse cage's own Catmull–Clark limit surface — the smooth
+/// surface the fine mesh is a level-k control mesh of — at k + 2 levels with every vertex projected
+/// to the limit, measured against the fine mesh like a reconstruction. The fine mesh's facets are
+/// chords of that surface and its vertices lie off it (a control mesh is not on its limit), so no
+/// smooth surface, the true one included, scores much below this row; on the unit cube at k = 3 it
+/// is above the mean target (tools/experiments/recon-table/README.md). Throws
+/// std::invalid_argument when the cage is not all quads (the projection needs them).
+ValidationRow limit_surface_row(const SyntheticNetwork& input);
+
 /// The cube [−1, 1]³ as 8 vertices and 6 quads (the first case of the table).
 ControlMesh unit_cube_cage();
 
