@@ -6,32 +6,18 @@
 // the stage is fires/reconstructor/reconstructor.hpp, the scheduling latest_only.hpp.
 #include <poll.h>
 
-#include <type_traits>
-
 #include "fires/graph_file/run_node.hpp"
 #include "fires/reconstructor/latest_only.hpp"
 #include "fires/reconstructor/reconstructor.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/node.hpp"
+#include "fires/runtime/params.hpp"
 
 namespace {
 using namespace fires;
 using namespace fires::runtime;
 namespace m = fires::msgs;
 namespace rc = fires::reconstructor;
-
-// Params::visit gives each parameter's name, default and doc; the runtime's API takes them as is.
-void declare(NodeInterface& iface) {
-  rc::Params defaults;
-  defaults.visit([&](const char* name, auto& field, const char* doc) { iface.param(name, field, doc); });
-}
-rc::Params read(const Node& node) {
-  rc::Params p;
-  p.visit([&](const char* name, auto& field, const char*) {
-    field = node.param<std::remove_reference_t<decltype(field)>>(name);
-  });
-  return p;
-}
 
 struct State {
   explicit State(const rc::Params& p)
@@ -50,9 +36,9 @@ int main(int argc, char** argv) {
   iface.input<m::PolylineMesh>("network", "the curve network with topology (ISS editor)")
       .output<m::SurfaceMesh>("surface", "the surface; source_revision = the network's revision, source_ns copied")
       .output<m::ReconstructionReport>("diagnostics", "one report per rebuild (times, sizes, drops, errors)");
-  declare(iface);
+  declare_params<rc::Params>(iface);  // names, defaults and docs from reconstructor::Params::visit
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
-    auto state = std::make_shared<State>(read(node));
+    auto state = std::make_shared<State>(read_params<rc::Params>(node));  // validated
     auto surface = node.raw_output("surface");
     auto report = node.output<m::ReconstructionReport>("diagnostics");
     node.log().info("{} with {} subdivision ({} steps)", state->stage.params().method,
