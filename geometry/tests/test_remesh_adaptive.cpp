@@ -2,7 +2,8 @@
 // torus the edge length follows max|κ| by the ratio the target rule predicts; fandisk's sharp
 // edges and corners survive within 1e-6 of the diagonal; a grid built to make split and collapse
 // cycle terminates and settles; no pass ever leaves a flipped or zero-area face; the size
-// options; uniform, AR and LF; bad arguments.
+// options; uniform, AR and LF; bad arguments; Cancel at a pass boundary; the final quality and
+// valence passes.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -340,4 +341,96 @@ TEST_CASE("size options: --vertices and --edge-length steer the count; uniform u
   CHECK_THROWS_AS(remesh(empty), std::invalid_argument);
   CHECK(parse_remesh_method("lf") == RemeshMethod::LF);
   CHECK_THROWS_AS(parse_remesh_method("isotropic"), std::invalid_argument);
+}
+
+TEST_CASE("cancel: remesh stops at the next pass boundary with a valid mesh, and says so") {
+  TriMesh input = make_icosphere(4, 1.0);
+  add_noise(input, {0.2, 0.2, 3});
+  auto radial = [](const Vec3& c) { return c; };
+  {
+    // Asked before the first pass: the mesh stays the input, bit for bit.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.cancel = [] { return true; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.stop == "cancelled");
+    CHECK(rep.iterations == 0);
+    REQUIRE(mesh.n_vertices() == input.n_vertices());
+    for (const auto v : mesh.vertices()) CHECK(mesh.point(v) == input.point(v));
+  }
+  for (const RemeshMethod method : {RemeshMethod::Adaptive, RemeshMethod::Uniform}) {
+    CAPTURE(to_string(method));
+    // Asked before the first pass, then after every pass: true at the 6th question, right after
+    // iteration 2's split pass, so no later pass runs.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = method;
+    o.iterations = 8;
+    o.tolerance = 0;
+    std::vector<std::string> passes;
+    int asked = 0;
+    o.observer = [&](const std::string& pass, const TriMesh&) { passes.push_back(pass); };
+    o.cancel = [&] { return ++asked > 5; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.stop == "cancelled");
+    CHECK_FALSE(rep.converged);
+    CHECK(asked == 6);
+    REQUIRE(passes.size() == 5);
+    CHECK(passes.back() == "split");
+    CHECK(rep.iterations == 1);
+    CHECK(rep.quality_flips + rep.quality_collapses + rep.quality_moves == 0);  // the quality pass never ran
+    CHECK(mesh.n_vertices() != input.n_vertices());                             // the split pass did run
+    CHECK(validate(to_soup(mesh)).ok());
+    CHECK(bad_faces(mesh, radial) == 0);
+  }
+  {
+    // AR alone: cancelled after its 3rd of 20 iterations.
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.method = RemeshMethod::AR;
+    int asked = 0;
+    o.cancel = [&] { return ++asked > 3; };
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(rep.cancelled);
+    CHECK(rep.iterations == 3);
+    CHECK(mesh.n_vertices() == input.n_vertices());
+    CHECK(validate(to_soup(mesh)).ok());
+    CHECK(bad_faces(mesh, radial) == 0);
+  }
+}
+
+TEST_CASE("the final passes: angles of 25 degrees or more and valence 6, also next to boundaries") {
+  // A bumpy torus (closed, curvature varies) and a jittered grid (a boundary all round, where
+  // flips cannot remove bad triangles: the collapses and the sliding moves along the boundary do).
+  TriMesh torus = make_torus(1.0, 0.35, 90, 36);
+  add_noise(torus, {0.15, 0.15, 11});
+  struct Case {
+    const char* name;
+    TriMesh mesh;
+    double valence6_pct;  // the grid has ~230 interior vertices: one vertex is 0.4 %
+  };
+  for (const Case& c :
+       {Case{"bumpy torus", torus, 75.0}, Case{"jittered grid", make_grid(40, 40, 1.0, 1.0, 0.3), 73.0}}) {
+    CAPTURE(std::string(c.name));
+    auto run = [&](bool final_passes) {
+      TriMesh mesh = c.mesh;
+      RemeshOptions o;
+      o.quality_pass = o.valence_pass = final_passes;
+      const RemeshReport rep = remesh(mesh, o);
+      CHECK(validate(to_soup(mesh)).ok());
+      const MeshQuality q = mesh_quality(mesh);
+      MESSAGE(std::string(c.name) << (final_passes ? " with" : " without") << " the final passes: " << mesh.n_vertices()
+                                  << " vertices, min angle " << q.min_angle_outside_sectors_deg << " deg outside "
+                                  << q.narrow_sectors << " sectors, " << q.below_30_pct << " % below 30 deg, valence 6 "
+                                  << q.valence6_pct << " %, " << rep.valence_flips << " valence flips");
+      return q;
+    };
+    const MeshQuality without = run(false), with = run(true);
+    CHECK(with.min_angle_outside_sectors_deg >= 25.0);
+    CHECK(with.min_angle_outside_sectors_deg > without.min_angle_outside_sectors_deg);
+    CHECK(with.below_30_pct < without.below_30_pct);
+    CHECK(with.valence6_pct >= c.valence6_pct);
+  }
 }
