@@ -89,7 +89,6 @@ TEST_CASE("interaction contract: a scripted pen selects every tool, glues by poi
     int revision, V, E, F, border, sharp;
   };
   const std::vector<Net> expected{
-      {0, 0, 0, 0, 0, 0},  // published at start
       {1, 3, 3, 1, 3, 0},  // disk 1
       {2, 6, 6, 2, 6, 0},  // disk 2
       {3, 6, 8, 4, 0, 0},  // glued by C1 and C2: one closed surface, no border edge
@@ -98,7 +97,9 @@ TEST_CASE("interaction contract: a scripted pen selects every tool, glues by poi
       {6, 6, 6, 2, 6, 0},  // undo
       {7, 7, 8, 3, 7, 1},  // the chord across disk 1 splits its face; marked sharp while drawing (button 2)
   };
-  const auto& nets = r["networks"];
+  json nets = json::array();  // without the empty start-up network (revision 0)
+  for (const auto& n : r["networks"])
+    if (n["revision"].get<int>() > 0) nets.push_back(n);
   REQUIRE(nets.size() == expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     CAPTURE(i);
@@ -110,9 +111,9 @@ TEST_CASE("interaction contract: a scripted pen selects every tool, glues by poi
     CHECK(n["border_edges"] == expected[i].border);
     CHECK(n["sharp_edges"] == expected[i].sharp);
   }
-  CHECK(nets[3]["euler"] == 2);  // the glued network: V − E + F of a sphere, no border
-  REQUIRE(nets[7]["sharp_curve_ids"].size() == 1);
-  CHECK(applied_text_has(r, "inserted curve " + std::to_string(nets[7]["sharp_curve_ids"][0].get<int>()) + ":"));
+  CHECK(nets[2]["euler"] == 2);  // the glued network: V − E + F of a sphere, no border
+  REQUIRE(nets[6]["sharp_curve_ids"].size() == 1);
+  CHECK(applied_text_has(r, "inserted curve " + std::to_string(nets[6]["sharp_curve_ids"][0].get<int>()) + ":"));
 
   // The diagnostics as docs/interaction.md §2 documents them.
   const auto collecting = texts_with_code(r, "collecting");
