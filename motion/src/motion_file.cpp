@@ -13,6 +13,7 @@
 #include "fires/yaml/file_context.hpp"
 
 #include "fires/motion/motion.hpp"
+#include "fires/motion/session.hpp"
 
 namespace fires::motion {
 
@@ -306,7 +307,10 @@ PenMotion PenMotion::parse_yaml(const std::string& text, const std::string& name
 PenMotion PenMotion::load(const std::string& path) {
   const auto ext = std::filesystem::path(path).extension().string();
   if (ext == ".yaml" || ext == ".yml") {
-    return parse_yaml(read_text(path), path, std::filesystem::path(path).parent_path().string());
+    const std::string text = read_text(path);
+    // A drawing session (fires/motion/session.hpp) plays as the motion it compiles to.
+    if (Session::looks_like_session(text)) return compile_session(Session::parse_yaml(text, path)).motion;
+    return parse_yaml(text, path, std::filesystem::path(path).parent_path().string());
   }
   if (ext == ".csv") return parse_csv(read_text(path), path);
   throw std::invalid_argument(path + ": unknown trajectory format (want .yaml, .yml or .csv)");
