@@ -160,6 +160,12 @@ void Driver::failed(const DeviceOpen& r) {
     return;
   }
   if (ever_connected_ && p_.give_up_after > 0 && since_loss >= p_.give_up_after) {
+    if (p_.end_on_loss) {
+      host_.report(Severity::Info, "device_finished",
+                   what_ + " stayed away " + format_seconds(p_.give_up_after) + ": end of the pen's stream");
+      host_.stop(0);
+      return;
+    }
     host_.report(Severity::Fatal, "device_lost",
                  what_ + " did not come back within " + format_seconds(p_.give_up_after) + ": " + r.error);
     host_.stop(1);

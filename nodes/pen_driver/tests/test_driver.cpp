@@ -285,6 +285,25 @@ TEST_CASE("pen driver stage: a lost device that stays away past give_up_after en
   CHECK(h.count(Severity::Fatal, "device_lost") == 1);
 }
 
+TEST_CASE("pen driver stage: with end_on_loss a device that stays away ends the stream with exit 0") {
+  FakeHost h;
+  auto a = link();
+  h.opens.push_back({DeviceOpen::Status::Ok, a[0], ""});
+  Params p = test_params();
+  p.give_up_after = 1.0;
+  p.end_on_loss = true;
+  Driver d(p, h);
+  d.start();
+  ::close(a[1]);
+  h.pump();
+  h.advance(0.9);
+  CHECK(h.exit_code == -1);
+  h.advance(1.0);
+  CHECK(h.exit_code == 0);
+  CHECK(h.count(Severity::Fatal, "device_lost") == 0);
+  CHECK(h.count(Severity::Info, "device_finished") == 1);
+}
+
 TEST_CASE("pen driver stage: a pending connect completes when the socket is writable") {
   FakeHost h;
   auto a = link();
@@ -321,7 +340,7 @@ TEST_CASE("pen driver stage: Params{} are the node's defaults; bad params are on
     names.emplace_back(n);
     CHECK(std::string(doc).size() > 10);
   });
-  CHECK(names.size() == 24);
+  CHECK(names.size() == 25);
   CHECK(defaults.accel_scale == doctest::Approx(9.80665 / 1024));
   FakeHost h;
   auto bad = [&](auto change, const char* what) {

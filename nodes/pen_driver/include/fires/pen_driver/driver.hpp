@@ -10,7 +10,8 @@
 // wait_for_device, then the stage stops with exit code 2. A lost device (end of stream, error,
 // hang-up) gives a Disconnected event at once, a warning after loss_grace unless the stage is
 // stopped meanwhile (the pen simulator stops with the graph), and reconnects with exponential
-// backoff from reconnect_min to reconnect_max; after give_up_after without it, exit code 1.
+// backoff from reconnect_min to reconnect_max; after give_up_after without it, exit code 1 — or
+// 0 with end_on_loss (a scripted session: the pen simulator finishing is the end of the stream).
 // stop() sends ':' (BT_STOP) on a live link and closes it. Link statistics every stats_period.
 //
 // Params is the only home of the stage's defaults: the node declares its parameters from it.
@@ -50,6 +51,7 @@ struct Params {
   double reconnect_max = 2.0;
   double max_stall = 1.0;
   double give_up_after = 0.0;
+  bool end_on_loss = false;
   double accel_scale = 9.80665 / 1024.0;
   double gyro_scale = 0.070 * 3.141592653589793 / 180.0;
   double mag_scale = 1e-7;
@@ -83,6 +85,8 @@ struct Params {
     v("max_stall", max_stall,
       "longest delivery stall (s) not mistaken for 256+ lost packets when counting counter wraps");
     v("give_up_after", give_up_after, "exit when a lost device stays away this long (s; 0 = keep trying)");
+    v("end_on_loss", end_on_loss,
+      "give_up_after ends the stream cleanly (exit 0) instead of failing (exit 1): a scripted session's end");
     v("accel_scale", accel_scale, "m/s² per accelerometer count (LIS3LV02DL: 1024 LSB/g)");
     v("gyro_scale", gyro_scale, "rad/s per gyroscope count (L3G4200D at 2000 dps: 70 mdps/LSB)");
     v("mag_scale", mag_scale, "T per magnetometer count (MAG3110: 0.1 µT/LSB)");
