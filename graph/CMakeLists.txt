@@ -35,8 +35,11 @@ target_include_directories(fires_launch PUBLIC launch/include)
 target_link_libraries(fires_launch PUBLIC fires_graph_file fires_runtime PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(fires cli/fires.cpp cli/cmd_launch.cpp cli/cmd_validate.cpp cli/cmd_tap.cpp cli/cmd_topics.cpp
-  cli/cmd_latency.cpp cli/cmd_record.cpp cli/cmd_info.cpp cli/cmd_replay.cpp cli/stream_common.cpp)
-target_link_libraries(fires PRIVATE fires_launch fires_recording fires_args nlohmann_json::nlohmann_json)
+  cli/cmd_latency.cpp cli/cmd_record.cpp cli/cmd_info.cpp cli/cmd_replay.cpp cli/cmd_sketch.cpp cli/stream_common.cpp)
+target_link_libraries(fires PRIVATE fires_launch fires_recording fires_args nlohmann_json::nlohmann_json
+  fires_sketch fires_mesh_codec)
+# `fires sketch` finds config/ in the current directory, else in the source tree it was built from.
+target_compile_definitions(fires PRIVATE FIRES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Unit tests beside their libraries (no process is started; the node tests run nodes on threads).
 fires_doctest(test_runtime_event_loop SOURCES runtime/tests/test_event_loop.cpp LIBS fires_runtime TIMEOUT 30)

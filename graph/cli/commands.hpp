@@ -25,6 +25,7 @@ int cmd_latency(int argc, char** argv);
 int cmd_record(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 int cmd_replay(int argc, char** argv);
+int cmd_sketch(int argc, char** argv);
 
 /// CLI11 under the CLI contract: 0 after --help, 2 after a usage error, -1 to go on.
 using args::parse;

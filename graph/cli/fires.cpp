@@ -9,6 +9,7 @@ namespace fires::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
+      {"sketch", "the main job: a drawing session on the simulated pen, pen strokes in, a surface out", cmd_sketch},
       {"launch", "run a graph: one process per node, supervised", cmd_launch},
       {"validate", "check a graph file and report every problem with file:line", cmd_validate},
       {"tap", "print the messages of a topic as JSON lines, or its rate, bandwidth, latency", cmd_tap},

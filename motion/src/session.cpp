@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <stdexcept>
 
 namespace fires::motion {
@@ -21,7 +22,8 @@ void require(bool ok, const std::string& what) {
 
 class RoundedBox final : public TruthShape {
  public:
-  RoundedBox(const Vector3d& c, const Vector3d& h, double r, const Vector3d& n) : c_(c), h_(h), r_(r) {
+  RoundedBox(const Vector3d& c, const Vector3d& h, double r, const Vector3d& n, double offset)
+      : c_(c), h_(h), r_(r), offset_(offset) {
     require(h.minCoeff() > 0 && r > 0 && h.allFinite() && c.allFinite() && std::isfinite(r),
             "rounded_box: half extents and radius must be > 0 m");
     require(n.norm() > 1e-12, "rounded_box: the enclosed normal must not be zero");
@@ -52,7 +54,7 @@ class RoundedBox final : public TruthShape {
     const Vector3d k = l.cwiseMax(-h_).cwiseMin(h_);
     return (l - k).normalized();
   }
-  bool enclosed(const Vector3d& p) const override { return (p - c_).dot(n_) >= -1e-9; }
+  bool enclosed(const Vector3d& p) const override { return (p - c_).dot(n_) >= offset_ - 1e-9; }
   TruthMesh enclosed_mesh(double spacing) const override {
     require(spacing > 0, "enclosed_mesh: spacing must be > 0 m");
     // A grid on each face of the outer box (half extents h + r), projected onto the surface; an
@@ -84,12 +86,37 @@ class RoundedBox final : public TruthShape {
           }
       }
     }
-    return m;
+    return weld(std::move(m));
   }
 
  private:
+  /// Merges the vertices the face grids share along the outer box's edges (identical coordinates)
+  /// and drops the unused ones, so the mesh is one connected surface.
+  static TruthMesh weld(TruthMesh m) {
+    std::map<std::array<long long, 3>, int> index;
+    std::vector<int> remap(m.vertices.size(), -1);
+    std::vector<char> used(m.vertices.size(), 0);
+    for (const auto& t : m.triangles)
+      for (int k : t) used[k] = 1;
+    TruthMesh out;
+    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+      if (!used[i]) continue;
+      const Vector3d& p = m.vertices[i];
+      const std::array<long long, 3> key{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
+                                         std::llround(p.z() * 1e9)};
+      const auto [it, fresh] = index.emplace(key, static_cast<int>(out.vertices.size()));
+      if (fresh) out.vertices.push_back(p);
+      remap[i] = it->second;
+    }
+    for (const auto& t : m.triangles) {
+      const std::array<int, 3> r{remap[t[0]], remap[t[1]], remap[t[2]]};
+      if (r[0] != r[1] && r[1] != r[2] && r[0] != r[2]) out.triangles.push_back(r);
+    }
+    return out;
+  }
+
   Vector3d c_, h_, n_;
-  double r_;
+  double r_, offset_;
 };
 
 /// Minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on [0, 1].
@@ -163,8 +190,8 @@ Vector3d random_tangent(const Vector3d& n, std::mt19937_64& rng) {
 }  // namespace
 
 std::shared_ptr<const TruthShape> make_rounded_box(const Vector3d& center, const Vector3d& half_extents, double radius,
-                                                   const Vector3d& enclosed_normal) {
-  return std::make_shared<RoundedBox>(center, half_extents, radius, enclosed_normal);
+                                                   const Vector3d& enclosed_normal, double enclosed_offset) {
+  return std::make_shared<RoundedBox>(center, half_extents, radius, enclosed_normal, enclosed_offset);
 }
 
 const char* pen_action_name(PenAction a) {

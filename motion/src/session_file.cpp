@@ -57,7 +57,7 @@ struct Ctx : fires::yaml::FileContext {
 };
 
 std::shared_ptr<const TruthShape> parse_object(const Ctx& c, const YAML::Node& o) {
-  c.keys(o, "object", {"shape", "center", "half_extents", "radius", "enclosed_normal"});
+  c.keys(o, "object", {"shape", "center", "half_extents", "radius", "enclosed_normal", "enclosed_offset"});
   if (!o["shape"]) c.fail(o, "object needs 'shape' (rounded_box)");
   const std::string shape = c.str(o["shape"], "shape");
   if (shape != "rounded_box") c.fail(o["shape"], "unknown object shape '" + shape + "' (known: rounded_box)");
@@ -65,7 +65,8 @@ std::shared_ptr<const TruthShape> parse_object(const Ctx& c, const YAML::Node& o
     if (!o[k]) c.fail(o, std::string("rounded_box needs '") + k + "'");
   try {
     return make_rounded_box(c.vec(o["center"], "center"), c.vec(o["half_extents"], "half_extents"),
-                            c.num(o["radius"], "radius"), c.vec(o["enclosed_normal"], "enclosed_normal"));
+                            c.num(o["radius"], "radius"), c.vec(o["enclosed_normal"], "enclosed_normal"),
+                            c.num(o, "enclosed_offset", 0.0));
   } catch (const std::invalid_argument& e) {
     c.fail(o, e.what());
   }

@@ -61,10 +61,11 @@ class TruthShape {
 
 /// A box with rounded edges and corners: the points at distance `radius` from the inner box of
 /// half extents `half_extents` centred on `center` (axis-aligned in the world frame). The enclosed
-/// part is the half-space side (p − center)·enclosed_normal ≥ 0 (e.g. the half facing the cameras).
-/// Throws std::invalid_argument for non-positive sizes or a zero normal.
+/// part is the half-space side (p − center)·n ≥ enclosed_offset, n = the unit enclosed_normal (e.g.
+/// the upper part above a cut). Throws std::invalid_argument for non-positive sizes or a zero normal.
 std::shared_ptr<const TruthShape> make_rounded_box(const Eigen::Vector3d& center, const Eigen::Vector3d& half_extents,
-                                                   double radius, const Eigen::Vector3d& enclosed_normal);
+                                                   double radius, const Eigen::Vector3d& enclosed_normal,
+                                                   double enclosed_offset = 0.0);
 
 /// The hand holding the pen.
 struct HandModel {
