@@ -23,6 +23,7 @@ nodes:
       motion: config/sessions/charger.yaml
       rate_hz: 100
       duration: 40
+      init_time: 0.2     # s: the pen is connected well before the session's first stroke (lead_in)
   - id: pen
     executable: fires-pen-driver
     params:
@@ -30,9 +31,7 @@ nodes:
       wait_for_device: 10
       give_up_after: 1
       end_on_loss: true
-      # docs/interaction.md §3 mapping for the actions the driver knows today; button 2 (confirm /
-      # mark_sharp) and 3 (cancel_or_undo / redo) are not wired yet, so they do nothing here.
-      button_actions: [stroke, next_tool, none, none]
+      # button_actions: the driver's default, docs/interaction.md §3 (the session's presses use it)
     outputs: {imu: ImuSample, events: PenEvent}
 
   - id: camleft
@@ -82,11 +81,12 @@ nodes:
     inputs: {network: editor/network}
 
   # The live view (nodes/renderer), headless so the graph runs with no display: a PNG per surface
-  # revision and final.png in session/ (fires sketch opens a window when $DISPLAY is set).
+  # revision and final.png in session/ (fires sketch opens a window when $DISPLAY is set). The camera
+  # pictures are left out (their picture-in-picture would hide the object; `fires launch
+  # config/sim-tracking-view.yaml` shows them).
   - id: renderer
     executable: fires-renderer
-    params: {headless: true, out_dir: session, fps: 10}
-    inputs: {left_frames: camleft/frames, right_frames: camright/frames, left_blobs: blobleft/blobs,
-             right_blobs: blobright/blobs, points: triangulator/points, pose: fuser/pose,
-             preview: smoother/preview, curves: smoother/curves, truth: camleft/truth, events: pen/events,
-             network: editor/network, surface: reconstructor/surface}
+    params: {headless: true, out_dir: session, fps: 10, trail: 60}
+    inputs: {points: triangulator/points, pose: fuser/pose, preview: smoother/preview, curves: smoother/curves,
+             truth: camleft/truth, events: pen/events, diagnostics: editor/diagnostics, network: editor/network,
+             surface: reconstructor/surface}

@@ -31,7 +31,7 @@ hand:
   hover: 0.3
 
 start_tip: [0.0, -0.04, 0.55]
-lead_in: 2.0
+lead_in: 3.0           # s before the first approach: the pen simulator starts and the driver connects
 lead_out: 1.5
 
 strokes:

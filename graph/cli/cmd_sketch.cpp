@@ -237,9 +237,11 @@ int cmd_sketch(int argc, char** argv) {
 
   try {
     RunRecord run = read_run(o.record);
-    if (!run.last_network || !run.last_surface) throw std::runtime_error("the run published no network or no surface");
+    if (!run.last_network) throw std::runtime_error("the editor published no network");
     geometry::write_polyline_mesh_obj(*run.last_network, (work / "network.obj").string());
-    geometry::write_surface(run.last_surface->mesh, (work / "surface.obj").string());
+    if (!run.last_surface) run.last_surface.emplace();  // no surface published: an empty one
+    const bool has_surface = run.last_surface->mesh.num_faces() > 0;
+    if (has_surface) geometry::write_surface(run.last_surface->mesh, (work / "surface.obj").string());
 
     json rep;
     rep["session"] = s.name;
@@ -277,9 +279,16 @@ int cmd_sketch(int argc, char** argv) {
     rep["genus"] = topo.genus;
 
     std::cerr << "fires sketch: measuring the surface against the ground truth\n";
-    const auto acc = sketch::measure_accuracy(run.last_surface->mesh, *s.truth);
-    rep["surface_to_truth_mm"] = distances_mm(acc.surface_to_truth);
-    rep["truth_to_surface_mm"] = distances_mm(acc.truth_to_surface);
+    sketch::SurfaceAccuracy acc;
+    if (has_surface) {
+      acc = sketch::measure_accuracy(run.last_surface->mesh, *s.truth);
+      rep["surface_to_truth_mm"] = distances_mm(acc.surface_to_truth);
+      rep["truth_to_surface_mm"] = distances_mm(acc.truth_to_surface);
+    } else {
+      rep["surface_to_truth_mm"] = nullptr;  // no surface to measure (the report says why: rejected)
+      rep["truth_to_surface_mm"] = nullptr;
+      rep["genus"] = nullptr;
+    }
     const auto truth_net = sketch::network_from_true_curves(s, compiled);
     const auto truth_rec = geometry::reconstruct(truth_net.network);
     const auto truth_acc = sketch::measure_accuracy(truth_rec.surface, *s.truth);

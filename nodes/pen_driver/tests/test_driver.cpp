@@ -393,7 +393,7 @@ TEST_CASE("pen driver stage: Params{} are the node's defaults; bad params are on
     names.emplace_back(n);
     CHECK(std::string(doc).size() > 10);
   });
-  CHECK(names.size() == 25);
+  CHECK(names.size() == 26);
   CHECK(defaults.accel_scale == doctest::Approx(9.80665 / 1024));
   FakeHost h;
   auto bad = [&](auto change, const char* what) {
