@@ -261,10 +261,13 @@ int cmd_sketch(int argc, char** argv) {
     rep["rejected"] = rejected;
     rep["editor_diagnostics"] = diagnostics;
     const auto ns = run.last_network->stats();
+    std::size_t sharp_curves = 0;
+    for (const auto& [cid, info] : run.last_network->curves()) sharp_curves += info.sharpness > 0.5f;
     rep["network"] = {{"V", ns.vertices},
                       {"E", ns.edges},
                       {"F", ns.faces},
                       {"curves", ns.curves},
+                      {"sharp_curves", sharp_curves},
                       {"boundary_loops", ns.boundary_loops},
                       {"revision", run.networks.back().revision}};
     const auto topo = sketch::surface_topology(run.last_surface->mesh);
