@@ -1,13 +1,15 @@
 # The battery charger of thesis Fig. 7.2, as a drawing session (docs/sessions.md): a rounded box
-# lying on the table 0.6 m in front of the left camera, acquired as its upper half (the thesis
-# drew half the object). First the boundary (the rounded rectangle where the table plane cuts the
-# box at mid height), then curve insertions across the top from border to border; the four curves
-# along the outline of the flat top face are marked sharp (mark_sharp while drawing), so the
-# subdivision keeps that face flat instead of bulging it.
+# lying on the table 0.6 m in front of the left camera, acquired from above (the thesis drew half
+# the object): the part above its vertical walls. First the boundary (the rounded rectangle where
+# the walls end; docs/sessions.md says why not at mid height), then curve insertions across the
+# top from border to border; the two curves along the long edges of the flat top face are marked
+# sharp (mark_sharp while drawing), so the subdivision keeps that face flat instead of bulging it.
+# (Marking all four outline curves sharp makes the corner patches worse: true-curve p95 2.5 mm
+# instead of 1.3 mm, sketch/tests.)
 # World frame = the left camera's: x right, y down, z forward, metres. Waypoints are in the object
 # frame (relative to object.center) and are projected onto the surface.
 session: charger
-description: rounded box half (Fig. 7.2) — a boundary, then six curve insertions, four marked sharp
+description: rounded box (Fig. 7.2), its top — a boundary, then six curve insertions, two marked sharp
 seed: 17
 stroke_budget: 7          # fixed: the session never adds strokes to reach an accuracy figure
 
@@ -44,10 +46,8 @@ strokes:
     through: [[0, -0.015, -0.045], [0, -0.03, -0.045], [0, -0.03, 0.045], [0, -0.015, 0.045]]
   - name: top face left edge
     through: [[-0.060, -0.015, -0.045], [-0.060, -0.03, -0.045], [-0.060, -0.03, 0.045], [-0.060, -0.015, 0.045]]
-    during: [mark_sharp]
   - name: top face right edge
     through: [[0.060, -0.015, -0.045], [0.060, -0.03, -0.045], [0.060, -0.03, 0.045], [0.060, -0.015, 0.045]]
-    during: [mark_sharp]
   - name: top face front edge
     through: [[-0.075, -0.015, -0.030], [-0.075, -0.03, -0.030], [0.075, -0.03, -0.030], [0.075, -0.015, -0.030]]
     during: [mark_sharp]

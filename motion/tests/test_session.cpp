@@ -63,7 +63,7 @@ TEST_CASE("charger session: the file states its budget and every stroke") {
   int sharp = 0;
   for (const auto& st : s.strokes)
     for (auto a : st.during) sharp += a == PenAction::MarkSharp;
-  CHECK(sharp == 4);
+  CHECK(sharp == 2);
 }
 
 TEST_CASE("charger session: tremor in 8–12 Hz at 0.1–0.3 mm RMS, measured on the compiled motion") {

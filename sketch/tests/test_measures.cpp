@@ -99,7 +99,7 @@ TEST_CASE("charger: the true curves build the whole network; its V2 surface lies
   CHECK(st.boundary_loops == 1);  // the half's border
   std::size_t sharp = 0;
   for (const auto& [id, info] : net.network.curves()) sharp += info.sharpness > 0.5f;
-  CHECK(sharp == 4);
+  CHECK(sharp == 2);
   const auto rec = geometry::reconstruct(net.network);
   const auto topo = sketch::surface_topology(rec.surface);
   CHECK(topo.genus == 0);
@@ -108,8 +108,9 @@ TEST_CASE("charger: the true curves build the whole network; its V2 surface lies
   MESSAGE("true curves: surface->truth mean "
           << acc.surface_to_truth.mean * 1e3 << " p95 " << acc.surface_to_truth.p95 * 1e3 << " max "
           << acc.surface_to_truth.max * 1e3 << " mm; truth->surface mean " << acc.truth_to_surface.mean * 1e3 << " mm");
-  // The issue asks ≤ 0.5 mm; this network gives 0.50 mm (p95 2.5 mm, at the corner patches): a regression bound.
-  CHECK(acc.surface_to_truth.mean < 0.0006);
+  // The issue asks ≤ 0.5 mm; this network gives 0.49 mm (p95 1.3 mm).
+  CHECK(acc.surface_to_truth.mean < 0.0005);
+  CHECK(acc.surface_to_truth.p95 < 0.0015);
   CHECK(acc.truth_to_surface.mean < 0.001);
 }
 
