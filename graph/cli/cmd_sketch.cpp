@@ -66,7 +66,7 @@ json latency_ms(const sketch::PercentileSummary& p) {
 
 /// What the recording says about the run.
 struct RunRecord {
-  std::vector<std::int64_t> releases_ns;
+  std::vector<std::int64_t> releases_ns, curves_ns;
   std::vector<sketch::Publication> networks, surfaces;
   std::optional<geometry::PolylineMesh> last_network;
   std::optional<mesh_codec::Surface> last_surface;
@@ -111,6 +111,7 @@ RunRecord read_run(const std::string& db) {
                                           d->subject() ? d->subject()->str() : ""});
     } else if (m.topic == curves) {
       ++out.curves;
+      out.curves_ns.push_back(m.publish_ns);
     }
   }
   return out;
@@ -157,10 +158,12 @@ int cmd_sketch(int argc, char** argv) {
       "fires sketch");
   std::string session = "charger", out = "session", graph = "config/sim-session.yaml";
   bool headless = false, json_out = false, record_frames = false;
+  std::string method = "v2";
   std::string log_dir;
   app.add_option("--session", session, "charger, or a session file (.yaml)");
   app.add_option("--out", out, "output folder (replaced when the run succeeds)");
   app.add_option("--graph", graph, "the session graph");
+  app.add_option("--method", method, "reconstruction: v2 (default) or v1")->check(CLI::IsMember({"v1", "v2"}));
   app.add_flag("--headless", headless, "no window even when $DISPLAY is set (PNGs only)");
   app.add_flag("--record-frames", record_frames, "also record the camera frames (≈ 1 GB a minute)");
   app.add_option("--log-dir", log_dir, "also write each node's output to DIR/NODE.log");
@@ -219,6 +222,7 @@ int cmd_sketch(int argc, char** argv) {
             "camright.frames=" + std::to_string(frames),
             "editor.autosave=" + (work / "iss-session.json").string(),
             "renderer.out_dir=" + work.string(),
+            "reconstructor.method=" + method,
             std::string("renderer.headless=") + (window ? "false" : "true")};
   o.record = (work / "recording.db").string();
   o.record_topics = {"blobleft/blobs",     "blobright/blobs",       "pen/imu",
@@ -293,24 +297,46 @@ int cmd_sketch(int argc, char** argv) {
       rep["genus"] = nullptr;
     }
     const auto truth_net = sketch::network_from_true_curves(s, compiled);
-    const auto truth_rec = geometry::reconstruct(truth_net.network);
+    geometry::ReconstructionOptions truth_options;
+    truth_options.method = geometry::parse_reconstruction_method(method);
+    const auto truth_rec = geometry::reconstruct(truth_net.network, truth_options);
     const auto truth_acc = sketch::measure_accuracy(truth_rec.surface, *s.truth);
     rep["true_curves_surface_to_truth_mm"] = distances_mm(truth_acc.surface_to_truth);
     rep["true_curves_truth_to_surface_mm"] = distances_mm(truth_acc.truth_to_surface);
     rep["true_curves_rejected"] = truth_net.rejected;
     geometry::write_surface(truth_rec.surface, (work / "true-curves-surface.obj").string());
 
-    const auto lat = sketch::stroke_latencies(run.releases_ns, run.networks, run.surfaces, snapshots(work.string()));
-    std::vector<double> to_surface, to_snapshot;
+    const auto lat =
+        sketch::stroke_latencies(run.releases_ns, run.curves_ns, run.networks, run.surfaces, snapshots(work.string()));
+    std::vector<double> to_curve, to_network, to_surface, to_snapshot;
+    // The parts of the budget (docs/latency-budget.md): each stage's share, stroke by stroke.
+    std::vector<double> smoother, editor, reconstruction, render;
     json per = json::array();
     for (const auto& l : lat) {
       json j = {{"release_ns", l.release_ns}, {"network_revision", l.network_revision}};
-      if (l.to_surface_s) to_surface.push_back(*l.to_surface_s), j["to_surface_ms"] = *l.to_surface_s * 1e3;
-      if (l.to_snapshot_s) to_snapshot.push_back(*l.to_snapshot_s), j["to_snapshot_ms"] = *l.to_snapshot_s * 1e3;
+      auto add = [&](const std::optional<double>& v, std::vector<double>& all, const char* key) {
+        if (!v) return;
+        all.push_back(*v);
+        j[key] = *v * 1e3;
+      };
+      add(l.to_curve_s, to_curve, "to_curve_ms");
+      add(l.to_network_s, to_network, "to_network_ms");
+      add(l.to_surface_s, to_surface, "to_surface_ms");
+      add(l.to_snapshot_s, to_snapshot, "to_snapshot_ms");
+      if (l.to_curve_s) smoother.push_back(*l.to_curve_s);
+      if (l.to_curve_s && l.to_network_s) editor.push_back(*l.to_network_s - *l.to_curve_s);
+      if (l.to_network_s && l.to_surface_s) reconstruction.push_back(*l.to_surface_s - *l.to_network_s);
+      if (l.to_surface_s && l.to_snapshot_s) render.push_back(*l.to_snapshot_s - *l.to_surface_s);
       per.push_back(j);
     }
+    rep["release_to_curve_ms"] = latency_ms(sketch::percentiles(to_curve));
+    rep["release_to_network_ms"] = latency_ms(sketch::percentiles(to_network));
     rep["release_to_surface_ms"] = latency_ms(sketch::percentiles(to_surface));
     rep["release_to_snapshot_ms"] = latency_ms(sketch::percentiles(to_snapshot));
+    rep["latency_parts_ms"] = {{"smoother", latency_ms(sketch::percentiles(smoother))},
+                               {"editor", latency_ms(sketch::percentiles(editor))},
+                               {"reconstruction", latency_ms(sketch::percentiles(reconstruction))},
+                               {"render_png", latency_ms(sketch::percentiles(render))}};
     rep["per_stroke"] = per;
     write_text_atomic((work / "report.json").string(), rep.dump(2) + "\n");
 

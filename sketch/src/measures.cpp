@@ -156,6 +156,7 @@ TrueCurvesNetwork network_from_true_curves(const motion::Session& session, const
 }
 
 std::vector<StrokeLatency> stroke_latencies(const std::vector<std::int64_t>& releases,
+                                            const std::vector<std::int64_t>& curves_ns,
                                             const std::vector<Publication>& networks,
                                             const std::vector<Publication>& surfaces,
                                             const std::vector<std::pair<std::uint64_t, std::int64_t>>& snapshots) {
@@ -164,10 +165,16 @@ std::vector<StrokeLatency> stroke_latencies(const std::vector<std::int64_t>& rel
     StrokeLatency l;
     l.release_ns = releases[i];
     const std::int64_t next = i + 1 < releases.size() ? releases[i + 1] : std::numeric_limits<std::int64_t>::max();
+    for (const auto c : curves_ns)
+      if (c > l.release_ns && c < next) {
+        l.to_curve_s = 1e-9 * static_cast<double>(c - l.release_ns);
+        break;
+      }
     // The stroke's edit: the first network after its release and before the next release.
     for (const auto& n : networks)
       if (n.publish_ns > l.release_ns && n.publish_ns < next) {
         l.network_revision = n.revision;
+        l.to_network_s = 1e-9 * static_cast<double>(n.publish_ns - l.release_ns);
         break;
       }
     if (l.network_revision > 0) {

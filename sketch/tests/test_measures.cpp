@@ -114,21 +114,27 @@ TEST_CASE("charger: the true curves build the whole network; its V2 surface lies
   CHECK(acc.truth_to_surface.mean < 0.001);
 }
 
-TEST_CASE("latency: each release is matched to its network, the first surface of it, and its snapshot") {
+TEST_CASE("latency: each release is matched to its curve, network, the first surface of it, and its snapshot") {
   const std::int64_t ms = 1000000;
   const std::vector<std::int64_t> releases{1000 * ms, 3000 * ms, 5000 * ms};
-  // Stroke 2 was rejected: no network between 3000 and 5000 ms.
-  const std::vector<sketch::Publication> networks{{10 * ms, 1, 0}, {1100 * ms, 2, 0}, {5050 * ms, 3, 0}};
-  // Revision 2's surface first, then revision 3's (one rebuild dropped nothing here).
-  const std::vector<sketch::Publication> surfaces{{1300 * ms, 1, 2}, {5400 * ms, 2, 3}};
-  const std::vector<std::pair<std::uint64_t, std::int64_t>> snaps{{2, 5600 * ms}, {1, 1450 * ms}};
-  const auto l = sketch::stroke_latencies(releases, networks, surfaces, snaps);
+  // The smoother's curves; stroke 2's was rejected by the editor: no network between 3000 and 5000 ms.
+  const std::vector<std::int64_t> curves{1250 * ms, 3300 * ms, 5020 * ms};
+  const std::vector<sketch::Publication> networks{{10 * ms, 1, 0}, {1280 * ms, 2, 0}, {5050 * ms, 3, 0}};
+  // Revision 2's surface first, then revision 3's.
+  const std::vector<sketch::Publication> surfaces{{1500 * ms, 1, 2}, {5400 * ms, 2, 3}};
+  const std::vector<std::pair<std::uint64_t, std::int64_t>> snaps{{2, 5600 * ms}, {1, 1650 * ms}};
+  const auto l = sketch::stroke_latencies(releases, curves, networks, surfaces, snaps);
   REQUIRE(l.size() == 3);
+  CHECK(*l[0].to_curve_s == doctest::Approx(0.25));
+  CHECK(*l[0].to_network_s == doctest::Approx(0.28));
   CHECK(l[0].network_revision == 2);
-  CHECK(*l[0].to_surface_s == doctest::Approx(0.3));
-  CHECK(*l[0].to_snapshot_s == doctest::Approx(0.45));
+  CHECK(*l[0].to_surface_s == doctest::Approx(0.5));
+  CHECK(*l[0].to_snapshot_s == doctest::Approx(0.65));
+  CHECK(*l[1].to_curve_s == doctest::Approx(0.3));
   CHECK(l[1].network_revision == 0);
+  CHECK_FALSE(l[1].to_network_s);
   CHECK_FALSE(l[1].to_surface_s);
+  CHECK(*l[2].to_network_s == doctest::Approx(0.05));
   CHECK(l[2].network_revision == 3);
   CHECK(*l[2].to_surface_s == doctest::Approx(0.4));
   CHECK(*l[2].to_snapshot_s == doctest::Approx(0.6));

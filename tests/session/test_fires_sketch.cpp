@@ -65,6 +65,11 @@ TEST_CASE("fires sketch: a three-stroke charger session ends by itself with its 
   check_distances(rep["true_curves_surface_to_truth_mm"], 3.0);
   check_latency(rep["release_to_surface_ms"], 3);
   check_latency(rep["release_to_snapshot_ms"], 3);
+  check_latency(rep["release_to_curve_ms"], 3);
+  check_latency(rep["release_to_network_ms"], 3);
+  for (const char* part : {"smoother", "editor", "reconstruction", "render_png"})
+    CHECK(rep["latency_parts_ms"][part]["samples"] == 3);
+  CHECK(rep["release_to_network_ms"]["p50"].get<double>() >= rep["release_to_curve_ms"]["p50"].get<double>());
   CHECK(rep["release_to_snapshot_ms"]["max"].get<double>() >= rep["release_to_surface_ms"]["p50"].get<double>());
   // The one printed line.
   CHECK(r.output.find("fires sketch: charger-3: 3 strokes, 3 accepted, 0 rejected") != std::string::npos);

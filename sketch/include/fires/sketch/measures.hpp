@@ -70,12 +70,15 @@ struct Publication {
 struct StrokeLatency {
   std::int64_t release_ns = 0;
   std::uint64_t network_revision = 0;  ///< 0 when no network followed the release
-  std::optional<double> to_surface_s, to_snapshot_s;
+  /// Release → the smoother's curve, → the editor's network, → the surface, → its snapshot.
+  std::optional<double> to_curve_s, to_network_s, to_surface_s, to_snapshot_s;
 };
-/// For each release: the first network published after it (its revision holds the stroke's edit),
-/// the first surface whose source revision is at least that one, and the snapshot of the first
-/// surface revision at or after it that has one (`snapshots`: surface revision → written ns).
+/// For each release: the first curve and the first network published after it and before the next
+/// release (the network's revision holds the stroke's edit), the first surface whose source revision
+/// is at least that one, and the snapshot of the first surface revision at or after it that has one
+/// (`snapshots`: surface revision → written ns). `curves`: publish times of the smoother's curves.
 std::vector<StrokeLatency> stroke_latencies(const std::vector<std::int64_t>& releases_ns,
+                                            const std::vector<std::int64_t>& curves_ns,
                                             const std::vector<Publication>& networks,
                                             const std::vector<Publication>& surfaces,
                                             const std::vector<std::pair<std::uint64_t, std::int64_t>>& snapshots);
