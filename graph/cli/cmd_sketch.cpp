@@ -19,6 +19,7 @@
 #include "fires/geometry/polyline_mesh_io.hpp"
 #include "fires/geometry/reconstruction/export.hpp"
 #include "fires/geometry/reconstruction/reconstruct.hpp"
+#include "fires/geometry/simplify/triangle_bvh.hpp"
 #include "fires/launch/launcher.hpp"
 #include "fires/mesh_codec/surface_mesh_codec.hpp"
 #include "fires/motion/session.hpp"
@@ -94,7 +95,7 @@ RunRecord read_run(const std::string& db) {
   while (cur.next(m)) {
     if (m.topic == events) {
       if (const auto* e = verified<msgs::PenEvent>(m); e && e->kind() == msgs::PenEventKind::StrokeEnd)
-        out.releases_ns.push_back(e->host_receive_ns() > 0 ? e->host_receive_ns() : m.source_ns);
+        out.releases_ns.push_back(m.source_ns);  // = host_receive_ns live; offset like every time in a replay
     } else if (m.topic == network) {
       if (const auto* n = verified<msgs::PolylineMesh>(m)) {
         out.networks.push_back({m.publish_ns, n->revision(), 0});
@@ -168,6 +169,12 @@ int cmd_sketch(int argc, char** argv) {
   app.add_flag("--record-frames", record_frames, "also record the camera frames (≈ 1 GB a minute)");
   app.add_option("--log-dir", log_dir, "also write each node's output to DIR/NODE.log");
   app.add_flag("--json", json_out, "print report.json as the last stdout line");
+  std::string replay;
+  app.add_option("--replay", replay,
+                 "re-run the session from a live run's recording.db: the pen driver and both blob detectors\n"
+                 "replaced by the recorded IMU, pen events and blobs (--replace NODE=replay:DB); the report\n"
+                 "compares the network and surface with the recording's")
+      ->check(CLI::ExistingFile);
   if (int r = parse(app, argc, argv); r >= 0) return r;
 
   const bool is_file = session.find('/') != std::string::npos || fs::path(session).extension() == ".yaml";
@@ -231,6 +238,25 @@ int cmd_sketch(int argc, char** argv) {
   if (record_frames) {
     o.record_topics.push_back("camleft/frames");
     o.record_topics.push_back("camright/frames");
+  }
+  std::optional<RunRecord> live;
+  if (!replay.empty()) {
+    // The sources are the recording: the cameras and the pen simulator still run (the renderer's
+    // truth input, the graph's shape) but only briefly, and nothing reads them.
+    const std::string db = fs::absolute(replay).string();
+    try {
+      live = read_run(db);
+    } catch (const std::exception& e) {
+      std::cerr << "fires sketch: " << replay << ": " << e.what() << "\n";
+      return 2;
+    }
+    for (const char* node : {"pen", "blobleft", "blobright"}) o.replaces.push_back(std::string(node) + "=replay:" + db);
+    for (auto& set : o.sets) {
+      if (set.rfind("pensim.duration=", 0) == 0) set = "pensim.duration=2";
+      if (set.rfind("camleft.frames=", 0) == 0) set = "camleft.frames=5";
+      if (set.rfind("camright.frames=", 0) == 0) set = "camright.frames=5";
+    }
+    std::erase_if(o.record_topics, [](const std::string& t) { return t.find("frames") != std::string::npos; });
   }
   const int rc = launch::launch(o);
   if (rc != 0) {
@@ -338,6 +364,39 @@ int cmd_sketch(int argc, char** argv) {
                                {"reconstruction", latency_ms(sketch::percentiles(reconstruction))},
                                {"render_png", latency_ms(sketch::percentiles(render))}};
     rep["per_stroke"] = per;
+    if (live) {
+      // Replay: the same network and surface as the live run's?
+      json cmp;
+      const auto lns = live->last_network ? live->last_network->stats() : geometry::PolylineMeshStats{};
+      cmp["network_same_counts"] =
+          lns.vertices == ns.vertices && lns.edges == ns.edges && lns.faces == ns.faces && lns.curves == ns.curves;
+      if (live->last_surface && live->last_surface->mesh.points.size() == run.last_surface->mesh.points.size() &&
+          live->last_surface->mesh.face_vertices == run.last_surface->mesh.face_vertices) {
+        double dmax = 0;
+        for (std::size_t i = 0; i < run.last_surface->mesh.points.size(); ++i)
+          dmax = std::max(dmax, (run.last_surface->mesh.points[i] - live->last_surface->mesh.points[i]).norm());
+        cmp["surface_same_topology"] = true;
+        cmp["surface_max_vertex_distance_m"] = dmax;
+      } else {
+        cmp["surface_same_topology"] = false;
+      }
+      if (live->last_surface && has_surface && live->last_surface->mesh.num_faces() > 0) {
+        const geometry::TriangleBVH tree(live->last_surface->mesh.points, [&] {
+          std::vector<std::array<int, 3>> t;
+          const auto& m = live->last_surface->mesh;
+          for (int f = 0; f < m.num_faces(); ++f)
+            for (std::size_t k = 1; k + 1 < m.face(f).size(); ++k)
+              t.push_back({m.face(f)[0], m.face(f)[k], m.face(f)[k + 1]});
+          return t;
+        }());
+        double dmax = 0;
+        for (const auto& p : run.last_surface->mesh.points)
+          dmax = std::max(dmax, std::sqrt(tree.closest(p).distance_sq));
+        cmp["surface_to_live_surface_max_m"] = dmax;
+      }
+      rep["replay"] = cmp;
+      rep["replay_of"] = fs::absolute(replay).string();
+    }
     write_text_atomic((work / "report.json").string(), rep.dump(2) + "\n");
 
     fs::remove(work / "pen.tty", ec);
