@@ -35,7 +35,7 @@ struct Ctx : fires::yaml::FileContext {
   }
   std::string str(const YAML::Node& n, const std::string& what) const {
     if (!n.IsScalar()) fail(n, what + " must be a string");
-    return n.as<std::string>();
+    return n.Scalar();
   }
   std::vector<PenAction> actions(const YAML::Node& n, const std::string& what) const {
     std::vector<PenAction> out;
@@ -136,7 +136,13 @@ Session Session::parse_yaml(const std::string& text, const std::string& name) {
     c.keys(n, "a stroke", {"name", "closed", "through", "before", "during", "after"});
     SessionStroke st;
     st.name = n["name"] ? c.str(n["name"], "name") : "stroke " + std::to_string(s.strokes.size() + 1);
-    if (n["closed"]) st.closed = n["closed"].as<bool>();
+    if (n["closed"]) {
+      try {
+        st.closed = n["closed"].as<bool>();
+      } catch (const YAML::Exception&) {
+        c.fail(n["closed"], "closed must be true or false");
+      }
+    }
     const auto th = n["through"];
     if (!th || !th.IsSequence() || th.size() < 2) c.fail(n, "stroke '" + st.name + "' needs 'through': ≥ 2 waypoints");
     for (const auto& p : th) st.through.push_back(center + c.vec(p, "waypoint"));

@@ -185,6 +185,8 @@ TEST_CASE("session files: errors name the file and line") {
   fails_with(replace("shape: rounded_box", "shape: teapot"), "unknown object shape");
   fails_with(replace("radius: 0.015", "radius: -1"), "must be > 0");
   fails_with(replace("tremor_rms:", "tremor_rmz:"), "unknown key 'tremor_rmz'");
+  fails_with(replace("closed: true", "closed: maybe"), "closed must be true or false");
+  fails_with("session: x\nstroke_budget: 1\n", "needs 'object'");
   CHECK(Session::looks_like_session(ok));
   CHECK_FALSE(Session::looks_like_session("segments: []"));
 }
