@@ -115,3 +115,12 @@ TEST_CASE("fires sketch: an unknown session or a bad session file is refused wit
   CHECK(r.output.find("stroke_budget of 4") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "s"));
 }
+
+TEST_CASE("the session graphs of the simulated rig, the Minoru rig and the Wiimote pair pass fires validate") {
+  for (const char* g : {"config/sim-session.yaml", "config/minoru-session.yaml", "config/wiimote-session.yaml"}) {
+    CAPTURE(g);
+    const auto r = test::run_tool("fires", {"validate", test::source(g)}, 30);
+    CHECK(r.code == 0);
+    CHECK(r.output.find(": OK (") != std::string::npos);
+  }
+}
