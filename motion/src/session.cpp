@@ -349,6 +349,7 @@ CompiledSession compile_session(const Session& s) {
     buttons = 1;
     set_buttons(t, buttons);
     cs.press_t = t;
+    hold(h.dwell);  // pressed at rest on the start point before moving, as at the end before releasing
     const double T = std::max(0.5, L / h.speed);
     {
       const double t0 = t;
