@@ -111,17 +111,30 @@ void Framebuffer::bind_default(int width, int height) {
   glViewport(0, 0, width, height);
 }
 
-Image Framebuffer::read() const {
-  Image image(width_, height_);
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+namespace {
+Image read_bound(int width, int height, const char* what) {
+  Image image(width, height);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   std::vector<std::uint8_t> rows(image.rgba.size());
-  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-  check_gl("Framebuffer::read");
-  const std::size_t stride = static_cast<std::size_t>(width_) * 4;
-  for (int y = 0; y < height_; ++y)  // GL rows run bottom to top
+  glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+  check_gl(what);
+  const std::size_t stride = static_cast<std::size_t>(width) * 4;
+  for (int y = 0; y < height; ++y)  // GL rows run bottom to top
     std::memcpy(image.rgba.data() + static_cast<std::size_t>(y) * stride,
-                rows.data() + static_cast<std::size_t>(height_ - 1 - y) * stride, stride);
+                rows.data() + static_cast<std::size_t>(height - 1 - y) * stride, stride);
+  return image;
+}
+}  // namespace
+
+Image Framebuffer::read() const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  return read_bound(width_, height_, "Framebuffer::read");
+}
+
+Image Framebuffer::read_default(int width, int height) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  glReadBuffer(GL_BACK);
+  Image image = read_bound(width, height, "Framebuffer::read_default");
   return image;
 }
 
@@ -486,7 +499,8 @@ struct Renderer::Impl {
     } else {
       if (!g.scalar_buffer) glGenBuffers(1, &g.scalar_buffer);
       glBindBuffer(GL_ARRAY_BUFFER, g.scalar_buffer);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(it->second.size() * sizeof(float)), it->second.data(),
+      const std::vector<float> shown = shown_values(m, *field);  // boundary vertices: their neighbours' mean
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(shown.size() * sizeof(float)), shown.data(),
                    GL_STATIC_DRAW);
       glEnableVertexAttribArray(2);
       glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, 0, nullptr);
@@ -524,7 +538,7 @@ struct Renderer::Impl {
     auto it = m.fields.find(field);
     if (it == m.fields.end()) return std::nullopt;
     auto r = g.ranges.find(field);
-    if (r == g.ranges.end()) r = g.ranges.emplace(field, robust_range(it->second, o.range_rule)).first;
+    if (r == g.ranges.end()) r = g.ranges.emplace(field, *automatic_range(m, field, o.range_rule)).first;
     return r->second;
   }
 
@@ -847,7 +861,7 @@ std::optional<ScalarRange> Renderer::scalar_range(const Scene& scene, const std:
   auto g = impl_->meshes.find(name);
   // Not drawn yet at this revision: computed without uploading (and without caching).
   if (g == impl_->meshes.end() || g->second.revision != it->second.revision)
-    return robust_range(m.fields.at(*field), o.range_rule);
+    return automatic_range(m, *field, o.range_rule);
   return impl_->range_of(g->second, m, *field, o);
 }
 

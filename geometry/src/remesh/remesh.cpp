@@ -39,6 +39,14 @@ const char* to_string(RemeshMethod m) {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// The final passes (remesh.hpp "Quality pass"): a quality collapse may create an edge up to
+// twice its target (splits no longer run, and the worst triangles sit next to features and
+// boundaries, where a 4/3 bound blocks the collapses that remove them); valence flips keep every
+// angle above min(old, 23.5°); the last quality pass repairs the faces below 25°. Chosen on the
+// remeshing benchmark's five meshes (tools/bench/remeshing/README.md).
+constexpr double kQualityCollapseLong = 2.0;
+constexpr double kValenceGuardDeg = 23.5;
+constexpr double kRepairDeg = 25.0;
 using VH = TriMesh::VertexHandle;
 using EH = TriMesh::EdgeHandle;
 using HH = TriMesh::HalfedgeHandle;
@@ -88,24 +96,34 @@ class Remesher {
   bool too_long(VH a, VH b) const {
     return (m_.point(a) - m_.point(b)).norm() > 4.0 / 3.0 * std::min(m_.property(target_, a), m_.property(target_, b));
   }
-  bool too_long_at(const Vec3& pa, VH a, VH b) const {
-    return (pa - m_.point(b)).norm() > 4.0 / 3.0 * std::min(m_.property(target_, a), m_.property(target_, b));
-  }
   FeatureRole role(VH v) const { return static_cast<FeatureRole>(m_.property(role_, v)); }
   bool feature(EH e) const { return m_.property(feature_, e) != 0; }
 
   std::size_t split_long_edges();
   std::size_t collapse_short_edges();
   Hit collapse_point(HH h) const;
+  /// The conditions of a collapse that do not depend on where the kept vertex goes (checked
+  /// first: collapse_point may project onto the surface, which costs more).
+  bool collapse_allowed(HH h) const;
   bool collapse_ok(HH h, const Vec3& at);
   void collapse(HH h, const Hit& at);
   std::size_t flip_edges();
+  /// Valence flips (as flip_edges) that keep the smallest angle of the two faces at least
+  /// min(its old value, `limit`): after the quality pass, they restore valence 6 without bringing
+  /// back an angle below the limit.
+  std::size_t valence_flips_keeping_angles(double limit);
   bool flip_geometry_ok(EH e) const;
   void relax(RegularizationMethod method, int iterations, RegularizationReport* out);
   void project_free_vertices(TriMesh& mesh);
   void update_targets();
-  void quality_pass(RemeshReport& rep);
+  /// `moves_only`: vertex moves only (no flip, no collapse), so valences stay as they are.
+  void quality_pass(RemeshReport& rep, bool moves_only = false, double limit_deg = -1);
   double star_min_angle(VH v) const;
+  /// RemeshOptions::cancel, sticky: once it said stop, every later pass boundary stops too.
+  bool cancelled() {
+    if (!cancelled_ && o_.cancel) cancelled_ = o_.cancel();
+    return cancelled_;
+  }
 
   TriMesh& m_;
   const RemeshOptions& o_;
@@ -121,7 +139,12 @@ class Remesher {
   bool connectivity_ = false;
   double error_ = 0, lmin_ = 0, lmax_ = 0, predicted_ = 0;
   std::size_t reverted_ = 0;
-  std::vector<int> vpatch_;  // per vertex during relax()
+  bool cancelled_ = false;
+  /// A collapse may not create an edge longer than this times its target: 4/3 in STEP 0 (so
+  /// that no collapse undoes a split), more in the quality pass, where splits no longer run.
+  double collapse_long_ = 4.0 / 3.0;
+  bool project_collapses_ = true;  ///< false in STEP 0's collapse pass (collapse_point)
+  std::vector<int> vpatch_;        // per vertex during relax()
 
   OpenMesh::VPropHandleT<double> target_;
   OpenMesh::VPropHandleT<std::uint8_t> role_;
@@ -266,12 +289,23 @@ Remesher::Hit Remesher::closest_in_patch(int patch, const Vec3& p, int hint) con
   int face = hint;
   TrianglePoint best = test(face);
   double best_d = (best.point - p).sqrnorm();
+  // Faces tested so far: none of them can beat the current best any more (it only falls), so
+  // the rings of later steps skip them — the rings of neighbouring faces overlap by half.
+  std::array<int, 96> tested;
+  std::size_t n_tested = 0;
+  tested[n_tested++] = face;
+  auto seen = [&](int g) {
+    for (std::size_t i = 0; i < n_tested; ++i)
+      if (tested[i] == g) return true;
+    if (n_tested < tested.size()) tested[n_tested++] = g;
+    return false;
+  };
   for (int step = 0; step < 256; ++step) {
     int next = -1;
     for (int v : ref_tri_[face])
       for (int k = ref_vf_start_[v]; k < ref_vf_start_[v + 1]; ++k) {
         const int g = ref_vf_[k];
-        if (g == face || ref_patch_[g] != patch) continue;
+        if (g == face || ref_patch_[g] != patch || seen(g)) continue;
         const TrianglePoint c = test(g);
         const double d = (c.point - p).sqrnorm();
         if (d < best_d * (1 - 1e-12)) best = c, best_d = d, next = g;
@@ -412,9 +446,11 @@ std::size_t Remesher::split_long_edges() {
   return total;
 }
 
-// Where the kept vertex goes: the midpoint of the edge on the surface when both ends are free
-// (collapsing into an end blocks many collapses of anisotropic meshes: the far neighbours of the
-// removed vertex end up too far away), else the kept, more constrained end.
+// Where the kept vertex goes: the midpoint of the edge when both ends are free (collapsing into
+// an end blocks many collapses of anisotropic meshes: the far neighbours of the removed vertex end
+// up too far away), else the kept, more constrained end. The quality pass projects the midpoint
+// onto the surface; STEP 0 does not (projecting every collapse cost 15 % of a run, and its relax
+// pass projects every free vertex anyway).
 Remesher::Hit Remesher::collapse_point(HH h) const {
   const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
   Hit out;
@@ -422,21 +458,39 @@ Remesher::Hit Remesher::collapse_point(HH h) const {
   out.sizing = m_.property(target_, to);
   out.triangle = m_.property(hint_, to);
   if (role(from) != FeatureRole::Free || role(to) != FeatureRole::Free) return out;
+  if (!project_collapses_) {
+    // STEP 0: the midpoint itself; the relax pass of the same iteration projects every free
+    // vertex onto the surface (and reads its target there) before anything else is measured.
+    out.point = 0.5 * (m_.point(from) + m_.point(to));
+    out.sizing = 0.5 * (m_.property(target_, from) + m_.property(target_, to));
+    return out;
+  }
   const Hit hit = closest_in_patch(vertex_patch(to), 0.5 * (m_.point(from) + m_.point(to)), out.triangle);
   return hit.triangle >= 0 ? hit : out;
 }
 
-bool Remesher::collapse_ok(HH h, const Vec3& pt) {
-  const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
-  const FeatureRole r = role(from);
+bool Remesher::collapse_allowed(HH h) const {
+  const FeatureRole r = role(m_.from_vertex_handle(h));
   const EH e = m_.edge_handle(h);
   if (r >= FeatureRole::Pinned) return false;
   if (r == FeatureRole::Slide && !feature(e)) return false;
   if (r == FeatureRole::Free && feature(e)) return false;
+  return m_.is_collapse_ok(h);
+}
+
+// The geometric conditions (after collapse_allowed).
+bool Remesher::collapse_ok(HH h, const Vec3& pt) {
+  const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
   for (const VH s : {from, to})
-    for (const auto w : m_.vv_range(s))
-      if (w != from && w != to && too_long_at(pt, to, w)) return false;
-  if (!m_.is_collapse_ok(h)) return false;
+    for (const auto h : m_.voh_range(s)) {
+      const VH w = m_.to_vertex_handle(h);
+      if (w == from || w == to) continue;
+      // A feature edge is a chord of the input's polyline: it keeps the 4/3 bound, so that it
+      // stays within the approximation bound of the polyline.
+      const double factor = feature(m_.edge_handle(h)) ? std::min(collapse_long_, 4.0 / 3.0) : collapse_long_;
+      if ((pt - m_.point(w)).norm() > factor * std::min(m_.property(target_, to), m_.property(target_, w)))
+        return false;
+    }
   const FH fl = m_.face_handle(h), fr = m_.face_handle(m_.opposite_halfedge_handle(h));
   const double cos_limit = std::cos(60.0 * kPi / 180.0);
   // The star's area-weighted normal: a new face must also face its way (on a bumpy surface a
@@ -500,6 +554,7 @@ void Remesher::collapse(HH h, const Hit& at) {
 
 std::size_t Remesher::collapse_short_edges() {
   std::size_t total = 0;
+  project_collapses_ = false;
   const std::size_t ne = m_.n_edges();
   for (std::size_t i = 0; i < ne; ++i) {
     const EH e(static_cast<int>(i));
@@ -512,6 +567,7 @@ std::size_t Remesher::collapse_short_edges() {
     HH first = h0, second = h1;
     if (role(b) < role(a) || (role(a) == role(b) && m_.valence(b) < m_.valence(a))) std::swap(first, second);
     for (const HH h : {first, second}) {
+      if (!collapse_allowed(h)) continue;
       const Hit at = collapse_point(h);
       if (!collapse_ok(h, at.point)) continue;
       collapse(h, at);
@@ -519,6 +575,7 @@ std::size_t Remesher::collapse_short_edges() {
       break;
     }
   }
+  project_collapses_ = true;
   m_.garbage_collection();
   return total;
 }
@@ -555,6 +612,40 @@ std::size_t Remesher::flip_edges() {
       const int before = da * da + db * db + dc * dc + dd * dd;
       const int after = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
       if (after >= before) continue;
+      if (!m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
+      const int patch = m_.property(patch_, m_.face_handle(h));
+      m_.flip(e);
+      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0))) = patch;
+      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 1))) = patch;
+      --deviation[a.idx()], --deviation[b.idx()], ++deviation[c.idx()], ++deviation[d.idx()];
+      ++flips;
+    }
+    total += flips;
+    if (!flips) break;
+  }
+  return total;
+}
+
+std::size_t Remesher::valence_flips_keeping_angles(double limit) {
+  std::size_t total = 0;
+  std::vector<int> deviation(m_.n_vertices());
+  for (const auto v : m_.vertices()) deviation[v.idx()] = static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
+  for (int sweep = 0; sweep < 10; ++sweep) {
+    std::size_t flips = 0;
+    for (const auto e : m_.edges()) {
+      if (feature(e) || m_.is_boundary(e)) continue;
+      const HH h = m_.halfedge_handle(e, 0), g = m_.halfedge_handle(e, 1);
+      const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+      const VH c = m_.to_vertex_handle(m_.next_halfedge_handle(h));
+      const VH d = m_.to_vertex_handle(m_.next_halfedge_handle(g));
+      const int da = deviation[a.idx()], db = deviation[b.idx()], dc = deviation[c.idx()], dd = deviation[d.idx()];
+      const int before = da * da + db * db + dc * dc + dd * dd;
+      const int after = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
+      if (after >= before) continue;
+      const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c), pd = m_.point(d);
+      const double old_min = std::min(min_angle(pa, pb, pc), min_angle(pb, pa, pd));
+      const double new_min = std::min(min_angle(pa, pd, pc), min_angle(pd, pb, pc));
+      if (new_min < std::min(old_min, limit)) continue;
       if (!m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
       const int patch = m_.property(patch_, m_.face_handle(h));
       m_.flip(e);
@@ -606,6 +697,7 @@ void Remesher::relax(RegularizationMethod method, int iterations, Regularization
   if (!connectivity_) {
     ro.tolerance = o_.tolerance;
     if (o_.progress) ro.progress = [&](int done, int total) { o_.progress(to_string(o_.method), done, total); };
+    ro.cancel = [this] { return cancelled(); };
   }
   RegularizationConstraints c;
   c.role.resize(m_.n_vertices());
@@ -640,8 +732,9 @@ double Remesher::star_min_angle(VH v) const {
   return worst;
 }
 
-void Remesher::quality_pass(RemeshReport& rep) {
-  const double limit = o_.quality_angle_deg * kPi / 180.0;
+void Remesher::quality_pass(RemeshReport& rep, bool moves_only, double limit_deg) {
+  collapse_long_ = kQualityCollapseLong;
+  const double limit = (limit_deg > 0 ? limit_deg : o_.quality_angle_deg) * kPi / 180.0;
   auto face_min = [&](FH f) {
     Vec3 p[3];
     int k = 0;
@@ -654,10 +747,12 @@ void Remesher::quality_pass(RemeshReport& rep) {
     for (const auto f : m_.faces()) fmin[f.idx()] = face_min(f);
   };
   for (int round = 0; round < 10; ++round) {
+    if (cancelled()) return;
     std::size_t changed = 0;
     refresh();
     // Flips that raise the smallest angle of the two faces (never feature edges).
     for (const auto e : m_.edges()) {
+      if (moves_only) break;
       if (feature(e) || m_.is_boundary(e)) continue;
       const HH h = m_.halfedge_handle(e, 0), g = m_.halfedge_handle(e, 1);
       const FH f0 = m_.face_handle(h), f1 = m_.face_handle(g);
@@ -681,14 +776,20 @@ void Remesher::quality_pass(RemeshReport& rep) {
     }
     // Collapses of the shortest edge of a bad face, if the new star is better than the old one.
     for (const auto f : m_.faces()) {
+      if (moves_only) break;
       if (m_.status(f).deleted() || fmin[f.idx()] >= limit) continue;
-      HH shortest;
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto h : m_.fh_range(f)) {
-        const double l = m_.calc_edge_length(h);
-        if (l < best) best = l, shortest = h;
-      }
-      for (const HH h : {shortest, m_.opposite_halfedge_handle(shortest)}) {
+      // Shortest edge first; the others too (next to a feature or boundary the shortest edge is
+      // often the one that may not collapse).
+      std::array<std::pair<double, HH>, 3> sides;
+      int n_sides = 0;
+      for (const auto h : m_.fh_range(f)) sides[n_sides++] = {m_.calc_edge_length(h), h};
+      std::sort(sides.begin(), sides.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      std::array<HH, 6> tries;
+      for (int k = 0; k < 3; ++k)
+        tries[2 * k] = sides[k].second, tries[2 * k + 1] = m_.opposite_halfedge_handle(sides[k].second);
+      for (const HH h : tries) {
+        if (m_.status(f).deleted()) break;
+        if (!collapse_allowed(h)) continue;
         const Hit at = collapse_point(h);
         if (!collapse_ok(h, at.point)) continue;
         const VH from = m_.from_vertex_handle(h), to = m_.to_vertex_handle(h);
@@ -717,12 +818,66 @@ void Remesher::quality_pass(RemeshReport& rep) {
     // Moves of free vertices of bad faces: to the projected centroid of their ring, or to the
     // mean of the apexes that would make each incident face equilateral over its far edge;
     // whichever gives the star the larger smallest angle, if larger than now.
-    std::vector<VH> candidates;
+    std::vector<VH> candidates, sliding;
     std::vector<char> seen(m_.n_vertices(), 0);
     for (const auto f : m_.faces()) {
       if (fmin[f.idx()] >= limit) continue;
-      for (const auto v : m_.fv_range(f))
-        if (!seen[v.idx()] && role(v) == FeatureRole::Free) seen[v.idx()] = 1, candidates.push_back(v);
+      for (const auto v : m_.fv_range(f)) {
+        if (seen[v.idx()]) continue;
+        seen[v.idx()] = 1;
+        if (role(v) == FeatureRole::Free) candidates.push_back(v);
+        if (role(v) == FeatureRole::Slide && m_.property(chain_, v) >= 0) sliding.push_back(v);
+      }
+    }
+    // A sliding vertex of a bad face (bad faces along features and boundaries cannot be flipped
+    // away) moves along its polyline, between its two feature neighbours, if that raises the
+    // smallest angle of its star without turning a face over.
+    for (const VH v : sliding) {
+      VH ends[2];
+      int n_ends = 0;
+      for (const auto h : m_.voh_range(v))
+        if (feature(m_.edge_handle(h)) && n_ends < 3) {
+          if (n_ends < 2) ends[n_ends] = m_.to_vertex_handle(h);
+          ++n_ends;
+        }
+      if (n_ends != 2) continue;
+      const Vec3 old = m_.point(v);
+      std::vector<Vec3> before;
+      for (const auto f : m_.vf_range(v)) {
+        Vec3 p[3];
+        int j = 0;
+        for (const auto w : m_.fv_range(f)) p[j++] = m_.point(w);
+        before.push_back(tri_cross(p[0], p[1], p[2]));
+      }
+      const int chain = m_.property(chain_, v);
+      double best = star_min_angle(v);
+      Vec3 best_point = old;
+      int best_seg = -1;
+      for (const double t : {0.5, 0.35, 0.65, 0.2, 0.8}) {
+        int seg = m_.property(seg_, v);
+        const Vec3 at = closest_on_chain(chain, (1 - t) * m_.point(ends[0]) + t * m_.point(ends[1]), seg);
+        m_.set_point(v, at);
+        const double now = star_min_angle(v);
+        bool same_side = true;
+        int j = 0;
+        for (const auto f : m_.vf_range(v)) {
+          Vec3 p[3];
+          int q = 0;
+          for (const auto w : m_.fv_range(f)) p[q++] = m_.point(w);
+          same_side = same_side && OpenMesh::dot(tri_cross(p[0], p[1], p[2]), before[j++]) > 0;
+        }
+        if (now > best + 1e-9 && same_side) best = now, best_point = at, best_seg = seg;
+        m_.set_point(v, old);
+      }
+      if (best_seg < 0) continue;
+      m_.set_point(v, best_point);
+      m_.property(seg_, v) = best_seg;
+      if (connectivity_) {
+        const Hit hit = closest_anywhere(best_point);
+        if (hit.triangle >= 0) m_.property(target_, v) = hit.sizing;
+      }
+      ++rep.quality_moves;
+      ++changed;
     }
     for (const VH v : candidates) {
       const double old_min = star_min_angle(v);
@@ -847,7 +1002,9 @@ RemeshReport Remesher::run() {
     const Eigen::VectorXd a = vertex_areas(m_);
     return (a.array() - a.mean()).square().sum();
   }();
-  if (!connectivity_) {
+  if (cancelled()) {
+    // Stopped before the first pass: the mesh is the input.
+  } else if (!connectivity_) {
     RegularizationReport r;
     relax(o_.method == RemeshMethod::AR ? RegularizationMethod::AR : RegularizationMethod::LF, iterations, &r);
     if (o_.observer) o_.observer("relax", m_);
@@ -870,10 +1027,13 @@ RemeshReport Remesher::run() {
       RemeshIteration h;
       h.splits = split_long_edges();
       observe("split");
+      if (cancelled()) break;
       h.collapses = collapse_short_edges();
       observe("collapse");
+      if (cancelled()) break;
       h.flips = flip_edges();
       observe("flip");
+      if (cancelled()) break;
       RegularizationReport r;
       relax(method, 1, &r);
       update_targets();
@@ -883,6 +1043,7 @@ RemeshReport Remesher::run() {
       rep.history.push_back(h);
       rep.iterations = it + 1;
       stage(to_string(o_.method), it + 1, iterations);
+      if (cancelled()) break;
       const bool unchanged = h.splits + h.collapses + h.flips == 0;
       const double change = std::abs(h.area_variance - var_prev) / std::max(var_prev, 1e-300);
       var_prev = h.area_variance;
@@ -891,13 +1052,26 @@ RemeshReport Remesher::run() {
         break;
       }
     }
-    if (o_.quality_pass) {
+    if (o_.quality_pass && !cancelled()) {
       stage("quality pass", 0, 1);
       quality_pass(rep);
+      if (o_.valence_pass) {
+        // The quality pass's flips trade valence 6 for angles. Two rounds of valence flips that
+        // keep every angle above min(its old value, kValenceGuardDeg), each followed by vertex
+        // moves for the faces below the quality angle (valences unchanged), then a last quality
+        // pass on the faces below kRepairDeg (valence flips may leave a few just under 25°).
+        for (int round = 0; round < 2 && !cancelled(); ++round) {
+          rep.valence_flips += valence_flips_keeping_angles(kValenceGuardDeg * kPi / 180.0);
+          quality_pass(rep, true);
+        }
+        if (!cancelled()) quality_pass(rep, false, std::min(kRepairDeg, o_.quality_angle_deg));
+      }
       if (o_.observer) o_.observer("quality", m_);
     }
   }
-  rep.stop = rep.converged ? "converged" : "iteration cap";
+  rep.cancelled = cancelled_;
+  if (rep.cancelled) rep.converged = false;
+  rep.stop = rep.cancelled ? "cancelled" : rep.converged ? "converged" : "iteration cap";
   rep.reverted_vertices = reverted_;
   m_.remove_property(target_);
   m_.remove_property(role_);
