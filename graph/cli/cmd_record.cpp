@@ -12,6 +12,7 @@
 #include <future>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -334,8 +335,18 @@ int cmd_record(int argc, char** argv) {
   loop.on_stop_signal([&] { stopping = true; });
   if (link)
     loop.watch_socket(link->socket(), [&](short) {
-      for (const auto& cmd : link->receive())
+      for (const auto& cmd : link->receive()) {
         if (cmd.kind == "stop") stopping = true;
+        // A publisher finished; if its end of stream never reaches us, the stream ends by itself
+        // with the missing messages counted as lost (TopicSubscriber::expect_end).
+        if (cmd.kind != "upstream_ended") continue;
+        std::istringstream is(cmd.arg);
+        std::string topic, instance;
+        std::uint64_t total = 0;
+        if (!(is >> topic >> instance >> total)) continue;
+        for (auto& t : recs)
+          if (t.name == topic) t.sub->expect_end(std::strtoull(instance.c_str(), nullptr, 16), total, 1.0);
+      }
     });
   if (stats_pub) loop.watch_socket(stats_pub->socket(), [&](short) { stats_pub->handle_subscriptions(); });
   if (diag_pub) loop.watch_socket(diag_pub->socket(), [&](short) { diag_pub->handle_subscriptions(); });
@@ -356,7 +367,7 @@ int cmd_record(int argc, char** argv) {
     for (int round = 0; more && round < 64; ++round) {
       more = false;
       for (std::size_t i = 0; i < recs.size(); ++i)
-        if (readable[i] || round > 0) more |= drain(recs[i], 256);
+        if (readable[i] || round > 0 || recs[i].sub->end_expected()) more |= drain(recs[i], 256);
     }
     const auto now = runtime::now_ns();
     if (link && !ready_sent &&

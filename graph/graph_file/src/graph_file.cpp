@@ -153,9 +153,17 @@ class Reader {
   Diagnostics& d_;
 };
 
-const std::vector<std::string> kGraphKeys = {
-    "graph",        "description",    "transport", "tcp_base_port", "startup_timeout", "heartbeat_interval",
-    "stop_timeout", "stats_interval", "hosts",     "nodes"};
+const std::vector<std::string> kGraphKeys = {"graph",
+                                             "description",
+                                             "transport",
+                                             "tcp_base_port",
+                                             "startup_timeout",
+                                             "heartbeat_interval",
+                                             "stop_timeout",
+                                             "drain_timeout",
+                                             "stats_interval",
+                                             "hosts",
+                                             "nodes"};
 const std::vector<std::string> kNodeKeys = {"id",
                                             "executable",
                                             "args",
@@ -461,6 +469,8 @@ GraphSpec parse_graph(const std::string& text, const std::string& path, Diagnost
       g.heartbeat_interval_s = std::max(0.01, *v);
   if (root["stop_timeout"])
     if (auto v = r.duration(root["stop_timeout"], "stop_timeout")) g.stop_timeout_s = *v;
+  if (root["drain_timeout"])
+    if (auto v = r.duration(root["drain_timeout"], "drain_timeout")) g.drain_timeout_s = *v;
   if (root["stats_interval"])
     if (auto v = r.duration(root["stats_interval"], "stats_interval")) g.stats_interval_s = std::max(0.05, *v);
   if (const auto hosts = root["hosts"]) {

@@ -139,6 +139,7 @@ std::string to_yaml(const GraphSpec& g) {
   e << YAML::Key << "startup_timeout" << YAML::Value << g.startup_timeout_s;
   e << YAML::Key << "heartbeat_interval" << YAML::Value << g.heartbeat_interval_s;
   e << YAML::Key << "stop_timeout" << YAML::Value << g.stop_timeout_s;
+  e << YAML::Key << "drain_timeout" << YAML::Value << g.drain_timeout_s;
   e << YAML::Key << "stats_interval" << YAML::Value << g.stats_interval_s;
   if (!g.hosts.empty()) {
     e << YAML::Key << "hosts" << YAML::Value << YAML::BeginMap;
@@ -569,6 +570,7 @@ runtime::NodeConfig node_config(const GraphSpec& graph, const std::string& id, c
       d.error(spec->mark, "node '" + id + "': required input '" + decl.name + "' is not wired in the graph");
   cfg.heartbeat_interval_s = g.heartbeat_interval_s;
   cfg.stats_interval_s = g.stats_interval_s;
+  cfg.drain_timeout_s = g.drain_timeout_s;
   cfg.end_streams_on_exit = spec->restart_policy != RestartPolicy::Always;
   if (d.problems.size() > problems_before) {  // half a configuration is no configuration
     cfg.outputs.clear();

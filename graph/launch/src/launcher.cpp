@@ -56,6 +56,7 @@ struct Child {
   std::int64_t restart_at_ns = 0;
   bool ready = false;
   bool health_killed = false;
+  bool said_bye = false;  // its final heartbeat (sent just before "bye") is in `stats`
   int last_status = 0;
   std::string out_buf, err_buf;
   std::vector<std::uint8_t> stats;  // latest verified Stats buffer
@@ -181,6 +182,7 @@ class Launcher {
     c.last_hb_ns = 0;
     c.ready = false;
     c.health_killed = false;
+    c.said_bye = false;
     say("started " + c.spec->id + " (pid " + std::to_string(c.proc->pid()) + ")" +
         (c.restarts ? " — restart " + std::to_string(c.restarts) + " of " + std::to_string(c.spec->max_restarts) : ""));
   }
@@ -223,7 +225,9 @@ class Launcher {
       if (!c || parts.empty()) continue;
       const std::string kind = parts[0].to_string();
       if (kind != "hb" && c->state != ChildState::Running) continue;
-      if (kind == "hb") {
+      if (kind == "bye") {
+        c->said_bye = true;
+      } else if (kind == "hb") {
         c->last_hb_ns = runtime::now_ns();
         if (parts.size() == 2) {
           const auto* p = static_cast<const std::uint8_t*>(parts[1].data());
@@ -294,6 +298,7 @@ class Launcher {
     if (clean && !wants_restart) {
       say(c.spec->id + " finished (exit code 0)");
       c.state = ChildState::Finished;
+      announce_end(c);
       return;
     }
     if (wants_restart && c.restarts < c.spec->max_restarts) {
@@ -315,6 +320,35 @@ class Launcher {
     if (c.spec->critical) {
       say(c.spec->id + " is critical; stopping the graph");
       stopping_ = true;
+    }
+  }
+
+  // A node that finished normally has sent the end of each stream and waited for its subscribers
+  // to read it, up to the graph's drain_timeout. One that did not (too far behind, or the end never
+  // reached it) learns here how many messages the stream had, so its input ends by itself with the
+  // missing ones counted (docs/runtime.md). The counts come from the node's final heartbeat.
+  void announce_end(Child& c) {
+    for (int i = 0; i < 60 && !c.said_bye; ++i) {  // the final heartbeat and "bye" may still be in flight
+      handle_control();
+      if (!c.said_bye) ::usleep(5000);
+    }
+    if (c.stats.empty()) return;
+    const auto* s = flatbuffers::GetRoot<msgs::Stats>(c.stats.data());
+    if (!s->topics()) return;
+    char instance[17];
+    std::snprintf(instance, sizeof instance, "%016llx", static_cast<unsigned long long>(s->instance()));
+    for (const auto* t : *s->topics()) {
+      if (t->direction() != msgs::TopicDirection::Output || !t->topic()) continue;
+      const std::string topic = t->topic()->str();
+      const std::string arg = topic + " " + instance + " " + std::to_string(t->messages());
+      for (auto& other : children_) {
+        if (other->state != ChildState::Running || !other->proc) continue;
+        for (const auto& in : other->spec->inputs)
+          if (in.from == topic) {
+            send(*other, "upstream_ended", arg);
+            break;
+          }
+      }
     }
   }
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "fires/msgs/schema.hpp"
 #include "fires/runtime/clock.hpp"
@@ -25,6 +26,11 @@ namespace fires::runtime {
 namespace {
 constexpr std::size_t kLargeMessage = 64 * 1024;
 constexpr int kQueueBatch = 256;
+// A stop by signal or launcher stops the whole graph: its ends of stream wait only this long for
+// subscribers (the launcher kills what is left after the graph's stop_timeout anyway).
+constexpr double kStopDrainS = 0.25;
+// After the launcher announced an upstream's final count, a silent input ends after this long.
+constexpr double kAnnouncedEndQuietS = 1.0;
 }  // namespace
 
 namespace detail {
@@ -107,6 +113,9 @@ struct Node::Impl {
   bool ready_reported = false;
   bool started = false;
   bool stopping = false;
+  /// The stop came from a signal, the launcher or request_stop (not from the node's own work).
+  bool stop_requested = false;
+  int announced_end_timer = 0;
   int exit_code = 0;
   std::int64_t last_wait_log = 0;
 
@@ -143,6 +152,12 @@ struct Node::Impl {
   /// Accounting, diagnostics and control events; true when `ev` is data to dispatch.
   bool handle_event(InputPort& in, runtime::Event& ev);
   void drain_input(InputPort& in);
+  /// While finishing: reads and discards an input, so its end of stream is still acknowledged
+  /// (two nodes finishing together on a cycle must not wait for each other).
+  void discard_input(InputPort& in);
+  /// The launcher's "upstream_ended TOPIC INSTANCE MESSAGES" (see TopicSubscriber::expect_end).
+  void upstream_ended(const std::string& arg);
+  void end_streams();
   void finish();
 };
 
@@ -302,7 +317,10 @@ void Node::Impl::watch_sockets() {
   for (auto& o : outputs) loop.watch_socket(o->pub->socket(), [p = o.get()](short) { p->pub->handle_subscriptions(); });
   for (auto& in : inputs)
     loop.watch_socket(in->sub->socket(), [this, p = in.get()](short) {
-      if (!stopping) drain_input(*p);
+      if (!stopping)
+        drain_input(*p);
+      else
+        discard_input(*p);
     });
 }
 
@@ -342,11 +360,40 @@ void Node::Impl::send_control(const char* kind, const std::uint8_t* data, std::s
 
 void Node::Impl::handle_control() {
   for (const auto& c : control->receive()) {
-    if (c.kind == "start")
+    if (c.kind == "start") {
       start(std::strtoll(c.arg.c_str(), nullptr, 10));
-    else if (c.kind == "stop")
+    } else if (c.kind == "stop") {
+      stop_requested = true;
       stop(0);
+    } else if (c.kind == "upstream_ended") {
+      upstream_ended(c.arg);
+    }
   }
+}
+
+void Node::Impl::upstream_ended(const std::string& arg) {
+  std::istringstream is(arg);
+  std::string topic, instance_hex;
+  std::uint64_t total = 0;
+  if (!(is >> topic >> instance_hex >> total)) {
+    logger->warn("ignoring a malformed upstream_ended notice from the launcher: '{}'", arg);
+    return;
+  }
+  const auto instance = std::strtoull(instance_hex.c_str(), nullptr, 16);
+  bool any = false;
+  for (auto& in : inputs)
+    if (in->spec.topic == topic && !(in->sub->ended() && in->sub->publisher_instance() == instance)) {
+      logger->debug("input '{}': {} finished after {} message(s)", in->name, topic, total);
+      in->sub->expect_end(instance, total, kAnnouncedEndQuietS);
+      any = true;
+    }
+  // A silent socket never wakes the loop: look at such inputs a few times a second.
+  if (any && !announced_end_timer)
+    announced_end_timer = loop.every(0.1, [this] {
+      if (stopping) return;
+      for (auto& in : inputs)
+        if (in->sub->end_expected()) drain_input(*in);
+    });
 }
 
 void Node::Impl::build_stats(flatbuffers::FlatBufferBuilder& b) {
@@ -463,7 +510,13 @@ bool Node::Impl::handle_event(InputPort& in, runtime::Event& ev) {
     case runtime::EventKind::Data: return true;
     case runtime::EventKind::Welcome: logger->debug("input '{}' connected to {}", in.name, in.spec.topic); break;
     case runtime::EventKind::EndOfStream: {
-      logger->info("input '{}': end of stream from {}", in.name, in.spec.topic);
+      if (ev.announced)
+        logger->info(
+            "input '{}': {} finished after {} message(s) without its end of stream reaching this node; "
+            "the input ends here",
+            in.name, in.spec.topic, ev.publisher_seq);
+      else
+        logger->info("input '{}': end of stream from {}", in.name, in.spec.topic);
       bool all = true;
       for (const auto& i : inputs) all &= i->sub->ended();
       if (all) {
@@ -523,6 +576,64 @@ void Node::Impl::drain_input(InputPort& in) {
   }
 }
 
+void Node::Impl::discard_input(InputPort& in) {
+  for (int i = 0; i < kQueueBatch; ++i)
+    if (!in.sub->receive()) break;
+}
+
+// The end of every stream, then the wait until every subscriber has read it (docs/runtime.md): a
+// normal finish waits up to the graph's drain_timeout, a requested stop only kStopDrainS. The loop
+// keeps serving control (a stop shortens the wait), signals and subscriptions, and heartbeats.
+void Node::Impl::end_streams() {
+  std::vector<detail::OutputPort*> open;
+  for (auto& o : outputs)
+    if (!o->internal) open.push_back(o.get());
+  if (open.empty()) return;
+  std::vector<char> sent(open.size(), 0);
+  const auto t0 = now_ns();
+  auto next_hb = t0 + s_to_ns(cfg.heartbeat_interval_s);
+  // Repeats of an end not yet acknowledged, 10 ms apart at first, then up to 0.5 s (ZeroMQ drops
+  // it silently for a subscriber whose queue overflowed; TopicPublisher::send_end_of_stream).
+  std::vector<std::int64_t> next_send(open.size(), t0), interval(open.size(), 10'000'000);
+  for (;;) {
+    bool done = true;
+    const auto now_send = now_ns();
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      auto& pub = *open[i]->pub;
+      pub.handle_subscriptions();
+      if ((!sent[i] || pub.unacknowledged() > 0) && now_send >= next_send[i]) {
+        const bool ok = pub.send_end_of_stream();
+        sent[i] = sent[i] || ok;
+        if (ok) interval[i] = std::min<std::int64_t>(interval[i] * 2, 500'000'000);
+        next_send[i] = now_send + (ok ? interval[i] : 2'000'000);
+      }
+      done = done && sent[i] && pub.unacknowledged() == 0;
+    }
+    if (done) return;
+    const auto now = now_ns();
+    const double limit = stop_requested ? std::min(kStopDrainS, cfg.drain_timeout_s) : cfg.drain_timeout_s;
+    if (now - t0 >= s_to_ns(limit)) break;
+    if (now >= next_hb) {
+      heartbeat();
+      next_hb = now + s_to_ns(cfg.heartbeat_interval_s);
+    }
+    loop.run_once(0.005);
+  }
+  const double waited = ns_to_s(now_ns() - t0);
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    auto& pub = *open[i]->pub;
+    if (sent[i] && pub.unacknowledged() == 0) continue;
+    const std::string what =
+        sent[i] ? std::to_string(pub.unacknowledged()) + " subscriber(s) had not read the end of stream"
+                : std::string("a subscriber's queue stayed full, so the end of stream was not sent");
+    (stop_requested ? logger->debug("output '{}': {} after {:.2f} s", open[i]->name, what, waited)
+                    : logger->warn("output '{}': {} after {:.2f} s (drain_timeout); they count what they miss once "
+                                   "the launcher tells them this node's final count",
+                                   open[i]->name, what, waited));
+    pub.set_linger(0);  // what is still queued is counted as lost downstream
+  }
+}
+
 // Stop callbacks, end of stream on every output, the final statistics and "bye" to the launcher.
 void Node::Impl::finish() {
   for (auto& cb : stop_cbs) {
@@ -533,9 +644,7 @@ void Node::Impl::finish() {
       exit_code = 1;
     }
   }
-  if (exit_code == 0 && cfg.end_streams_on_exit)
-    for (auto& o : outputs)
-      if (!o->internal) o->pub->send_end_of_stream();
+  if (exit_code == 0 && cfg.end_streams_on_exit) end_streams();
   heartbeat();  // so the launcher's summary counts every message
   const std::string code = std::to_string(exit_code);
   send_control("bye", reinterpret_cast<const std::uint8_t*>(code.data()), code.size());
@@ -552,10 +661,14 @@ int Node::run() {
   for (const auto& in : s.inputs) any_timeout |= in->spec.timeout_s > 0;
   if (any_timeout) every(0.05, [&s] { s.check_input_timeouts(); });
   s.loop.on_wake([&s] {
-    if (const int code = s.requested_exit.load(); code >= 0) s.stop(code);
+    if (const int code = s.requested_exit.load(); code >= 0) {
+      s.stop_requested = true;
+      s.stop(code);
+    }
   });
   s.loop.on_stop_signal([&s] {
     s.logger->debug("signal received, stopping");
+    s.stop_requested = true;
     s.stop(0);
   });
 

@@ -1,5 +1,6 @@
 #include "fires/runtime/wire.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -10,6 +11,8 @@ namespace fires::runtime {
 namespace {
 constexpr char kTokenPrefix[] = "\x01w/";
 constexpr std::size_t kTokenPrefixLen = 3;
+// Acknowledgement of an end of stream: kAckPrefix + (token without its prefix) + "/" + hex(instance).
+constexpr char kAckPrefix[] = "\x01a/";
 
 std::string hex(std::uint64_t v) {
   char buf[17];
@@ -87,11 +90,54 @@ bool TopicSubscriber::note_instance(std::uint64_t instance) {
   instance_ = instance;
   have_seq_ = false;
   ended_ = false;
+  if (end_expected_ && instance != end_instance_) end_expected_ = false;  // a newer instance speaks
   if (restarted) ++restarts;
   return restarted;
 }
 
+void TopicSubscriber::expect_end(std::uint64_t instance, std::uint64_t total, double quiet_s) {
+  if (ended_ && instance == instance_) return;
+  end_expected_ = true;
+  end_instance_ = instance;
+  end_total_ = total;
+  end_noted_ns_ = now_ns();
+  end_quiet_ns_ = s_to_ns(quiet_s);
+}
+
+std::optional<Event> TopicSubscriber::expected_end_if_due() {
+  if (!end_expected_) return std::nullopt;
+  if (ended_ && instance_ == end_instance_) {
+    end_expected_ = false;
+    return std::nullopt;
+  }
+  const bool same = instance_ == end_instance_;
+  const bool complete = same && have_seq_ && next_seq_ >= end_total_;
+  if (!complete && now_ns() - std::max(last_receive_ns_, end_noted_ns_) < end_quiet_ns_) return std::nullopt;
+  Event e;
+  e.kind = EventKind::EndOfStream;
+  e.publisher_seq = end_total_;
+  e.announced = true;
+  e.upstream_restarted = note_instance(end_instance_);
+  // Nothing of an instance never heard from arrived; else what is missing after the last received.
+  const std::uint64_t got = same && have_seq_ ? next_seq_ : 0;
+  if (end_total_ > got) {
+    e.gap = end_total_ - got;
+    drops += e.gap;
+  }
+  end_expected_ = false;
+  ended_ = true;
+  return e;
+}
+
 std::optional<Event> TopicSubscriber::receive() {
+  for (;;) {
+    bool skipped = false;
+    auto e = receive_one(skipped);
+    if (!skipped) return e;
+  }
+}
+
+std::optional<Event> TopicSubscriber::receive_one(bool& skipped) {
   zmq::message_t frames[3];
   std::size_t n = 0;
   bool more = true;
@@ -99,7 +145,8 @@ std::optional<Event> TopicSubscriber::receive() {
   while (more) {
     zmq::message_t m;
     const auto r = socket_.recv(m, n == 0 ? zmq::recv_flags::dontwait : zmq::recv_flags::none);
-    if (!r) return std::nullopt;  // nothing pending (only possible for the first frame)
+    if (!r) return expected_end_if_due();  // nothing pending (only possible for the first frame)
+    if (n == 0) last_receive_ns_ = now_ns();
     more = m.more();
     if (n < 3) frames[n] = std::move(m);
     ++n;
@@ -112,7 +159,10 @@ std::optional<Event> TopicSubscriber::receive() {
   if (total == 2) {
     std::vector<std::uint64_t> copy;
     if (first.size() >= kTokenPrefixLen && first.compare(0, kTokenPrefixLen, kTokenPrefix) == 0) {
-      if (first != token_) return std::nullopt;  // another subscriber's greeting (a prefix match)
+      if (first != token_) {  // another subscriber's greeting (a prefix match)
+        skipped = true;
+        return std::nullopt;
+      }
       const auto* w = verified_root<msgs::Welcome>(frames[1], copy);
       if (!w || !w->topic() || !w->type_name() || !w->publisher()) return reject("corrupt welcome on '" + topic_ + "'");
       Event e;
@@ -137,6 +187,10 @@ std::optional<Event> TopicSubscriber::receive() {
     if (first != topic_) return reject("message for topic '" + std::string(first) + "' arrived on '" + topic_ + "'");
     const auto* eos = verified_root<msgs::EndOfStream>(frames[1], copy);
     if (!eos) return reject("corrupt end-of-stream on '" + topic_ + "'");
+    if (ended_ && eos->instance() == instance_) {  // the publisher repeats it until it is acknowledged
+      skipped = true;
+      return std::nullopt;
+    }
     Event e;
     e.kind = EventKind::EndOfStream;
     e.publisher_seq = eos->messages();
@@ -146,6 +200,10 @@ std::optional<Event> TopicSubscriber::receive() {
       drops += e.gap;
     }
     ended_ = true;
+    end_expected_ = false;
+    // Tell the publisher this subscriber has read its whole stream (it waits for that on exit).
+    socket_.set(zmq::sockopt::subscribe,
+                std::string(kAckPrefix) + token_.substr(kTokenPrefixLen) + "/" + hex(eos->instance()));
     return e;
   }
 
@@ -230,6 +288,12 @@ bool TopicPublisher::handle_subscriptions() {
     const auto* p = static_cast<const char*>(m.data());
     const bool subscribe = p[0] == 1;
     const std::string body(p + 1, m.size() - 1);
+    if (subscribe && body.compare(0, kTokenPrefixLen, kAckPrefix) == 0) {
+      const auto slash = body.rfind('/');
+      if (slash != std::string::npos && slash > kTokenPrefixLen && body.substr(slash + 1) == hex(instance_))
+        acknowledged_.insert(kTokenPrefix + body.substr(kTokenPrefixLen, slash - kTokenPrefixLen));
+      continue;
+    }
     if (body.size() < kTokenPrefixLen || body.compare(0, kTokenPrefixLen, kTokenPrefix) != 0) continue;
     if (subscribe) {
       if (tokens_.insert(body).second) {
@@ -239,6 +303,7 @@ bool TopicPublisher::handle_subscriptions() {
       greet(body);  // also on a repeated subscription: the subscriber may have reconnected
     } else if (tokens_.erase(body)) {
       attached_.erase(attached_.find(token_owner(body)));
+      acknowledged_.erase(body);
       changed = true;
     }
   }
@@ -249,8 +314,15 @@ void TopicPublisher::greet(const std::string& token) {
   flatbuffers::FlatBufferBuilder fbb(256);
   fbb.Finish(
       msgs::CreateWelcomeDirect(fbb, topic_.c_str(), type_name_.c_str(), hash_, origin_.c_str(), instance_, seq_));
-  socket_.send(zmq::buffer(token), zmq::send_flags::sndmore);
+  // Never blocks: after the end of stream the socket refuses rather than drops (xpub_nodrop).
+  if (!socket_.send(zmq::buffer(token), zmq::send_flags::sndmore | zmq::send_flags::dontwait)) return;
   socket_.send(zmq::buffer(fbb.GetBufferPointer(), fbb.GetSize()), zmq::send_flags::dontwait);
+}
+
+std::size_t TopicPublisher::unacknowledged() const {
+  std::size_t n = 0;
+  for (const auto& t : tokens_) n += acknowledged_.count(t) ? 0 : 1;
+  return n;
 }
 
 bool TopicPublisher::all_expected_attached() const {
@@ -285,11 +357,15 @@ void TopicPublisher::send_copy(const std::uint8_t* data, std::size_t size, std::
   send(zmq::message_t(data, size), source_ns);
 }
 
-void TopicPublisher::send_end_of_stream() {
+bool TopicPublisher::send_end_of_stream() {
+  // With xpub_nodrop the socket answers EAGAIN instead of dropping when a subscriber's queue is
+  // at the high-water mark; the first frame decides for the whole message.
+  socket_.set(zmq::sockopt::xpub_nodrop, 1);
   flatbuffers::FlatBufferBuilder fbb(128);
   fbb.Finish(msgs::CreateEndOfStreamDirect(fbb, topic_.c_str(), instance_, seq_));
-  socket_.send(zmq::buffer(topic_), zmq::send_flags::sndmore);
+  if (!socket_.send(zmq::buffer(topic_), zmq::send_flags::sndmore | zmq::send_flags::dontwait)) return false;
   socket_.send(zmq::buffer(fbb.GetBufferPointer(), fbb.GetSize()), zmq::send_flags::dontwait);
+  return true;
 }
 
 }  // namespace fires::runtime

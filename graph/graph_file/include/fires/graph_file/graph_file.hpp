@@ -130,6 +130,8 @@ struct GraphSpec {
   double startup_timeout_s = 15.0;
   double heartbeat_interval_s = 0.25;
   double stop_timeout_s = 1.5;
+  /// A node finishing normally waits this long for its subscribers to read its streams' end.
+  double drain_timeout_s = 10.0;
   double stats_interval_s = 1.0;
   std::vector<NodeSpec> nodes;
   std::map<std::string, HostSpec> hosts;

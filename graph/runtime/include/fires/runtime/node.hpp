@@ -21,7 +21,9 @@
 // Lifecycle: ready (every input greeted by its publisher, every output has every subscriber
 // the graph wires to it) → the launcher sends start when the whole graph is ready → on_start
 // callbacks run (sources begin emitting there) → ... → stop (signal, launcher, node.stop() or
-// all inputs ended) → on_stop callbacks → end-of-stream on every output → exit code.
+// all inputs ended) → on_stop callbacks → end-of-stream on every output, and after a normal
+// finish a wait (up to the graph's drain_timeout) until every subscriber has read it
+// (docs/runtime.md) → exit code.
 #pragma once
 
 #include <cstdint>

@@ -56,6 +56,9 @@ struct NodeConfig {
   std::vector<OutputConfig> outputs;
   double heartbeat_interval_s = 0.25;
   double stats_interval_s = 1.0;
+  /// A normal finish waits this long for every subscriber to read the end of its streams (a stop
+  /// by signal or launcher waits briefly); docs/runtime.md.
+  double drain_timeout_s = 10.0;
   /// Announce the end of every stream on a clean exit (false for nodes restarted always: their
   /// subscribers wait for the next instance instead).
   bool end_streams_on_exit = true;

@@ -6,6 +6,14 @@
 // subscriber with [0x01 "w/" token][Welcome] (the subscriber subscribes to its own token, so
 // only it receives the greeting) and ends a clean stream with [topic][EndOfStream].
 //
+// End of stream under backpressure (docs/runtime.md): data is dropped at the high-water mark
+// (the receiver counts the sequence gap), but the end of stream is not — it waits for room behind
+// the last data message. A subscriber that reads it subscribes to an acknowledgement token
+// [0x01 "a/" token "/" publisher instance], which reaches the publisher on the subscription
+// channel: the publisher knows when every subscriber has read its whole stream. If one never
+// does, the launcher tells it the publisher's final count (expect_end) and the stream ends with
+// the missing messages counted. The end is repeated until acknowledged (see send_end_of_stream).
+//
 // The greeting solves ZeroMQ's slow-joiner problem: the publisher learns exactly which expected
 // subscribers are attached (their tokens arrive as subscriptions), and a subscriber knows its
 // connection is live when its Welcome arrives. Sources start only when all of them are.
@@ -61,6 +69,9 @@ struct Event {
   std::string reason;
   /// Welcome: the publisher's next sequence number; EndOfStream: the messages it sent in total.
   std::uint64_t publisher_seq = 0;
+  /// EndOfStream: made by the subscriber from the launcher's announcement (expect_end), because
+  /// the publisher's own end of stream did not arrive.
+  bool announced = false;
 };
 
 /// Subscriber side of one topic.
@@ -86,6 +97,16 @@ class TopicSubscriber {
   /// Receives and classifies one pending message without blocking; nullopt when none.
   std::optional<Event> receive();
 
+  /// The publisher `instance` finished normally after sending `total` messages (the launcher's
+  /// word, from the publisher's final statistics). If the stream's own end never arrives,
+  /// receive() ends it: at once when every message up to `total` arrived, else once the socket
+  /// has given nothing for `quiet_s`; the missing messages are the end's gap (counted in drops).
+  /// Ignored when that instance's stream already ended.
+  void expect_end(std::uint64_t instance, std::uint64_t total, double quiet_s);
+  /// An expected end (expect_end) is still to come: call receive() now and then even when the
+  /// socket is silent.
+  bool end_expected() const { return end_expected_; }
+
   bool welcomed() const { return welcomed_; }
   bool ended() const { return ended_; }
   std::uint64_t publisher_instance() const { return instance_; }
@@ -99,7 +120,11 @@ class TopicSubscriber {
 
  private:
   Event reject(std::string reason);
+  /// One message; `skipped` when it was one to pass over (another's greeting, a repeated end).
+  std::optional<Event> receive_one(bool& skipped);
   bool note_instance(std::uint64_t instance);
+  /// The end announced by expect_end, when it is due.
+  std::optional<Event> expected_end_if_due();
 
   std::string topic_;
   std::string expected_type_;
@@ -112,6 +137,10 @@ class TopicSubscriber {
   std::uint64_t instance_ = 0;
   std::uint64_t next_seq_ = 0;
   bool have_seq_ = false;
+  std::int64_t last_receive_ns_ = 0;
+  bool end_expected_ = false;
+  std::uint64_t end_instance_ = 0, end_total_ = 0;
+  std::int64_t end_noted_ns_ = 0, end_quiet_ns_ = 0;
 };
 
 /// Publisher side of one topic.
@@ -136,8 +165,16 @@ class TopicPublisher {
   void send(zmq::message_t&& payload, std::int64_t source_ns);
   /// Copies the bytes into a message and sends it.
   void send_copy(const std::uint8_t* data, std::size_t size, std::int64_t source_ns);
-  /// Announces the clean end of the stream.
-  void send_end_of_stream();
+  /// Queues the clean end of the stream behind everything sent before it; false (nothing sent)
+  /// while a subscriber's queue is at the high-water mark. ZeroMQ still drops it silently for a
+  /// subscriber whose queue overflowed and has not drained below half since (it skips such queues
+  /// without refusing), so a publisher repeats it until every subscriber acknowledges it
+  /// (unacknowledged() == 0); subscribers pass over the repeats.
+  bool send_end_of_stream();
+  /// Attached subscribers that have not acknowledged reading this publisher's end of stream.
+  std::size_t unacknowledged() const;
+  /// How long closing the socket may wait to hand over what is still queued, milliseconds.
+  void set_linger(int ms) { socket_.set(zmq::sockopt::linger, ms); }
 
   bool all_expected_attached() const;
   /// Expected subscribers not attached yet.
@@ -162,6 +199,7 @@ class TopicPublisher {
   std::vector<std::string> expected_;
   std::multiset<std::string> attached_;  // "node/input" of attached subscribers (tokens)
   std::set<std::string> tokens_;
+  std::set<std::string> acknowledged_;  // tokens whose subscriber read the end of stream
   zmq::socket_t socket_;
   std::uint64_t seq_ = 0;
   flatbuffers::FlatBufferBuilder env_builder_{256};
