@@ -36,9 +36,9 @@ TEST_CASE("a failing node is restarted with exponential backoff, then given up")
   const std::string out = launch.output();
   CAPTURE(out);
   // Growing delays, capped by restart_delay_max.
-  const auto p1 = out.find("relay exited with code 1; restarting in 0.20 s (restart 1 of 3)");
-  const auto p2 = out.find("relay exited with code 1; restarting in 0.40 s (restart 2 of 3)");
-  const auto p3 = out.find("relay exited with code 1; restarting in 0.50 s (restart 3 of 3)");
+  const auto p1 = out.find("relay exited with code 1; restarting in 0.20 s (restart 1 of 3 within 60.00 s)");
+  const auto p2 = out.find("relay exited with code 1; restarting in 0.40 s (restart 2 of 3 within 60.00 s)");
+  const auto p3 = out.find("relay exited with code 1; restarting in 0.50 s (restart 3 of 3 within 60.00 s)");
   REQUIRE(p1 != std::string::npos);
   REQUIRE(p2 != std::string::npos);
   REQUIRE(p3 != std::string::npos);
@@ -67,9 +67,8 @@ TEST_CASE("a hung node is killed by the health check and restarted") {
   CHECK(out.find("fault injection: hanging after 40 messages") != std::string::npos);
   std::regex killed(R"(relay: no heartbeat for 1\.[0-9]+ s; killing it)");
   CHECK(std::distance(std::sregex_iterator(out.begin(), out.end(), killed), std::sregex_iterator()) == 2);
-  CHECK(out.find(
-            "relay was killed by the health check (no heartbeat for 1.00 s); restarting in 0.10 s (restart 1 of 1)") !=
-        std::string::npos);
+  CHECK(out.find("relay was killed by the health check (no heartbeat for 1.00 s); restarting in 0.10 s (restart 1 of 1 "
+                 "within 60.00 s)") != std::string::npos);
   const auto pids = test::launcher_pids(out);
   CHECK(pids.at("relay").size() == 2);
   CHECK(test::pid_alive(pids.at("counter").back()));

@@ -6,3 +6,6 @@ target_link_libraries(fires-test-slow-sink PRIVATE fires_runtime fires_graph_fil
 fires_doctest(test_end_of_stream SOURCES test_end_of_stream.cpp LIBS fires_runtime fires_graph_file
               nlohmann_json::nlohmann_json TIMEOUT 120)
 add_dependencies(test_end_of_stream fires fires-demo-counter fires-test-slow-sink)
+
+fires_doctest(test_restart_rate SOURCES test_restart_rate.cpp LIBS fires_runtime fires_graph_file TIMEOUT 120)
+add_dependencies(test_restart_rate fires fires-demo-counter fires-demo-relay fires-demo-sink)

@@ -172,6 +172,7 @@ const std::vector<std::string> kNodeKeys = {"id",
                                             "outputs",
                                             "restart_policy",
                                             "max_restarts",
+                                            "restart_window",
                                             "restart_delay",
                                             "restart_delay_max",
                                             "health_check_timeout",
@@ -317,6 +318,8 @@ void parse_node(Reader& r, Diagnostics& d, const YAML::Node& n, GraphSpec& g) {
       node.restart_policy = *p;
   if (n["max_restarts"])
     if (auto v = r.integer(n["max_restarts"], what + " max_restarts", 0, 1'000'000)) node.max_restarts = *v;
+  if (n["restart_window"])
+    if (auto v = r.duration(n["restart_window"], what + " restart_window")) node.restart_window_s = *v;
   if (n["restart_delay"])
     if (auto v = r.duration(n["restart_delay"], what + " restart_delay")) node.restart_delay_s = *v;
   if (n["restart_delay_max"])

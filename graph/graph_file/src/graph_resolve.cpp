@@ -187,6 +187,7 @@ std::string to_yaml(const GraphSpec& g) {
     }
     e << YAML::Key << "restart_policy" << YAML::Value << to_string(n.restart_policy);
     e << YAML::Key << "max_restarts" << YAML::Value << n.max_restarts;
+    e << YAML::Key << "restart_window" << YAML::Value << n.restart_window_s;
     e << YAML::Key << "restart_delay" << YAML::Value << n.restart_delay_s;
     e << YAML::Key << "restart_delay_max" << YAML::Value << n.restart_delay_max_s;
     e << YAML::Key << "health_check_timeout" << YAML::Value << n.health_check_timeout_s;

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <deque>
 #include <map>
 #include <memory>
 
@@ -50,7 +51,8 @@ struct Child {
   const graph_file::NodeSpec* spec = nullptr;
   std::unique_ptr<Subprocess> proc;
   ChildState state = ChildState::Running;
-  int restarts = 0;
+  int restarts = 0;                     // over the whole launch (the summary's count)
+  std::deque<std::int64_t> restart_ns;  // restarts within the node's restart_window
   std::int64_t spawn_ns = 0;
   std::int64_t last_hb_ns = 0;
   std::int64_t restart_at_ns = 0;
@@ -184,7 +186,7 @@ class Launcher {
     c.health_killed = false;
     c.said_bye = false;
     say("started " + c.spec->id + " (pid " + std::to_string(c.proc->pid()) + ")" +
-        (c.restarts ? " — restart " + std::to_string(c.restarts) + " of " + std::to_string(c.spec->max_restarts) : ""));
+        (c.restarts ? " — restart " + std::to_string(c.restarts) : ""));
   }
 
   Child* find(const std::string& id) {
@@ -301,20 +303,28 @@ class Launcher {
       announce_end(c);
       return;
     }
-    if (wants_restart && c.restarts < c.spec->max_restarts) {
-      const double delay = std::min(c.spec->restart_delay_max_s, c.spec->restart_delay_s * std::pow(2.0, c.restarts));
+    // The limit is a rate: only the restarts of the last restart_window count, for the limit and
+    // for the backoff, so a long run survives occasional faults and a crash loop still gives up.
+    const auto now = runtime::now_ns();
+    const auto window = runtime::s_to_ns(c.spec->restart_window_s);
+    while (!c.restart_ns.empty() && now - c.restart_ns.front() > window) c.restart_ns.pop_front();
+    const int recent = static_cast<int>(c.restart_ns.size());
+    if (wants_restart && recent < c.spec->max_restarts) {
+      const double delay = std::min(c.spec->restart_delay_max_s, c.spec->restart_delay_s * std::pow(2.0, recent));
       ++c.restarts;
+      c.restart_ns.push_back(now);
       c.state = ChildState::RestartPending;
-      c.restart_at_ns = runtime::now_ns() + runtime::s_to_ns(delay);
-      say(c.spec->id + " " + why + "; restarting in " + fmt_s(delay) + " s (restart " + std::to_string(c.restarts) +
-          " of " + std::to_string(c.spec->max_restarts) + ")");
+      c.restart_at_ns = now + runtime::s_to_ns(delay);
+      say(c.spec->id + " " + why + "; restarting in " + fmt_s(delay) + " s (restart " + std::to_string(recent + 1) +
+          " of " + std::to_string(c.spec->max_restarts) + " within " + fmt_s(c.spec->restart_window_s) + " s)");
       return;
     }
     c.state = ChildState::Failed;
     failed_for_good_ = true;
     exit_code_ = 1;
     if (wants_restart)
-      say("giving up on " + c.spec->id + " after " + std::to_string(c.restarts) + " restart(s): it " + why);
+      say("giving up on " + c.spec->id + " after " + std::to_string(recent) + " restart(s) within " +
+          fmt_s(c.spec->restart_window_s) + " s: it " + why);
     else
       say(c.spec->id + " " + why + " (restart_policy: " + graph_file::to_string(policy) + ")");
     if (c.spec->critical) {

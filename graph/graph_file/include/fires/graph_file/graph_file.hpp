@@ -94,7 +94,10 @@ struct NodeSpec {
   std::vector<InputSpec> inputs;
   std::vector<OutputSpec> outputs;
   RestartPolicy restart_policy = RestartPolicy::OnFailure;
-  int max_restarts = 3;
+  /// Restarts allowed within any restart_window_s; one more fault in the window and the launcher
+  /// gives up on the node (a rate, as systemd's start limits, so hours-long runs survive faults).
+  int max_restarts = 5;
+  double restart_window_s = 60.0;
   double restart_delay_s = 0.5;
   double restart_delay_max_s = 10.0;
   /// Kill and restart a node whose heartbeats stop for this long, seconds; 0 = no check.
