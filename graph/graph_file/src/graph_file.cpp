@@ -153,9 +153,17 @@ class Reader {
   Diagnostics& d_;
 };
 
-const std::vector<std::string> kGraphKeys = {
-    "graph",        "description",    "transport", "tcp_base_port", "startup_timeout", "heartbeat_interval",
-    "stop_timeout", "stats_interval", "hosts",     "nodes"};
+const std::vector<std::string> kGraphKeys = {"graph",
+                                             "description",
+                                             "transport",
+                                             "tcp_base_port",
+                                             "startup_timeout",
+                                             "heartbeat_interval",
+                                             "stop_timeout",
+                                             "drain_timeout",
+                                             "stats_interval",
+                                             "hosts",
+                                             "nodes"};
 const std::vector<std::string> kNodeKeys = {"id",
                                             "executable",
                                             "args",
@@ -164,6 +172,7 @@ const std::vector<std::string> kNodeKeys = {"id",
                                             "outputs",
                                             "restart_policy",
                                             "max_restarts",
+                                            "restart_window",
                                             "restart_delay",
                                             "restart_delay_max",
                                             "health_check_timeout",
@@ -309,6 +318,8 @@ void parse_node(Reader& r, Diagnostics& d, const YAML::Node& n, GraphSpec& g) {
       node.restart_policy = *p;
   if (n["max_restarts"])
     if (auto v = r.integer(n["max_restarts"], what + " max_restarts", 0, 1'000'000)) node.max_restarts = *v;
+  if (n["restart_window"])
+    if (auto v = r.duration(n["restart_window"], what + " restart_window")) node.restart_window_s = *v;
   if (n["restart_delay"])
     if (auto v = r.duration(n["restart_delay"], what + " restart_delay")) node.restart_delay_s = *v;
   if (n["restart_delay_max"])
@@ -461,6 +472,8 @@ GraphSpec parse_graph(const std::string& text, const std::string& path, Diagnost
       g.heartbeat_interval_s = std::max(0.01, *v);
   if (root["stop_timeout"])
     if (auto v = r.duration(root["stop_timeout"], "stop_timeout")) g.stop_timeout_s = *v;
+  if (root["drain_timeout"])
+    if (auto v = r.duration(root["drain_timeout"], "drain_timeout")) g.drain_timeout_s = *v;
   if (root["stats_interval"])
     if (auto v = r.duration(root["stats_interval"], "stats_interval")) g.stats_interval_s = std::max(0.05, *v);
   if (const auto hosts = root["hosts"]) {

@@ -139,6 +139,7 @@ std::string to_yaml(const GraphSpec& g) {
   e << YAML::Key << "startup_timeout" << YAML::Value << g.startup_timeout_s;
   e << YAML::Key << "heartbeat_interval" << YAML::Value << g.heartbeat_interval_s;
   e << YAML::Key << "stop_timeout" << YAML::Value << g.stop_timeout_s;
+  e << YAML::Key << "drain_timeout" << YAML::Value << g.drain_timeout_s;
   e << YAML::Key << "stats_interval" << YAML::Value << g.stats_interval_s;
   if (!g.hosts.empty()) {
     e << YAML::Key << "hosts" << YAML::Value << YAML::BeginMap;
@@ -186,6 +187,7 @@ std::string to_yaml(const GraphSpec& g) {
     }
     e << YAML::Key << "restart_policy" << YAML::Value << to_string(n.restart_policy);
     e << YAML::Key << "max_restarts" << YAML::Value << n.max_restarts;
+    e << YAML::Key << "restart_window" << YAML::Value << n.restart_window_s;
     e << YAML::Key << "restart_delay" << YAML::Value << n.restart_delay_s;
     e << YAML::Key << "restart_delay_max" << YAML::Value << n.restart_delay_max_s;
     e << YAML::Key << "health_check_timeout" << YAML::Value << n.health_check_timeout_s;
@@ -569,6 +571,7 @@ runtime::NodeConfig node_config(const GraphSpec& graph, const std::string& id, c
       d.error(spec->mark, "node '" + id + "': required input '" + decl.name + "' is not wired in the graph");
   cfg.heartbeat_interval_s = g.heartbeat_interval_s;
   cfg.stats_interval_s = g.stats_interval_s;
+  cfg.drain_timeout_s = g.drain_timeout_s;
   cfg.end_streams_on_exit = spec->restart_policy != RestartPolicy::Always;
   if (d.problems.size() > problems_before) {  // half a configuration is no configuration
     cfg.outputs.clear();

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <deque>
 #include <map>
 #include <memory>
 
@@ -50,12 +51,14 @@ struct Child {
   const graph_file::NodeSpec* spec = nullptr;
   std::unique_ptr<Subprocess> proc;
   ChildState state = ChildState::Running;
-  int restarts = 0;
+  int restarts = 0;                     // over the whole launch (the summary's count)
+  std::deque<std::int64_t> restart_ns;  // restarts within the node's restart_window
   std::int64_t spawn_ns = 0;
   std::int64_t last_hb_ns = 0;
   std::int64_t restart_at_ns = 0;
   bool ready = false;
   bool health_killed = false;
+  bool said_bye = false;  // its final heartbeat (sent just before "bye") is in `stats`
   int last_status = 0;
   std::string out_buf, err_buf;
   std::vector<std::uint8_t> stats;  // latest verified Stats buffer
@@ -181,8 +184,9 @@ class Launcher {
     c.last_hb_ns = 0;
     c.ready = false;
     c.health_killed = false;
+    c.said_bye = false;
     say("started " + c.spec->id + " (pid " + std::to_string(c.proc->pid()) + ")" +
-        (c.restarts ? " — restart " + std::to_string(c.restarts) + " of " + std::to_string(c.spec->max_restarts) : ""));
+        (c.restarts ? " — restart " + std::to_string(c.restarts) : ""));
   }
 
   Child* find(const std::string& id) {
@@ -223,7 +227,9 @@ class Launcher {
       if (!c || parts.empty()) continue;
       const std::string kind = parts[0].to_string();
       if (kind != "hb" && c->state != ChildState::Running) continue;
-      if (kind == "hb") {
+      if (kind == "bye") {
+        c->said_bye = true;
+      } else if (kind == "hb") {
         c->last_hb_ns = runtime::now_ns();
         if (parts.size() == 2) {
           const auto* p = static_cast<const std::uint8_t*>(parts[1].data());
@@ -294,27 +300,65 @@ class Launcher {
     if (clean && !wants_restart) {
       say(c.spec->id + " finished (exit code 0)");
       c.state = ChildState::Finished;
+      announce_end(c);
       return;
     }
-    if (wants_restart && c.restarts < c.spec->max_restarts) {
-      const double delay = std::min(c.spec->restart_delay_max_s, c.spec->restart_delay_s * std::pow(2.0, c.restarts));
+    // The limit is a rate: only the restarts of the last restart_window count, for the limit and
+    // for the backoff, so a long run survives occasional faults and a crash loop still gives up.
+    const auto now = runtime::now_ns();
+    const auto window = runtime::s_to_ns(c.spec->restart_window_s);
+    while (!c.restart_ns.empty() && now - c.restart_ns.front() > window) c.restart_ns.pop_front();
+    const int recent = static_cast<int>(c.restart_ns.size());
+    if (wants_restart && recent < c.spec->max_restarts) {
+      const double delay = std::min(c.spec->restart_delay_max_s, c.spec->restart_delay_s * std::pow(2.0, recent));
       ++c.restarts;
+      c.restart_ns.push_back(now);
       c.state = ChildState::RestartPending;
-      c.restart_at_ns = runtime::now_ns() + runtime::s_to_ns(delay);
-      say(c.spec->id + " " + why + "; restarting in " + fmt_s(delay) + " s (restart " + std::to_string(c.restarts) +
-          " of " + std::to_string(c.spec->max_restarts) + ")");
+      c.restart_at_ns = now + runtime::s_to_ns(delay);
+      say(c.spec->id + " " + why + "; restarting in " + fmt_s(delay) + " s (restart " + std::to_string(recent + 1) +
+          " of " + std::to_string(c.spec->max_restarts) + " within " + fmt_s(c.spec->restart_window_s) + " s)");
       return;
     }
     c.state = ChildState::Failed;
     failed_for_good_ = true;
     exit_code_ = 1;
     if (wants_restart)
-      say("giving up on " + c.spec->id + " after " + std::to_string(c.restarts) + " restart(s): it " + why);
+      say("giving up on " + c.spec->id + " after " + std::to_string(recent) + " restart(s) within " +
+          fmt_s(c.spec->restart_window_s) + " s: it " + why);
     else
       say(c.spec->id + " " + why + " (restart_policy: " + graph_file::to_string(policy) + ")");
     if (c.spec->critical) {
       say(c.spec->id + " is critical; stopping the graph");
       stopping_ = true;
+    }
+  }
+
+  // A node that finished normally has sent the end of each stream and waited for its subscribers
+  // to read it, up to the graph's drain_timeout. One that did not (too far behind, or the end never
+  // reached it) learns here how many messages the stream had, so its input ends by itself with the
+  // missing ones counted (docs/runtime.md). The counts come from the node's final heartbeat.
+  void announce_end(Child& c) {
+    for (int i = 0; i < 60 && !c.said_bye; ++i) {  // the final heartbeat and "bye" may still be in flight
+      handle_control();
+      if (!c.said_bye) ::usleep(5000);
+    }
+    if (c.stats.empty()) return;
+    const auto* s = flatbuffers::GetRoot<msgs::Stats>(c.stats.data());
+    if (!s->topics()) return;
+    char instance[17];
+    std::snprintf(instance, sizeof instance, "%016llx", static_cast<unsigned long long>(s->instance()));
+    for (const auto* t : *s->topics()) {
+      if (t->direction() != msgs::TopicDirection::Output || !t->topic()) continue;
+      const std::string topic = t->topic()->str();
+      const std::string arg = topic + " " + instance + " " + std::to_string(t->messages());
+      for (auto& other : children_) {
+        if (other->state != ChildState::Running || !other->proc) continue;
+        for (const auto& in : other->spec->inputs)
+          if (in.from == topic) {
+            send(*other, "upstream_ended", arg);
+            break;
+          }
+      }
     }
   }
 

@@ -94,7 +94,10 @@ struct NodeSpec {
   std::vector<InputSpec> inputs;
   std::vector<OutputSpec> outputs;
   RestartPolicy restart_policy = RestartPolicy::OnFailure;
-  int max_restarts = 3;
+  /// Restarts allowed within any restart_window_s; one more fault in the window and the launcher
+  /// gives up on the node (a rate, as systemd's start limits, so hours-long runs survive faults).
+  int max_restarts = 5;
+  double restart_window_s = 60.0;
   double restart_delay_s = 0.5;
   double restart_delay_max_s = 10.0;
   /// Kill and restart a node whose heartbeats stop for this long, seconds; 0 = no check.
@@ -130,6 +133,8 @@ struct GraphSpec {
   double startup_timeout_s = 15.0;
   double heartbeat_interval_s = 0.25;
   double stop_timeout_s = 1.5;
+  /// A node finishing normally waits this long for its subscribers to read its streams' end.
+  double drain_timeout_s = 10.0;
   double stats_interval_s = 1.0;
   std::vector<NodeSpec> nodes;
   std::map<std::string, HostSpec> hosts;
