@@ -15,6 +15,9 @@ fires_doctest(test_pen_contract SOURCES test_pen_contract.cpp LIBS fires_runtime
   LABELS pen)
 add_dependencies(test_pen_contract fires fires-pen-sim fires-pen-driver fires-test-pose-player fires-curve-smoother
   fires-iss-editor fires-test-sketch-observer)
+# The pen plays in real time: a stall of a few hundred ms from a concurrent heavy test (seen at -j2)
+# bunches button packets and breaks a stroke, so it runs alone.
+set_tests_properties(test_pen_contract PROPERTIES RUN_SERIAL TRUE)
 
 # config/sim-sketch.yaml launched whole with a scripted pen motion (test_sim_sketch).
 set(sim_sketch_bins fires fires-pen-sim fires-pen-driver fires-camera-capture fires-blob-detector fires-stereo-matcher
