@@ -121,7 +121,7 @@ TEST_CASE("renderer panel -> Command -> fires-iss-editor: tool, select_near, set
   auto cursor = reader.read({t_commands->id, t_network->id, t_diag->id}, 0, INT64_MAX);
   for (recording::MessageView v; cursor.next(v);) {
     if (v.topic == t_commands->id)
-      commands.push_back(*flatbuffers::GetRoot<m::Command>(v.payload.data())->UnPack());
+      flatbuffers::GetRoot<m::Command>(v.payload.data())->UnPackTo(&commands.emplace_back());
     else if (v.topic == t_network->id)
       networks.push_back(network_state(*flatbuffers::GetRoot<m::PolylineMesh>(v.payload.data())));
     else {
