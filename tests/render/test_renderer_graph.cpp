@@ -16,6 +16,7 @@
 
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
+#include "snapshot_view.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/test/process.hpp"
 #include "fires/test/support.hpp"
@@ -74,18 +75,6 @@ json last_json_line(const std::string& text) {
     end = begin;
   }
   return json::object();
-}
-
-render::ViewParams view_of(const json& j) {
-  render::ViewParams v;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) {
-      v.view(i, k) = j["view"][i][k].get<double>();
-      v.projection(i, k) = j["projection"][i][k].get<double>();
-    }
-  v.width = j["width"];
-  v.height = j["height"];
-  return v;
 }
 
 }  // namespace
@@ -195,7 +184,7 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
     fs::copy_file(fs::path(out) / "final.png", fs::path(keep) / "renderer-replay.png",
                   fs::copy_options::overwrite_existing);
   const render::Image im = render::read_png((fs::path(out) / "final.png").string());
-  const render::ViewParams v = view_of(shot);
+  const render::ViewParams v = test::snapshot_view(shot);
   const auto& box = shot["status_box"];
   for (const auto& l : lines) {
     if (l["type"] != "curve") continue;

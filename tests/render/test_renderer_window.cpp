@@ -20,6 +20,7 @@
 
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
+#include "snapshot_view.hpp"
 #include "fires/test/process.hpp"
 #include "fires/test/support.hpp"
 
@@ -70,18 +71,6 @@ bool wait_window(const std::string& display, double timeout_s) {
   return false;
 }
 
-render::ViewParams view_of(const json& j) {
-  render::ViewParams v;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) {
-      v.view(i, k) = j["view"][i][k].get<double>();
-      v.projection(i, k) = j["projection"][i][k].get<double>();
-    }
-  v.width = j["width"];
-  v.height = j["height"];
-  return v;
-}
-
 // The window's final frame shows the scene: checks on final.png and final.json in `out`.
 void check_final_frame(const std::string& out) {
   REQUIRE(fs::exists(fs::path(out) / "final.png"));
@@ -92,7 +81,7 @@ void check_final_frame(const std::string& out) {
   const render::Image im = render::read_png((fs::path(out) / "final.png").string());
   CHECK(im.width == shot["width"].get<int>());
   CHECK(im.height == shot["height"].get<int>());
-  const render::ViewParams v = view_of(shot);
+  const render::ViewParams v = test::snapshot_view(shot);
   const auto at = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d px = v.project(p);
     return im.rgb(static_cast<int>(px.x()), static_cast<int>(px.y()));
