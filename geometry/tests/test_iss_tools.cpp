@@ -1,7 +1,8 @@
 // The ISS tools through the session (§5): each rule violation of Fig. 5.1 with its diagnostic and
 // the session byte-identical, delete, sharpness, mirror (symmetric to 1e-9), holes (Fig. 5.3 b
-// and d), a handle (Fig. 5.5: genus 1), a skinned tube (Fig. 5.6) and its dihedral limit, gluing
-// two separate surfaces, the OBJ export. The invariants are checked after every operation.
+// and d), a handle (Fig. 5.5: genus 1; also on a skinned tube with small holes), a skinned tube
+// (Fig. 5.6) and its dihedral limit, gluing two separate surfaces, the OBJ export. The invariants
+// are checked after every operation.
 #include <doctest/doctest.h>
 
 #include <set>
@@ -313,4 +314,78 @@ TEST_CASE("skinning 3 profiles + 2 spines gives a tube (2 borders, chi 0); profi
   bad.input.spines = {CurveInput(spine(0.05)), CurveInput(spine(-0.05))};
   const auto out = must_reject(s2, bad, rules::kSkin);
   CHECK(out.text.find("90 degrees") != std::string::npos);
+}
+
+TEST_CASE("a handle on a skinned tube: holes on its near half, small holes glued along the handle") {
+  // A cylinder of radius 36 mm skinned from 3 profiles (z ≈ 8, 52, 100 mm) and 2 spines along
+  // y = ∓r: every face is a half cylinder, and the +x and −x halves of a band project onto nearly
+  // the same rectangle of their least-squares planes, so "inside in the projection" alone puts a
+  // hole on the +x side in either face. The holes (radius 10 mm ≈ ε_int) have radials ending on them a few
+  // millimetres from where the gluing curves start; the gluing curves must still meet the network
+  // once at each end.
+  const double r = 0.036, hole_r = 0.010, hc = 0.050, R = 0.021, tube = 0.007;
+  auto on_cylinder = [&](double theta, double z) { return Vector3d(r * std::cos(theta), r * std::sin(theta), z); };
+  // The first profile is tilted (1.5 mm higher on the +x side), so the −x face is the deeper one in
+  // the projection: depth alone would cut the first hole in the wrong face.
+  auto profile = [&](double z, double tilt = 0.0) {
+    Points p;
+    for (int i = 0; i < 400; ++i) {
+      const double th = -M_PI / 2 + 2 * M_PI * i / 400;
+      p.push_back(on_cylinder(th, z + tilt * std::cos(th)));
+    }
+    p.push_back(p.front());
+    return p;
+  };
+  auto spine = [&](double theta) {
+    Points p;
+    for (int i = 0; i <= 100; ++i) p.push_back(on_cylinder(theta, 0.003 + 0.102 * i / 100));
+    return p;
+  };
+  IssSession s;
+  SkinOp skin;
+  skin.input.profiles = {CurveInput(profile(0.008, 0.0015)), CurveInput(profile(0.052)), CurveInput(profile(0.100))};
+  skin.input.spines = {CurveInput(spine(-M_PI / 2)), CurveInput(spine(M_PI / 2))};
+  must_apply(s, skin);
+  REQUIRE(s.network().stats().faces == 4);
+  auto hole = [&](double z) {
+    Points p;
+    for (int i = 0; i < 200; ++i) {
+      const double a = 2 * M_PI * i / 200;
+      p.push_back(on_cylinder(-hole_r * std::cos(a) / r, z + hole_r * std::sin(a)));
+    }
+    p.push_back(p.front());
+    return p;
+  };
+  for (const double z : {hc - R, hc + R}) {
+    const auto out = run(s, HoleOp{CurveInput(hole(z)), std::nullopt});
+    REQUIRE_MESSAGE(out.applied, out.text);
+    // The hole is cut in the +x face it lies on: its four radials stay on the +x half.
+    const auto& m = s.network();
+    for (EdgeIndex e = 0; e < m.n_edges(); ++e)
+      for (const auto& p : m.edge_polyline(e).points)
+        if (std::abs(p.z() - z) < hole_r && std::abs(p.y()) < hole_r) CHECK(p.x() > 0);
+  }
+  CHECK(s.network().stats().boundary_loops == 4);
+  // C1 along the handle's front (y = −7 mm), C2 along its back, from hole border to hole border;
+  // the handle's centre circle is centred on the wall and meets it at the holes' centres.
+  auto gluing = [&](double side) {
+    std::vector<Vector3d> c{on_cylinder(side * hole_r / r, hc - R)};
+    for (int d = -78; d <= 78; d += 6) {
+      const double phi = d * M_PI / 180;
+      c.push_back({r + R * std::cos(phi), side * tube, hc + R * std::sin(phi)});
+    }
+    c.push_back(on_cylinder(side * hole_r / r, hc + R));
+    return path(c);
+  };
+  GlueOp glue;
+  glue.input.c1 = CurveInput(gluing(-1));
+  glue.input.c2 = CurveInput(gluing(1));
+  glue.input.halves = {on_cylinder(0, hc - R + hole_r), on_cylinder(0, hc + R - hole_r)};  // the inner half
+  must_apply(s, glue);
+  const auto st = s.network().stats();
+  CHECK(st.boundary_loops == 2);
+  CHECK(st.euler_characteristic == -2);
+  CHECK(st.consistently_oriented);
+  CHECK(st.components == 1);
+  CHECK((2 - st.euler_characteristic - static_cast<long>(st.boundary_loops)) / 2 == 1);  // genus 1
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <set>
 
 #include "network_edit.hpp"
@@ -38,8 +39,36 @@ Ends gluing_curve(const PolylineMesh& m, const CurveInput& in, const char* name,
   Ends r;
   r.curve = detail::prepare_curve(in.points, in.closed.value_or(false), tol);
   if (r.curve.closed) throw IssRejection(rules::kGlue, std::string("gluing curve ") + name + " must be open.");
-  const auto xs = detail::find_crossings(m, r.curve.points, false, tol, snap);
+  auto xs = detail::find_crossings(m, r.curve.points, false, tol, snap);
   const std::size_t n = r.curve.points.size();
+  // Where the curve starts (ends) on a border, every polyline within ε_int of its first (last) point
+  // gives a contact run there: the neighbouring pieces of the same border, and curves that end on it
+  // nearby (a hole's radials; a hole of radius ≈ ε_int has them within a few millimetres). They
+  // are one meeting: its crossing is the run's nearest border crossing (then the nearest at all).
+  if (xs.size() > 2) {
+    const auto loops = m.boundary_loops();
+    auto end_meeting = [&](bool at_start) {
+      std::optional<Crossing> best;
+      bool best_border = false;
+      for (const auto& x : xs) {
+        if (at_start ? x.first != 0 : x.last != n - 1) continue;
+        const bool border = loop_of(m, loops, x) >= 0;
+        if (!best || (border && !best_border) || (border == best_border && x.distance < best->distance))
+          best = x, best_border = border;
+      }
+      return best;
+    };
+    const auto s = end_meeting(true), e = end_meeting(false);
+    const bool spans =
+        std::any_of(xs.begin(), xs.end(), [&](const Crossing& x) { return x.first == 0 && x.last == n - 1; });
+    if (s && e && !spans) {
+      std::vector<Crossing> kept{*s};
+      for (const auto& x : xs)
+        if (x.first != 0 && x.last != n - 1) kept.push_back(x);
+      kept.push_back(*e);
+      xs = std::move(kept);
+    }
+  }
   if (xs.empty() || xs.front().first != 0)
     throw IssRejection(rules::kOffNetwork, std::string("gluing curve ") + name + " starts " +
                                                mm(detail::distance_to_network(m, r.curve.points.front())) +

@@ -52,11 +52,31 @@ HoleResult hole_in_face(const PolylineMesh& mesh, const detail::PreparedCurve& c
   // The face the hole lies in.
   Points closed_loop = loop;
   closed_loop.push_back(loop.front());
+  // "Inside" is decided in the projection onto each face's plane, so the far side of a closed
+  // surface contains the hole as well (the two halves of a skinned tube project onto the same
+  // rectangle). Among the faces that contain it, the one the curve lies on: the least mean distance
+  // of the hole's points to the face's Coons patch; then the deepest.
   FaceIndex face = kNoIndex;
-  double depth = -1e300;
+  double best_distance = 1e300, depth = -1e300;
+  const std::size_t stride = std::max<std::size_t>(1, loop.size() / 16);
   for (FaceIndex f = 0; f < m.n_faces(); ++f) {
     const auto k = detail::classify_piece(m, f, closed_loop, tol);
-    if (k.inside && k.median_depth > depth) face = f, depth = k.median_depth;
+    if (!k.inside) continue;
+    const QuadFace qf = quad_face(m, f);
+    double distance = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < loop.size(); i += stride, ++n) {
+      const Eigen::Vector2d uv = qf.patch.closest_parameters(loop[i]);
+      distance += (qf.patch.evaluate(uv.x(), uv.y()) - loop[i]).norm();
+    }
+    distance /= static_cast<double>(n);
+    // Patches within the curve noise of each other are told apart by depth, as before.
+    const bool nearer = distance < best_distance - tol.intersect;
+    const bool as_near = std::abs(distance - best_distance) <= tol.intersect;
+    if (nearer || (as_near && k.median_depth > depth)) {
+      face = f, depth = k.median_depth;
+      best_distance = std::min(best_distance, distance);
+    }
   }
   if (face == kNoIndex)
     throw IssRejection(rules::kHole,
