@@ -160,8 +160,13 @@ std::vector<Vector3d> aimed_path(const TruthShape& truth, const SessionStroke& s
   }
   dense.push_back(truth.closest_point(w.back()));
   const ArcPath a = ArcPath::of(dense);
-  require(a.length() > 10 * step, "stroke '" + st.name + "': the path is shorter than " + std::to_string(10 * step) +
-                                      " m (needs two distinct waypoints)");
+  if (st.tap)
+    require(a.length() >= 0.005 && a.length() <= 0.01,
+            "stroke '" + st.name + "': a tap is 5 mm to 1 cm long (docs/interaction.md §1), this one " +
+                std::to_string(a.length()) + " m");
+  else
+    require(a.length() > 10 * step, "stroke '" + st.name + "': the path is shorter than " + std::to_string(10 * step) +
+                                        " m (needs two distinct waypoints)");
   const int n = std::max(2, static_cast<int>(std::ceil(a.length() / step)));
   std::vector<Vector3d> out;
   for (int i = 0; i <= n; ++i) out.push_back(a.at(a.length() * i / n));
@@ -216,6 +221,41 @@ ButtonPress button_for(PenAction a) {
     case PenAction::MarkSharp: return {2, false};
   }
   return {};
+}
+
+const char* pen_tool_name(PenTool t) {
+  switch (t) {
+    case PenTool::Draw: return "draw";
+    case PenTool::Insert: return "insert";
+    case PenTool::Hole: return "hole";
+    case PenTool::Glue: return "glue";
+    case PenTool::Skin: return "skin";
+    case PenTool::Mirror: return "mirror";
+    case PenTool::Align: return "align";
+    case PenTool::Delete: return "delete";
+    case PenTool::Sharpness: return "sharpness";
+    case PenTool::Select: return "select";
+    case PenTool::Navigate: return "navigate";
+  }
+  return "?";
+}
+
+PenTool next_pen_tool(PenTool t, bool forward) {
+  constexpr int kCycle = 10;  // Insert .. Navigate; Draw is outside the cycle
+  const int i = static_cast<int>(t) - 1;
+  const int j = t == PenTool::Draw ? (forward ? 0 : kCycle - 1) : (i + (forward ? 1 : kCycle - 1)) % kCycle;
+  return static_cast<PenTool>(j + 1);
+}
+
+std::vector<PenAction> tool_presses(PenTool from, PenTool to) {
+  std::vector<PenAction> out;
+  if (from == to || to == PenTool::Draw) return out;
+  int forward = 0, backward = 0;
+  for (PenTool t = from; t != to; t = next_pen_tool(t, true)) ++forward;
+  for (PenTool t = from; t != to; t = next_pen_tool(t, false)) ++backward;
+  const bool fwd = forward * 0.35 <= backward * 0.9;
+  out.assign(static_cast<std::size_t>(fwd ? forward : backward), fwd ? PenAction::NextTool : PenAction::PrevTool);
+  return out;
 }
 
 Vector3d Tremor::at(double t) const {
@@ -311,9 +351,14 @@ CompiledSession compile_session(const Session& s) {
     return hold_s;
   };
 
+  PenTool tool = PenTool::Draw;  // the pen driver's, as its presses change it
+  auto track = [&tool](PenAction a) {
+    if (a == PenAction::NextTool || a == PenAction::PrevTool) tool = next_pen_tool(tool, a == PenAction::NextTool);
+  };
   hold(s.lead_in);
   for (const auto& st : s.strokes) {
     CompiledStroke cs;
+    cs.tap = st.tap;
     cs.true_curve = aimed_path(*s.truth, st, 0.001);
     const ArcPath aimed = ArcPath::of(cs.true_curve);
     cs.aimed_start = cs.true_curve.front();
@@ -326,8 +371,10 @@ CompiledSession compile_session(const Session& s) {
         uniform(rng, h.end_offset[0], h.end_offset[1]) * random_tangent(s.truth->normal(cs.aimed_end), rng);
     auto truth = s.truth;
     const double L = aimed.length();
-    auto on_path = [aimed, off_s, off_e, blend, L, truth](double x) {
+    const bool tap = st.tap;
+    auto on_path = [aimed, off_s, off_e, blend, L, truth, tap](double x) {
       const Vector3d p = aimed.at(x);
+      if (tap) return truth->closest_point(p + off_s);  // a flick is placed as a whole
       const double ws = 1 - min_jerk(x / blend), we = min_jerk((x - (L - blend)) / blend);
       const Vector3d q = p + ws * off_s + we * off_e;
       // Back onto the surface; the offset is tangential, so this only removes its curvature error.
@@ -340,10 +387,14 @@ CompiledSession compile_session(const Session& s) {
     move(above, std::clamp((above - cur).norm() / 0.25, 0.6, 2.0), 0.5 * h.lift);
     double hover_t = t;
     hold(h.hover);
-    for (const auto a : st.before) {
+    std::vector<PenAction> presses = st.tool ? tool_presses(tool, *st.tool) : std::vector<PenAction>{};
+    presses.insert(presses.end(), st.before.begin(), st.before.end());
+    for (const auto a : presses) {
       hover_t += click(a, hover_t) + 0.2;
+      track(a);
       if (hover_t > t) hold(hover_t - t);
     }
+    cs.tool = tool;
     move(cs.start, 0.35, 0.0);
     hold(h.dwell);
     buttons = 1;
@@ -366,7 +417,7 @@ CompiledSession compile_session(const Session& s) {
     // Retreat along the axis; after-presses happen while retreating/hovering.
     double after_t = t + 0.1;
     move(cur + h.lift * lift_dir(cur), 0.35, 0.0);
-    for (const auto a : st.after) after_t += click(a, after_t) + 0.2;
+    for (const auto a : st.after) after_t += click(a, after_t) + 0.2, track(a);
     if (after_t > t) hold(after_t - t);
     out.strokes.push_back(std::move(cs));
   }

@@ -56,11 +56,46 @@ struct Ctx : fires::yaml::FileContext {
   }
 };
 
+std::shared_ptr<const TruthShape> parse_bottle(const Ctx& c, const YAML::Node& o) {
+  c.keys(o, "object", {"shape", "center", "axis", "profile", "enclosed_heights", "handle"});
+  for (const char* k : {"center", "profile", "enclosed_heights"})
+    if (!o[k]) c.fail(o, std::string("bottle needs '") + k + "'");
+  BottleSpec b;
+  b.base = c.vec(o["center"], "center");
+  if (o["axis"]) b.axis = c.vec(o["axis"], "axis");
+  const auto prof = o["profile"];
+  if (!prof.IsSequence() || prof.size() < 2) c.fail(prof, "profile must be a list of ≥ 2 [height, radius] knots");
+  for (const auto& k : prof) {
+    if (!k.IsSequence() || k.size() != 2) c.fail(k, "a profile knot is [height, radius]");
+    b.profile.push_back({c.num(k[0], "profile height"), c.num(k[1], "profile radius")});
+  }
+  const auto eh = c.pair(o["enclosed_heights"], "enclosed_heights");
+  b.enclosed_heights = {eh[0], eh[1]};
+  if (const auto hd = o["handle"]) {
+    c.keys(hd, "handle", {"direction", "height", "offset", "radius", "tube_radius"});
+    for (const char* k : {"height", "offset", "radius", "tube_radius"})
+      if (!hd[k]) c.fail(hd, std::string("handle needs '") + k + "'");
+    b.handle = true;
+    if (hd["direction"]) b.handle_direction = c.vec(hd["direction"], "direction");
+    b.handle_height = c.num(hd["height"], "height");
+    b.handle_offset = c.num(hd["offset"], "offset");
+    b.handle_radius = c.num(hd["radius"], "radius");
+    b.tube_radius = c.num(hd["tube_radius"], "tube_radius");
+  }
+  try {
+    return make_bottle(b);
+  } catch (const std::invalid_argument& e) {
+    c.fail(o, e.what());
+  }
+}
+
 std::shared_ptr<const TruthShape> parse_object(const Ctx& c, const YAML::Node& o) {
-  c.keys(o, "object", {"shape", "center", "half_extents", "radius", "enclosed_normal", "enclosed_offset"});
-  if (!o["shape"]) c.fail(o, "object needs 'shape' (rounded_box)");
+  if (!o.IsMap()) c.fail(o, "object must be a mapping");
+  if (!o["shape"]) c.fail(o, "object needs 'shape' (rounded_box or bottle)");
   const std::string shape = c.str(o["shape"], "shape");
-  if (shape != "rounded_box") c.fail(o["shape"], "unknown object shape '" + shape + "' (known: rounded_box)");
+  if (shape == "bottle") return parse_bottle(c, o);
+  if (shape != "rounded_box") c.fail(o["shape"], "unknown object shape '" + shape + "' (known: rounded_box, bottle)");
+  c.keys(o, "object", {"shape", "center", "half_extents", "radius", "enclosed_normal", "enclosed_offset"});
   for (const char* k : {"center", "half_extents", "radius", "enclosed_normal"})
     if (!o[k]) c.fail(o, std::string("rounded_box needs '") + k + "'");
   try {
@@ -133,7 +168,7 @@ Session Session::parse_yaml(const std::string& text, const std::string& name) {
   if (!strokes || !strokes.IsSequence() || strokes.size() == 0)
     c.fail(root, "a session file needs a list of 'strokes'");
   for (const auto& n : strokes) {
-    c.keys(n, "a stroke", {"name", "closed", "through", "before", "during", "after"});
+    c.keys(n, "a stroke", {"name", "closed", "through", "before", "during", "after", "tool", "tap"});
     SessionStroke st;
     st.name = n["name"] ? c.str(n["name"], "name") : "stroke " + std::to_string(s.strokes.size() + 1);
     if (n["closed"]) {
@@ -149,6 +184,24 @@ Session Session::parse_yaml(const std::string& text, const std::string& name) {
     st.before = c.actions(n["before"], "before");
     st.during = c.actions(n["during"], "during");
     st.after = c.actions(n["after"], "after");
+    if (n["tool"]) {
+      const std::string t = c.str(n["tool"], "tool");
+      for (int k = static_cast<int>(PenTool::Insert); k <= static_cast<int>(PenTool::Navigate); ++k)
+        if (t == pen_tool_name(static_cast<PenTool>(k))) st.tool = static_cast<PenTool>(k);
+      if (!st.tool)
+        c.fail(n["tool"], "unknown tool '" + t +
+                              "' (docs/interaction.md: insert, hole, glue, skin, mirror, align, delete, sharpness, "
+                              "select, navigate)");
+    }
+    if (n["tap"]) {
+      try {
+        st.tap = n["tap"].as<bool>();
+      } catch (const YAML::Exception&) {
+        c.fail(n["tap"], "tap must be true or false");
+      }
+      if (st.tap && (st.closed || !st.during.empty()))
+        c.fail(n["tap"], "a tap is a short open flick: no 'closed', no 'during' actions");
+    }
     s.strokes.push_back(std::move(st));
   }
   if (static_cast<int>(s.strokes.size()) != s.stroke_budget)

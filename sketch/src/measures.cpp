@@ -141,17 +141,70 @@ SurfaceTopology surface_topology(const geometry::ControlMesh& m) {
 }
 
 TrueCurvesNetwork network_from_true_curves(const motion::Session& session, const motion::CompiledSession& compiled) {
-  geometry::iss::IssSession iss;
+  namespace iss = geometry::iss;
+  iss::IssSession net;
   TrueCurvesNetwork out;
+  // What the editor's multi-stroke tools collect (docs/interaction.md §4), fed with the true curves.
+  motion::PenTool collecting = motion::PenTool::Draw;
+  std::vector<iss::CurveInput> profiles, spines, glue_curves;
+  std::vector<Eigen::Vector3d> picks;
+  auto clear = [&] { profiles.clear(), spines.clear(), glue_curves.clear(), picks.clear(); };
+  auto apply = [&](const iss::Operation& op, const std::string& stroke) {
+    const auto r = net.apply(op);
+    if (!r.applied) out.rejected.push_back("stroke '" + stroke + "': " + r.rule + ": " + r.text);
+  };
   for (std::size_t i = 0; i < compiled.strokes.size() && i < session.strokes.size(); ++i) {
     const auto& st = session.strokes[i];
+    const auto& cs = compiled.strokes[i];
     const bool sharp = std::find(st.during.begin(), st.during.end(), motion::PenAction::MarkSharp) != st.during.end();
-    geometry::iss::InsertOp op;
-    op.curve = geometry::iss::CurveInput(compiled.strokes[i].true_curve, sharp);
-    const auto r = iss.apply(op);
-    if (!r.applied) out.rejected.push_back("stroke '" + st.name + "': " + r.rule + ": " + r.text);
+    const iss::CurveInput curve(cs.true_curve, sharp);
+    if (cs.tool != collecting) clear(), collecting = cs.tool;
+    switch (cs.tool) {
+      case motion::PenTool::Draw:
+      case motion::PenTool::Insert:
+        if (!cs.tap) apply(iss::InsertOp{curve, std::nullopt}, st.name);
+        break;
+      case motion::PenTool::Hole:
+        if (!cs.tap) apply(iss::HoleOp{curve, std::nullopt}, st.name);
+        break;
+      case motion::PenTool::Skin:
+        if (st.closed) {
+          if (!spines.empty()) clear();  // a profile after a spine starts again, as the editor does
+          profiles.push_back(curve);
+        } else if (!cs.tap && profiles.size() >= 2) {
+          spines.push_back(curve);
+          if (spines.size() == 2) {
+            iss::SkinOp op;
+            op.input.profiles = profiles;
+            op.input.spines = {spines[0], spines[1]};
+            apply(op, st.name);
+            clear();
+          }
+        }
+        break;
+      case motion::PenTool::Glue:
+        if (!cs.tap) {
+          if (glue_curves.size() < 2) glue_curves.push_back(curve);
+        } else if (glue_curves.size() == 2) {
+          Eigen::Vector3d c = Eigen::Vector3d::Zero();  // a tap picks at its centroid
+          for (const auto& p : cs.true_curve) c += p;
+          picks.push_back(c / static_cast<double>(cs.true_curve.size()));
+          if (picks.size() == 2) {
+            iss::GlueOp op;
+            op.input.c1 = glue_curves[0];
+            op.input.c2 = glue_curves[1];
+            op.input.halves = {picks[0], picks[1]};
+            apply(op, st.name);
+            clear();
+          }
+        }
+        break;
+      default:
+        out.rejected.push_back("stroke '" + st.name + "': tool " + motion::pen_tool_name(cs.tool) +
+                               " is not replayed on the true curves");
+    }
   }
-  out.network = iss.network();
+  out.network = net.network();
   return out;
 }
 

@@ -1,7 +1,8 @@
 // Session measures: summaries, distances to the analytic truth (exact on the truth itself, the
 // offset on an offset copy), topology of quad surfaces (disk, torus), the charger's true curves
-// building a complete network whose reconstruction lies on the object, and the release → surface
-// → snapshot matching.
+// building a complete network whose reconstruction lies on the object, the bottle's true curves
+// replayed through skin, hole and glue into a genus-1 network, and the release → surface →
+// snapshot matching.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -112,6 +113,38 @@ TEST_CASE("charger: the true curves build the whole network; its V2 surface lies
   CHECK(acc.surface_to_truth.mean < 0.0005);
   CHECK(acc.surface_to_truth.p95 < 0.0015);
   CHECK(acc.truth_to_surface.mean < 0.001);
+}
+
+TEST_CASE("bottle: the true curves skin the bottle, cut two holes and glue a handle; its V2 surface has genus 1") {
+  const auto s = motion::Session::load(test::source("config/sessions/bottle.yaml"));
+  const auto c = motion::compile_session(s);
+  const auto net = sketch::network_from_true_curves(s, c);
+  for (const auto& r : net.rejected) MESSAGE(r);
+  CHECK(net.rejected.empty());
+  // Skin: 7 profiles, 2 spines → 12 faces (6 bands of 2 halves); each hole turns a 4-sided face into
+  // 4 (V + 4, E + 8, F + 3); the glue adds 2 faces between the hole borders (V + 4, E + 6).
+  const auto st = net.network.stats();
+  CHECK(st.vertices == 14 + 8 + 4 - 4);  // the glue's four ends split the hole borders at existing vertices
+  CHECK(st.faces == 12 + 2 * 3 + 2);
+  CHECK(st.boundary_loops == 2);  // the first and the last profile
+  CHECK(st.components == 1);
+  CHECK(st.consistently_oriented);
+  CHECK(st.euler_characteristic == -2);
+  const auto rec = geometry::reconstruct(net.network);
+  const auto topo = sketch::surface_topology(rec.surface);
+  CHECK(topo.genus == 1);
+  CHECK(topo.boundary_loops == 2);
+  CHECK(topo.components == 1);
+  const auto acc = sketch::measure_accuracy(rec.surface, *s.truth);
+  MESSAGE("true curves: surface->truth mean "
+          << acc.surface_to_truth.mean * 1e3 << " p95 " << acc.surface_to_truth.p95 * 1e3 << " max "
+          << acc.surface_to_truth.max * 1e3 << " mm; truth->surface mean " << acc.truth_to_surface.mean * 1e3
+          << " p95 " << acc.truth_to_surface.p95 * 1e3 << " mm");
+  // The issue asks ≤ 0.5 mm from the true curves: 0.45 mm (p95 1.37 mm; the largest errors are on
+  // the handle, a tube of two glued faces).
+  CHECK(acc.surface_to_truth.mean < 0.0005);
+  CHECK(acc.surface_to_truth.p95 < 0.0015);
+  CHECK(acc.truth_to_surface.mean < 0.0006);
 }
 
 TEST_CASE("latency: each release is matched to its curve, network, the first surface of it, and its snapshot") {

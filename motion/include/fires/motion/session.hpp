@@ -27,6 +27,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -67,6 +68,29 @@ std::shared_ptr<const TruthShape> make_rounded_box(const Eigen::Vector3d& center
                                                    double radius, const Eigen::Vector3d& enclosed_normal,
                                                    double enclosed_offset = 0.0);
 
+/// A bottle of revolution, optionally with a handle (thesis Figs. 7.4, 7.5, 7.10). The body: the
+/// points at distance ≤ r(h) from the axis through `base` along the unit `axis` (up), for heights
+/// 0 ≤ h ≤ H (flat caps at both ends), r the monotone cubic (Fritsch–Carlson) interpolant of the
+/// `profile` knots [h, r] (h from 0 up to H, increasing; r > 0). The handle: a torus whose centre
+/// circle (radius `handle_radius`) lies in the plane of the axis and `handle_direction`, centred at
+/// height `handle_height` and distance `handle_offset` from the axis, tube radius `tube_radius`;
+/// the object is the union. The enclosed part: the body's side for h in `enclosed_heights`, outside
+/// the handle, and the handle's surface outside the body.
+struct BottleSpec {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = {0, -1, 0};
+  std::vector<std::array<double, 2>> profile;
+  std::array<double, 2> enclosed_heights = {0, 0};
+  bool handle = false;
+  Eigen::Vector3d handle_direction = {1, 0, 0};
+  double handle_height = 0, handle_offset = 0, handle_radius = 0, tube_radius = 0;
+  /// r(h), m (the interpolant the shape uses).
+  double radius_at(double h) const;
+};
+/// Throws std::invalid_argument for a bad profile (fewer than 2 knots, not from height 0,
+/// heights not increasing, radii ≤ 0), enclosed heights outside it, or a bad handle.
+std::shared_ptr<const TruthShape> make_bottle(const BottleSpec& spec);
+
 /// The hand holding the pen.
 struct HandModel {
   Eigen::Vector3d axis = {0.15, -0.85, -0.5};         ///< pen axis tip → LEDs, world (normalised on use)
@@ -93,6 +117,19 @@ struct ButtonPress {
 };
 ButtonPress button_for(PenAction a);
 
+/// The pen driver's tool (docs/interaction.md §1, §3): Draw at start ("no choice on the pen"), then
+/// the cycle next_tool/prev_tool walk: Insert, Hole, Glue, Skin, Mirror, Align, Delete, Sharpness,
+/// Select, Navigate (and round).
+enum class PenTool { Draw, Insert, Hole, Glue, Skin, Mirror, Align, Delete, Sharpness, Select, Navigate };
+/// "draw", "insert", ..., "navigate" (docs/interaction.md §1's names in lower case).
+const char* pen_tool_name(PenTool t);
+/// The driver's tool after a next_tool (forward) or prev_tool press.
+PenTool next_pen_tool(PenTool t, bool forward);
+/// The presses that take the driver from `from` to `to`: next_tool (short) or prev_tool (long)
+/// presses, whichever way round the cycle takes less time (a short press and its gap 0.35 s, a long
+/// one 0.9 s); empty when from == to.
+std::vector<PenAction> tool_presses(PenTool from, PenTool to);
+
 /// One stroke of a session.
 struct SessionStroke {
   std::string name;
@@ -106,6 +143,12 @@ struct SessionStroke {
   std::vector<PenAction> during;
   /// Pressed after the release, while retreating (e.g. confirm).
   std::vector<PenAction> after;
+  /// The tool this stroke is drawn with: when set and not the driver's tool already, the presses of
+  /// tool_presses() are made while hovering, before `before`.
+  std::optional<PenTool> tool;
+  /// A tap (docs/interaction.md §1: a pick at the stroke's centroid): a short flick, 5 mm to 1 cm
+  /// along its waypoints; the hand's placement error shifts it whole (one offset for both ends).
+  bool tap = false;
 };
 
 /// A whole session.
@@ -142,6 +185,9 @@ struct CompiledStroke {
   std::vector<Eigen::Vector3d> drawn_path;
   /// The drawn path's ends (tremor-free) and the aimed ends.
   Eigen::Vector3d start, end, aimed_start, aimed_end;
+  /// The pen driver's tool while the stroke is drawn (what the smoother stamps on its curve).
+  PenTool tool = PenTool::Draw;
+  bool tap = false;
 };
 
 /// Tremor: sum of sinusoids; amplitude(t) = Σ a_k d_k sin(2π f_k t + φ_k).
