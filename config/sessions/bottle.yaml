@@ -10,9 +10,9 @@
 # the wall at right angles at 29 and 71 mm, tube radius 7 mm. The waypoints (object frame: metres
 # from the base centre, −y up, +x toward the handle, +z away from the cameras) were computed from
 # this description (tools/experiments/sessions/bottle_waypoints.py prints them): profile rings
-# of 24 points, spines every 10 mm, hole circles of radius 10 mm around the two junctions (the tube meets the wall 7 mm from them), the glue curves on the tube's
-# front and back lines (z = ∓7 mm) from hole border to hole border, the taps 7.6 mm flicks along
-# the hole borders where they bound the handle's inner half. Each hole lies inside one band
+# of 24 points, spines every 10 mm, hole circles of radius 10 mm around the two junctions (the
+# tube meets the wall 7 mm from them), the glue curves on the tube's front and back lines
+# (z = ∓7 mm) from hole border to hole border, the taps 7.6 mm flicks along the hole borders where they bound the handle's inner half. Each hole lies inside one band
 # between profiles (29 ± 10 mm between 10 and 50; 71 ± 10 mm between 50 and 92) and away from the
 # spines; the enclosed part is the side between the first and last profiles plus the handle.
 # World frame = the left camera's: x right, y down, z forward, metres.
