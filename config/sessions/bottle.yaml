@@ -5,16 +5,18 @@
 # the handle's front (C1) and back (C2), the halves picked by two taps on the hole borders. The
 # final surface is a tube with a handle: genus 1, two borders (the first and last profiles).
 # The pen selects every tool with its buttons (`tool:` — next_tool/prev_tool presses,
-# docs/interaction.md §3). Ground truth: the body is the profile r(h) below revolved about the axis,
-# the handle a torus whose centre circle (radius 21 mm, centred on the body's wall at 50 mm) meets
-# the wall at right angles at 29 and 71 mm, tube radius 7 mm. The waypoints (object frame: metres
-# from the base centre, −y up, +x toward the handle, +z away from the cameras) were computed from
-# this description (tools/experiments/sessions/bottle_waypoints.py prints them): profile rings
-# of 24 points, spines every 10 mm, hole circles of radius 10 mm around the two junctions (the
-# tube meets the wall 7 mm from them), the glue curves on the tube's front and back lines
-# (z = ∓7 mm) from hole border to hole border, the taps 7.6 mm flicks along the hole borders where they bound the handle's inner half. Each hole lies inside one band
-# between profiles (29 ± 10 mm between 10 and 50; 71 ± 10 mm between 50 and 92) and away from the
-# spines; the enclosed part is the side between the first and last profiles plus the handle.
+# docs/interaction.md §3). Ground truth: the body is the profile r(h) below revolved about the
+# axis, the handle a torus whose centre circle (radius 21 mm, centred on the body's wall at 50 mm)
+# meets the wall at right angles at 29 and 71 mm, tube radius 7 mm.
+# The waypoints (object frame: metres from the base centre, −y up, +x toward the handle, +z away
+# from the cameras) are computed from this description by
+# tools/experiments/sessions/bottle_waypoints.py: profile rings of 24 points, spines every 10 mm,
+# hole circles of radius 10 mm around the two junctions (the tube meets the wall 7 mm from them),
+# the glue curves on the tube's front and back lines (z = ∓7 mm) from hole border to hole border,
+# the taps 7.6 mm flicks along the hole borders where they bound the handle's inner half. Each
+# hole lies inside one band between profiles (29 ± 10 mm between 10 and 50; 71 ± 10 mm between 50
+# and 92) and away from the spines. The enclosed part (what is measured): the side between the
+# first and last profiles, without the wall inside the handle, plus the handle outside the body.
 # World frame = the left camera's: x right, y down, z forward, metres.
 session: bottle
 description: bottle of revolution (Fig. 7.10) — skinned from 7 profiles and 2 spines, a handle by two holes and gluing
