@@ -161,7 +161,7 @@ int cmd_sketch(int argc, char** argv) {
   bool headless = false, json_out = false, record_frames = false;
   std::string method = "v2";
   std::string log_dir;
-  app.add_option("--session", session, "charger, or a session file (.yaml)");
+  app.add_option("--session", session, "charger, bottle, or a session file (.yaml)");
   app.add_option("--out", out, "output folder (replaced when the run succeeds)");
   app.add_option("--graph", graph, "the session graph");
   app.add_option("--method", method, "reconstruction: v2 (default) or v1")->check(CLI::IsMember({"v1", "v2"}));
@@ -181,7 +181,7 @@ int cmd_sketch(int argc, char** argv) {
   const std::string session_path = is_file ? (fs::exists(session) ? fs::absolute(session).string() : "")
                                            : repo_file("config/sessions/" + session + ".yaml");
   if (session_path.empty()) {
-    std::cerr << "fires sketch: no session '" << session << "' (want charger or a session .yaml file)\n";
+    std::cerr << "fires sketch: no session '" << session << "' (want charger, bottle or a session .yaml file)\n";
     return 2;
   }
   const std::string graph_path = repo_file(graph);
