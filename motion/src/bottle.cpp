@@ -187,18 +187,33 @@ class Bottle final : public TruthShape {
     radial = rho > 1e-12 ? Vector3d(r / rho) : e1_;
     return {rho, h};
   }
-  /// The closest point of the meridian boundary to q, and its segment.
+  /// The closest point of the meridian boundary to q, and its segment. The profile's samples are
+  /// uniform in height, so only the segments within the best distance found so far (in height)
+  /// can hold a nearer point: the caps and the sample at q's height bound the search.
   Vector2d meridian_closest(const Vector2d& q, std::size_t& seg) const {
     double best = std::numeric_limits<double>::infinity();
     Vector2d out = meridian_.front();
     seg = 0;
-    for (std::size_t i = 0; i + 1 < meridian_.size(); ++i) {
+    auto visit = [&](std::size_t i) {
       const Vector2d a = meridian_[i], d = meridian_[i + 1] - a;
       const double t = std::clamp((q - a).dot(d) / std::max(d.squaredNorm(), 1e-30), 0.0, 1.0);
       const Vector2d c = a + t * d;
       const double dist = (q - c).squaredNorm();
       if (dist < best) best = dist, out = c, seg = i;
-    }
+    };
+    const std::size_t caps_top = meridian_.size() - 2;  // segment (r(H), H) → (0, H)
+    visit(0);
+    visit(caps_top);
+    // Profile segments 1 .. caps_top − 1: segment k runs from height (k − 1)·dh to k·dh.
+    const std::size_t n = caps_top - 1;
+    const double dh = height_ / static_cast<double>(n);
+    auto index_at = [&](double h) {
+      return std::clamp<std::size_t>(static_cast<std::size_t>(std::max(0.0, std::floor(h / dh))) + 1, 1, n);
+    };
+    visit(index_at(q.y()));
+    const double reach = std::sqrt(best) + dh;
+    const std::size_t lo = index_at(q.y() - reach), hi = index_at(q.y() + reach);
+    for (std::size_t k = lo; k <= hi; ++k) visit(k);
     return out;
   }
   bool inside_body(const Vector2d& q) const { return q.y() > 0 && q.y() < height_ && q.x() < r_(q.y()); }
