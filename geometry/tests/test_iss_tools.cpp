@@ -5,6 +5,7 @@
 // are checked after every operation.
 #include <doctest/doctest.h>
 
+#include <random>
 #include <set>
 
 #include "fires/geometry/iss/mirror.hpp"
@@ -368,24 +369,48 @@ TEST_CASE("a handle on a skinned tube: holes on its near half, small holes glued
   CHECK(s.network().stats().boundary_loops == 4);
   // C1 along the handle's front (y = −7 mm), C2 along its back, from hole border to hole border;
   // the handle's centre circle is centred on the wall and meets it at the holes' centres.
-  auto gluing = [&](double side) {
-    std::vector<Vector3d> c{on_cylinder(side * hole_r / r, hc - R)};
+  auto gluing = [&](double side, const Vector3d& off_start, const Vector3d& off_end) {
+    std::vector<Vector3d> c{on_cylinder(side * hole_r / r, hc - R) + off_start};
     for (int d = -78; d <= 78; d += 6) {
       const double phi = d * M_PI / 180;
       c.push_back({r + R * std::cos(phi), side * tube, hc + R * std::sin(phi)});
     }
-    c.push_back(on_cylinder(side * hole_r / r, hc + R));
+    c.push_back(on_cylinder(side * hole_r / r, hc + R) + off_end);
     return path(c);
   };
-  GlueOp glue;
-  glue.input.c1 = CurveInput(gluing(-1));
-  glue.input.c2 = CurveInput(gluing(1));
-  glue.input.halves = {on_cylinder(0, hc - R + hole_r), on_cylinder(0, hc + R - hole_r)};  // the inner half
-  must_apply(s, glue);
+  const IssSession holes = s;
+  auto glue_with = [&](IssSession& t, const Vector3d& o0, const Vector3d& o1, const Vector3d& o2, const Vector3d& o3,
+                       double noise, unsigned seed) {
+    GlueOp glue;
+    glue.input.c1 = CurveInput(noisy(gluing(-1, o0, o1), noise, seed));
+    glue.input.c2 = CurveInput(noisy(gluing(1, o2, o3), noise, seed + 1000));
+    glue.input.halves = {on_cylinder(0, hc - R + hole_r), on_cylinder(0, hc + R - hole_r)};  // the inner half
+    return run(t, glue);
+  };
+  const Vector3d z = Vector3d::Zero();
+  const auto out = glue_with(s, z, z, z, z, 0.0, 1);
+  REQUIRE_MESSAGE(out.applied, out.text);
   const auto st = s.network().stats();
   CHECK(st.boundary_loops == 2);
   CHECK(st.euler_characteristic == -2);
   CHECK(st.consistently_oriented);
   CHECK(st.components == 1);
   CHECK((2 - st.euler_characteristic - static_cast<long>(st.boundary_loops)) / 2 == 1);  // genus 1
+  // As a hand draws them: each end 1–3 mm off its aim along the wall, 0.3 mm of noise.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto offset = [&] {  // in the wall's tangent plane near θ = 0: around it (y) and along it (z)
+    const double a = 2 * M_PI * U(rng), d = 0.001 + 0.002 * U(rng);
+    return Vector3d(0, d * std::cos(a), d * std::sin(a));
+  };
+  int applied = 0;
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    IssSession t = holes;
+    const Vector3d o0 = offset(), o1 = offset(), o2 = offset(), o3 = offset();
+    const auto o = glue_with(t, o0, o1, o2, o3, 0.0003, seed);
+    CAPTURE(seed);
+    CHECK_MESSAGE(o.applied, o.text);
+    applied += o.applied;
+  }
+  CHECK(applied == 24);
 }
