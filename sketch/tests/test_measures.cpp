@@ -138,8 +138,8 @@ TEST_CASE("bottle: the true curves skin the bottle, cut two holes and glue a han
   const auto acc = sketch::measure_accuracy(rec.surface, *s.truth);
   MESSAGE("true curves: surface->truth mean "
           << acc.surface_to_truth.mean * 1e3 << " p95 " << acc.surface_to_truth.p95 * 1e3 << " max "
-          << acc.surface_to_truth.max * 1e3 << " mm; truth->surface mean " << acc.truth_to_surface.mean * 1e3
-          << " p95 " << acc.truth_to_surface.p95 * 1e3 << " mm");
+          << acc.surface_to_truth.max * 1e3 << " mm; truth->surface mean " << acc.truth_to_surface.mean * 1e3 << " p95 "
+          << acc.truth_to_surface.p95 * 1e3 << " mm");
   // The issue asks ≤ 0.5 mm from the true curves: 0.45 mm (p95 1.37 mm; the largest errors are on
   // the handle, a tube of two glued faces).
   CHECK(acc.surface_to_truth.mean < 0.0005);
