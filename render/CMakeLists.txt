@@ -4,6 +4,7 @@
 # and overlay text through Dear ImGui. No ZeroMQ: a node feeds it through live_scene.hpp.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(glfw3 REQUIRED)
+find_package(PNG REQUIRED)  # snapshots: a fast zlib level, which stb's writer does not offer
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 file(GLOB_RECURSE render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -12,7 +13,7 @@ target_include_directories(fires_render PUBLIC include)
 # libimgui.a holds the GLFW and OpenGL3 backends, so glfw comes after it; the OpenGL3 backend
 # loads its entry points with dlopen.
 target_link_libraries(fires_render PUBLIC fires_geometry Eigen3::Eigen PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL
-                                          Threads::Threads ${CMAKE_DL_LIBS})
+                                          Threads::Threads PNG::PNG ${CMAKE_DL_LIBS})
 
 # Tests that draw start their GL context themselves (EGL needs no display); under ASan they read
 # the driver-only LeakSanitizer suppressions next to this file.

@@ -27,7 +27,7 @@ packages=(
   libopenmesh-dev libbluetooth-dev libv4l-dev flatbuffers-compiler libflatbuffers-dev
   libsqlite3-dev sqlite3 libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsuitesparse-dev libglfw3-dev libimgui-dev libgl-dev xvfb xauth x11-utils libxwiimote-dev
-  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
+  libegl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri libpng-dev
   clang libclang-rt-14-dev procps libosd-dev clang-format-14
 )
 missing=()

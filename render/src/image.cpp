@@ -1,12 +1,13 @@
 #include "fires/render/image.hpp"
 
 #include <fcntl.h>
+#include <png.h>
 #include <sys/stat.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -14,18 +15,46 @@
 namespace fires::render {
 
 namespace {
-void append_bytes(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<unsigned char>*>(context);
-  const auto* bytes = static_cast<const unsigned char*>(data);
-  out->insert(out->end(), bytes, bytes + size);
+void append_png_bytes(png_structp png, png_bytep data, png_size_t size) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + size);
+}
+void flush_nothing(png_structp) {}
+[[noreturn]] void png_failed(png_structp png, png_const_charp) { std::longjmp(png_jmpbuf(png), 1); }
+void png_warned(png_structp, png_const_charp) {}
+
+// False when libpng reported an error (by a longjmp back here); no object with a destructor lives in
+// this frame, so the jump skips nothing.
+bool encode_rows(png_structp png, png_infop info, const Image& image, png_bytep* rows, std::vector<std::uint8_t>* out) {
+  if (setjmp(png_jmpbuf(png)) != 0) return false;
+  png_set_write_fn(png, out, append_png_bytes, flush_nothing);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+               PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  return true;
 }
 }  // namespace
 
-void write_png(const Image& image, const std::string& path) {
-  if (image.empty()) throw ImageFileError("cannot write '" + path + "': the image is empty.");
-  std::vector<unsigned char> bytes;
-  if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4, image.rgba.data(), image.width * 4))
-    throw ImageFileError("cannot encode the PNG for '" + path + "'.");
+std::vector<std::uint8_t> encode_png(const Image& image, const std::string& path) {
+  if (image.empty() || image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4)
+    throw ImageFileError("cannot write '" + path + "': the image is empty or its size does not match its pixels.");
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(image.rgba.size() / 8);  // a rendered view compresses to about 1/16 of its pixels
+  std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
+  for (int y = 0; y < image.height; ++y) rows[static_cast<std::size_t>(y)] = const_cast<png_bytep>(image.pixel(0, y));
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, png_failed, png_warned);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  const bool ok = png && info && encode_rows(png, info, image, rows.data(), &bytes);
+  png_destroy_write_struct(png ? &png : nullptr, info ? &info : nullptr);
+  if (!ok) throw ImageFileError("cannot encode the PNG for '" + path + "'.");
+  return bytes;
+}
+
+void write_file_atomically(const std::vector<std::uint8_t>& bytes, const std::string& path) {
   const std::filesystem::path target(path);
   const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
   std::string temp = (folder / (target.filename().string() + ".tmp-XXXXXX")).string();
@@ -52,6 +81,8 @@ void write_png(const Image& image, const std::string& path) {
     throw ImageFileError("cannot write '" + path + "': " + why + ".");
   }
 }
+
+void write_png(const Image& image, const std::string& path) { write_file_atomically(encode_png(image, path), path); }
 
 Image read_png(const std::string& path) {
   int w = 0, h = 0, channels = 0;

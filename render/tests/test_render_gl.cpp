@@ -505,4 +505,22 @@ TEST_CASE("PNG files are written whole through a temporary file, and a bad folde
   CHECK(files == 1);  // no temporary left behind
   CHECK_THROWS_AS(write_png(im, dir / "missing/a.png"), ImageFileError);
   CHECK_THROWS_AS(read_png(dir / "none.png"), ImageFileError);
+  CHECK_THROWS_AS(encode_png(Image{}), ImageFileError);
+}
+
+TEST_CASE("the fast PNG encoder is lossless: every channel of a noisy view, alpha too, comes back") {
+  fires::test::TempDir dir;
+  Image im(961, 37);  // an odd width: rows are not a multiple of any word size
+  std::uint32_t state = 12345;
+  for (auto& byte : im.rgba) {
+    state = state * 1664525u + 1013904223u;  // a linear congruential sequence: noise no filter predicts
+    byte = static_cast<std::uint8_t>(state >> 24);
+  }
+  const std::vector<std::uint8_t> bytes = encode_png(im, "noise.png");
+  REQUIRE(bytes.size() > 8);
+  CHECK(bytes[1] == 'P');
+  CHECK(bytes[2] == 'N');
+  CHECK(bytes[3] == 'G');
+  write_file_atomically(bytes, dir / "noise.png");
+  CHECK(read_png(dir / "noise.png").rgba == im.rgba);
 }

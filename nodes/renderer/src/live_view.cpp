@@ -101,6 +101,31 @@ r::Polyline polyline(const Curve& c) {
   return l;
 }
 
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();  // CLOCK_MONOTONIC on Linux
+}
+
+struct PostedSurface {
+  std::shared_ptr<const Surface> surface;
+  std::int64_t posted_ns = 0;  // when post_surface handed it over
+};
+
+/// Where one frame's time went, CLOCK_MONOTONIC ns (0: the stage did not happen in this frame). Written
+/// into the snapshot's JSON as "timing_ns" so a run's recording says which stage a latency came from.
+struct FrameTiming {
+  std::int64_t surface_posted = 0, frame = 0, installed = 0, drawn = 0, read = 0, encoded = 0, written = 0;
+  nlohmann::json json() const {
+    return {{"surface_posted", surface_posted},
+            {"frame", frame},
+            {"installed", installed},
+            {"drawn", drawn},
+            {"read", read},
+            {"encoded", encoded},
+            {"written", written}};
+  }
+};
+
 struct PoseSample {
   Eigen::Vector3d tip, direction;
   std::int64_t time_ns = 0;
@@ -132,7 +157,7 @@ struct LiveView::Impl {
   Params p;
   r::LiveScene live;
   r::BoundedQueue<std::string> diagnostics;
-  r::KeepLast<std::shared_ptr<const Surface>> surface;
+  r::KeepLast<PostedSurface> surface;
   r::KeepLast<PoseSample> pose;
   r::KeepLast<std::string> tool;
   std::mutex trail_mutex;
@@ -143,6 +168,7 @@ struct LiveView::Impl {
   std::mutex wake_mutex;
   std::condition_variable wake;
   bool stop_requested = false;
+  bool surface_waiting = false;  // a surface was posted: draw it now, not at the next frame tick
   mutable std::mutex error_mutex;
   std::string error;
 
@@ -159,6 +185,7 @@ struct LiveView::Impl {
   r::PenNavigator navigator;
   std::uint64_t surface_revision = 0, snapshot_index = 0;
   bool surface_new = false;
+  FrameTiming timing;  // the frame being drawn
   std::string current_tool = "none", last_diagnostic;
   std::atomic<std::uint64_t> frames{0}, snapshots{0}, curves_shown{0};
   bool user_camera = false, n_down = false, f_down = false;
@@ -265,6 +292,8 @@ struct LiveView::Impl {
 
   /// One frame into the bound target; `png` non-empty: also written, with its .json.
   void draw(const std::string& png, double dt) {
+    timing = FrameTiming{};
+    timing.frame = monotonic_ns();
     int w = static_cast<int>(p.width), h = static_cast<int>(p.height);
     if (gl.window) {
       gl.window->poll_events();
@@ -277,7 +306,11 @@ struct LiveView::Impl {
     const std::uint64_t network_revision = network_posted.load();  // read first: the applied set is as new
     live.apply(scene);
     network_drawn = network_revision;
-    if (auto s = surface.take()) install_surface(**s);
+    if (auto s = surface.take()) {
+      timing.surface_posted = s->posted_ns;
+      install_surface(*s->surface);
+      timing.installed = monotonic_ns();
+    }
     if (auto t = tool.take()) current_tool = *t;
     for (auto& d : diagnostics.drain()) last_diagnostic = std::move(d);
     const auto it = scene.polylines().find("curves");
@@ -326,15 +359,19 @@ struct LiveView::Impl {
     // The panel sits at the top-right, left of the legend when there is one.
     if (panel) draw_panel(view, has_surface ? r::legend_layout(w, h).x - 60 : static_cast<float>(w) - 10);
     gl.overlay->end();
+    timing.drawn = monotonic_ns();  // issued; the read below waits for the drawing to finish
     ++frames;
     // The window's PNG is its back buffer, read before the swap shows it.
     if (gl.window && !png.empty()) write_snapshot(png, view, r::Framebuffer::read_default(w, h));
     if (gl.window) gl.window->swap_buffers();
-    if (gl.target && surface_new) {
-      surface_new = false;
-      write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view, gl.target->read());
+    if (gl.target && (surface_new || !png.empty())) {
+      const r::Image image = gl.target->read();  // one read for both files
+      if (surface_new) {
+        surface_new = false;
+        write_snapshot(out("surface-" + std::to_string(surface_revision) + ".png"), view, image);
+      }
+      if (!png.empty()) write_snapshot(png, view, image);
     }
-    if (gl.target && !png.empty()) write_snapshot(png, view, gl.target->read());
   }
 
   void send(msgs::CommandT c) {
@@ -507,8 +544,12 @@ struct LiveView::Impl {
   }
 
   void write_snapshot(const std::string& path, const r::ViewParams& view, const r::Image& image) {
+    timing.read = monotonic_ns();
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-    r::write_png(image, path);
+    const std::vector<std::uint8_t> bytes = r::encode_png(image, path);
+    timing.encoded = monotonic_ns();
+    r::write_file_atomically(bytes, path);
+    timing.written = monotonic_ns();
     nlohmann::json ids = nlohmann::json::array();
     if (const auto it = scene.polylines().find("curves"); it != scene.polylines().end() && it->second.data)
       for (const auto& l : it->second.data->lines) ids.push_back(l.id);
@@ -534,7 +575,8 @@ struct LiveView::Impl {
                                          {"skipped", c.skipped},
                                          {"events", c.events},
                                          {"events_dropped", c.events_dropped},
-                                         {"frames", c.frames}}
+                                         {"frames", c.frames},
+                                         {"timing_ns", timing.json()}}
                               .dump());
     ++snapshots;
   }
@@ -549,11 +591,17 @@ struct LiveView::Impl {
       auto last = next, last_snapshot = next;
       while (true) {
         {
+          // A new surface wakes the thread at once (its picture is the latency budget's last part); other
+          // state waits for the next tick, so the thread draws at most fps frames a second plus one per
+          // surface revision.
           std::unique_lock lock(wake_mutex);
-          if (wake.wait_until(lock, next, [&] { return stop_requested; })) break;
+          wake.wait_until(lock, next, [&] { return stop_requested || surface_waiting; });
+          if (stop_requested) break;
+          surface_waiting = false;
         }
         const auto now = std::chrono::steady_clock::now();
-        next = std::max(next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period), now);
+        if (now >= next)
+          next = std::max(next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period), now);
         const double dt = std::chrono::duration<double>(now - last).count();
         last = now;
         std::string png;
@@ -683,7 +731,12 @@ void LiveView::post_network(const Network& network) {
 }
 
 void LiveView::post_surface(Surface surface) {
-  impl_->surface.post(std::make_shared<const Surface>(std::move(surface)));
+  impl_->surface.post({std::make_shared<const Surface>(std::move(surface)), monotonic_ns()});
+  {
+    std::lock_guard lock(impl_->wake_mutex);
+    impl_->surface_waiting = true;
+  }
+  impl_->wake.notify_all();
 }
 
 void LiveView::post_truth(const Eigen::Vector3d& tip) {

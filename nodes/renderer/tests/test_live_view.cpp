@@ -187,33 +187,63 @@ TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the
   CHECK(outside > 40);
 }
 
-TEST_CASE("the throttled render thread writes a PNG per new surface revision and one at the end") {
+TEST_CASE("a new surface revision is drawn and written at once, not at the next frame tick; one PNG at the end") {
   test::TempDir dir;
   Params p = small(dir.path());
-  p.fps = 5;
+  p.fps = 0.1;  // a tick every 10 s: a surface written within the bounds below was not waiting for one
   LiveView view(p);
   view.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the first frame is drawn at the start
+  // Waits for surface-<revision>.json (written after its PNG): 5 s, half the tick period, is wide for a
+  // 320 × 240 view drawn by Mesa's software rasteriser on a loaded two-core machine under ASan (it takes
+  // milliseconds alone).
+  const auto written_within = [&](std::uint64_t revision) {
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(5)) {
+      if (fs::exists(dir / ("surface-" + std::to_string(revision) + ".json"))) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  };
   view.post_surface(sphere(1, 0.05));
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
-  view.post_surface(sphere(2, 0.08));
-  view.post_surface(sphere(3, 0.1));  // replaces revision 2 before a frame takes it
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  CHECK(written_within(1));
+  view.post_surface(sphere(2, 0.1));
+  CHECK(written_within(2));
   view.stop();
   CHECK(view.error() == "");
   CHECK(fs::exists(dir / "surface-1.png"));
-  CHECK_FALSE(fs::exists(dir / "surface-2.png"));
-  CHECK(fs::exists(dir / "surface-3.png"));
+  CHECK(fs::exists(dir / "surface-2.png"));
   REQUIRE(fs::exists(dir / "final.png"));
   const Counts c = view.counts();
-  CHECK(c.frames >= 4);
-  CHECK(c.frames <= 10);  // 1.4 s at 5 fps, plus the final frame
-  CHECK(c.skipped == 1);
+  CHECK(c.frames == 4);  // the first, one per surface, the final one: no tick came due
+  CHECK(c.skipped == 0);
+  // The JSON beside a surface's PNG says where its time went, stage after stage.
+  const auto t = read_json(dir / "surface-2.json")["timing_ns"];
+  const char* stages[] = {"surface_posted", "frame", "installed", "drawn", "read", "encoded", "written"};
+  for (int i = 1; i < 7; ++i) {
+    CAPTURE(stages[i]);
+    CHECK(t[stages[i - 1]].get<std::int64_t>() > 0);
+    CHECK(t[stages[i - 1]].get<std::int64_t>() <= t[stages[i]].get<std::int64_t>());
+  }
   // The sphere is drawn in its mean-curvature colour (one colour: H is constant) with a legend.
   const render::Image im = render::read_png(dir / "final.png");
   const auto centre = im.rgb(im.width / 2, im.height / 2);
   CHECK(centre[0] + centre[1] + centre[2] > 150);
   const auto j = read_json(dir / "final.json");
-  CHECK(j["surface_revision"] == 3);
+  CHECK(j["surface_revision"] == 2);
+  CHECK(j["timing_ns"]["surface_posted"] == 0);  // the final frame installed no surface
+}
+
+TEST_CASE("a surface replaced before a frame takes it is skipped: only the newest revision is drawn") {
+  test::TempDir dir;
+  LiveView view(small(dir.path()));
+  view.post_surface(sphere(2, 0.08));
+  view.post_surface(sphere(3, 0.1));
+  view.render_once("");
+  CHECK_FALSE(fs::exists(dir / "surface-2.png"));
+  REQUIRE(fs::exists(dir / "surface-3.png"));
+  CHECK(view.counts().skipped == 1);
+  CHECK(read_json(dir / "surface-3.json")["surface_revision"] == 3);
 }
 
 TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose") {

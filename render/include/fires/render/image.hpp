@@ -32,9 +32,18 @@ class ImageFileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Writes `image` as an RGBA PNG. The bytes go to PATH.tmp-XXXXXX in the same folder, which is
-/// renamed to PATH after a complete write, so a failure never leaves a partial file at PATH.
-/// Throws ImageFileError (folder missing or unwritable, empty image).
+/// The bytes of `image` as an RGBA PNG, encoded for speed (libpng, zlib level 1, the Up row filter:
+/// about 5 ms for 960 × 540 instead of 40–65 ms at stb's default level 8 with its per-row filter
+/// search; lossless either way, the file is larger). `path` only names the image in errors.
+/// Throws ImageFileError (empty image, encoder failure).
+std::vector<std::uint8_t> encode_png(const Image& image, const std::string& path = "image");
+
+/// Writes `bytes` to PATH.tmp-XXXXXX in the folder of `path` and renames it to PATH after a complete
+/// write and fsync, so a reader never sees a partial file at PATH.
+/// Throws ImageFileError (folder missing or unwritable).
+void write_file_atomically(const std::vector<std::uint8_t>& bytes, const std::string& path);
+
+/// encode_png, then write_file_atomically. Throws ImageFileError.
 void write_png(const Image& image, const std::string& path);
 
 /// Reads a PNG (any channel count, converted to RGBA). Throws ImageFileError.
