@@ -5,12 +5,14 @@
 //       remeshing time in seconds.
 //   fires-bench-remesh-cgal hausdorff A.off B.off
 //       approximate_Hausdorff_distance A → B and B → A at 4000 samples per unit of area; prints
-//       "A_TO_B B_TO_A" in mesh units.
+//       "A_TO_B B_TO_A" in mesh units; every random generator the sampling uses is seeded with 1, so
+//       the same two meshes always measure the same.
 // Exit codes: 0 success, 2 bad usage or unreadable input (one sentence on stderr), 1 failure.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Random.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <chrono>
@@ -71,9 +73,13 @@ int remesh(const std::string& in, const std::string& out, unsigned iterations, d
 int hausdorff(const std::string& a_path, const std::string& b_path) {
   Mesh a, b;
   if (!read(a_path, a) || !read(b_path, b)) return 2;
-  // A fixed seed: the same pair of meshes always gets the same samples.
+  // The same pair of meshes must always measure the same. CGAL 5.5's sampler draws its face samples
+  // from a generator seeded by `random_seed`, but its edge samples (Random_points_on_edge_list_graph_3)
+  // from CGAL::get_default_random(), which is seeded from the clock: reset both before each direction.
   const auto np = CGAL::parameters::number_of_points_per_area_unit(4000).random_seed(1);
+  CGAL::get_default_random() = CGAL::Random(1);
   const double ab = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(a, b, np);
+  CGAL::get_default_random() = CGAL::Random(1);
   const double ba = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(b, a, np);
   std::printf("%.9g %.9g\n", ab, ba);
   return 0;
