@@ -1,7 +1,7 @@
 // Feature detection and the curvature-driven target length of STEP 0 (§2.2.2): the error rule
 // l(κ, ε) = sqrt(6ε/κ − 3ε²), its value on a sphere and a torus, the gradation limit, the
 // vertex-count prediction; cube and fandisk features (edges, corners, narrow sectors), and scan
-// noise that must not count as a feature.
+// noise that must not count as a feature; the creases rule and the gradation pass alone.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -153,4 +153,83 @@ TEST_CASE("fandisk: one connected set of sharp edges, 25 corners and the 19.4 de
   CHECK(all.pinned + all.corners > on_curves / 2);
   const MeshFeatures coarse = detect_features(fandisk, {.tolerance = 0.01 * bounding_box_diagonal(fandisk)});
   CHECK(coarse.pinned < all.pinned / 3);
+}
+
+namespace {
+// A grid over [0, w] × [0, w] folded along x = w/2 by `fold` radians (a tent: both halves rise
+// towards the fold line), so that the fold's dihedral angle is `fold` and nothing else bends.
+TriMesh make_folded_grid(int n, double w, double fold) {
+  TriMesh grid = make_grid(n, n, w, w);
+  for (const auto v : grid.vertices()) {
+    Vec3 p = grid.point(v);
+    p[2] = (0.5 * w - std::abs(p[0] - 0.5 * w)) * std::tan(0.5 * fold);
+    grid.set_point(v, p);
+  }
+  return grid;
+}
+}  // namespace
+
+TEST_CASE("creases: a fold of the coarse input bounds the target by 4 eps / sin(theta); a fine input does not") {
+  const double fold = 30.0 * kPi / 180.0, eps = 1e-3;
+  // 11 × 11 vertices on a 1 × 1 square: faces 0.1 wide, so both faces of a fold edge reach
+  // 0.07 >> 2 eps / sin(theta) = 0.004 from it.
+  const TriMesh coarse = make_folded_grid(11, 1.0, fold);
+  const MeshFeatures f = detect_features(coarse);  // 30 degrees: not a feature
+  CHECK(f.sharp_edges == 0);
+  const Eigen::VectorXd kappa = sizing_curvature(coarse, f);
+  SizingOptions o;
+  o.error = eps;
+  o.min_length = eps;
+  o.max_length = 1.0;
+  o.gradation = 100.0;  // no gradation: the bound itself is checked
+  const Eigen::VectorXd without = curvature_sizing(coarse, f, kappa, o);
+  o.creases = true;
+  const Eigen::VectorXd with = curvature_sizing(coarse, f, kappa, o);
+  const double bound = 4.0 * eps / std::sin(fold);  // 0.008
+  int on_fold = 0;
+  for (const auto v : coarse.vertices()) {
+    const double x = coarse.point(v)[0];
+    if (std::abs(x - 0.5) < 1e-9 && !coarse.is_boundary(v)) {
+      ++on_fold;
+      // Where the input is flat on both sides, a chord of this length across the fold keeps
+      // within eps of it; the vertex curvature, spread over the 1-ring, asks for much more.
+      CHECK(with[v.idx()] == doctest::Approx(bound));
+      CHECK(without[v.idx()] > 2.0 * bound);
+    } else if (std::abs(x - 0.5) > 0.15) {
+      CHECK(with[v.idx()] == doctest::Approx(without[v.idx()]));
+    }
+  }
+  CHECK(on_fold == 9);
+  // The same fold sampled finely (faces 0.01 wide) at eps = 5e-3: both faces reach less than
+  // 2 eps / sin(theta) = 0.02 from the fold, so no single fold edge can cost eps, and the rule
+  // leaves the curvature's target alone, although it would have asked for less (0.04).
+  const TriMesh fine = make_folded_grid(101, 1.0, fold);
+  const MeshFeatures ff = detect_features(fine);
+  const Eigen::VectorXd kf = sizing_curvature(fine, ff);
+  o.error = 5e-3;
+  o.creases = false;
+  const Eigen::VectorXd fine_without = curvature_sizing(fine, ff, kf, o);
+  o.creases = true;
+  const Eigen::VectorXd fine_with = curvature_sizing(fine, ff, kf, o);
+  CHECK((fine_with - fine_without).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(fine_without[50 * 101 + 50] > 4.0 * o.error / std::sin(fold));
+}
+
+TEST_CASE("grade_sizing alone: lengths only fall, and neighbours differ by at most gamma times their distance") {
+  const TriMesh grid = make_grid(21, 21, 2.0, 2.0);
+  Eigen::VectorXd l = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(grid.n_vertices()), 1.0);
+  l[10 * 21 + 10] = 0.01;
+  const Eigen::VectorXd before = l;
+  grade_sizing(grid, l, 0.5);
+  CHECK(l[10 * 21 + 10] == 0.01);
+  CHECK((l.array() <= before.array()).all());
+  for (const auto e : grid.edges()) {
+    const auto h = grid.halfedge_handle(e, 0);
+    const int a = grid.from_vertex_handle(h).idx(), b = grid.to_vertex_handle(h).idx();
+    CHECK(std::abs(l[a] - l[b]) <= 0.5 * grid.calc_edge_length(e) + 1e-12);
+  }
+  // The neighbour of the small value: 0.01 + 0.5 × 0.1.
+  CHECK(l[10 * 21 + 11] == doctest::Approx(0.06));
+  Eigen::VectorXd wrong(3);
+  CHECK_THROWS_AS(grade_sizing(grid, wrong, 0.5), std::invalid_argument);
 }

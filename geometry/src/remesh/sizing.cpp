@@ -95,6 +95,29 @@ Eigen::VectorXd curvature_sizing(const TriMesh& mesh, const MeshFeatures& f, con
   Eigen::VectorXd l(n);
   for (Eigen::Index i = 0; i < n; ++i)
     l[i] = std::clamp(edge_length_for_error(kappa[i], o.error), o.min_length, o.max_length);
+  // Creases of the piecewise-linear input that are not features (sizing.hpp): l ≤ 4ε / sin θ
+  // where both faces reach at least 2ε / sin θ from the crease.
+  if (o.creases) {
+    const std::vector<double> dihedral = dihedral_angles(mesh);
+    for (const auto e : mesh.edges()) {
+      if (f.edge[e.idx()] || mesh.is_boundary(e)) continue;
+      const double s = std::sin(dihedral[e.idx()]);
+      if (!(s > 0)) continue;
+      const TriMesh::HalfedgeHandle h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+      const Vec3 a = mesh.point(mesh.from_vertex_handle(h0)), b = mesh.point(mesh.to_vertex_handle(h0));
+      const double len = (b - a).norm();
+      if (!(len > 0)) continue;
+      double arm = std::numeric_limits<double>::infinity();
+      for (const auto h : {h0, h1}) {
+        const Vec3 c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h)));
+        arm = std::min(arm, OpenMesh::cross(b - a, c - a).norm() / len);
+      }
+      if (!(arm * s > 2.0 * o.error)) continue;
+      const double bound = std::clamp(4.0 * o.error / s, o.min_length, o.max_length);
+      for (const auto v : {mesh.from_vertex_handle(h0), mesh.to_vertex_handle(h0)})
+        l[v.idx()] = std::min(l[v.idx()], bound);
+    }
+  }
   // Pinned vertices and corners: at most the mean of their chords to the neighbouring kept
   // polyline vertices.
   for (const auto& chain : f.polylines) {
@@ -111,27 +134,15 @@ Eigen::VectorXd curvature_sizing(const TriMesh& mesh, const MeshFeatures& f, con
       if (count) l[kept[k]] = std::clamp(std::min(l[kept[k]], sum / count), o.min_length, o.max_length);
     }
   }
-  // Bands: a face whose three vertices lie on feature curves while one of its edges does not
-  // spans a strip between two curves (or a wedge at a corner); its triangles can only be well
-  // shaped if the edges along the curves are about as long as the strip is wide.
-  for (const auto fh : mesh.faces()) {
-    bool all_on = true, spans = false;
-    Vec3 p[3];
-    int idx[3], k = 0;
-    for (const auto v : mesh.fv_range(fh)) {
-      all_on = all_on && f.role[v.idx()] != FeatureRole::Free;
-      idx[k] = v.idx();
-      p[k++] = mesh.point(v);
-    }
-    if (!all_on) continue;
-    for (const auto h : mesh.fh_range(fh)) spans = spans || !f.edge[mesh.edge_handle(h).idx()];
-    if (!spans) continue;
-    const double twice_area = OpenMesh::cross(p[1] - p[0], p[2] - p[0]).norm();
-    const double longest = std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
-    if (!(longest > 0)) continue;
-    const double width = twice_area / longest;  // the smallest altitude
-    for (int c = 0; c < 3; ++c) l[idx[c]] = std::clamp(std::min(l[idx[c]], 1.2 * width), o.min_length, o.max_length);
-  }
+  grade_sizing(mesh, l, o.gradation);
+  return l;
+}
+
+void grade_sizing(const TriMesh& mesh, Eigen::VectorXd& l, double gradation) {
+  require_compact(mesh, "grade_sizing");
+  if (l.size() != static_cast<Eigen::Index>(mesh.n_vertices()))
+    throw std::invalid_argument("grade_sizing: one length per vertex is needed");
+  const Eigen::Index n = l.size();
   // Gradation: Dijkstra from the smallest targets, l_j ≤ l_i + γ |X_i − X_j|.
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -144,14 +155,13 @@ Eigen::VectorXd curvature_sizing(const TriMesh& mesh, const MeshFeatures& f, con
     done[i] = 1;
     const auto v = TriMesh::VertexHandle(i);
     for (const auto w : mesh.vv_range(v)) {
-      const double bound = li + o.gradation * (mesh.point(w) - mesh.point(v)).norm();
+      const double bound = li + gradation * (mesh.point(w) - mesh.point(v)).norm();
       if (bound < l[w.idx()]) {
         l[w.idx()] = bound;
         queue.push({bound, w.idx()});
       }
     }
   }
-  return l;
 }
 
 double predicted_vertex_count(const TriMesh& mesh, const Eigen::VectorXd& sizing) {

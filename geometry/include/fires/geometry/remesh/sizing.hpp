@@ -12,9 +12,14 @@
 //     non-feature neighbours; a pinned vertex or a corner also gets l ≤ the mean length of its
 //     polyline chords to the neighbouring pinned vertices, so the triangles next to a finely
 //     pinned feature are not slivers;
-//   - a face whose three vertices lie on feature curves but which has a non-feature edge spans a
-//     strip between two curves (or a wedge at a corner): its vertices get l ≤ 1.2 × its
-//     smallest altitude (the strip's width), so the strip's triangles are not needles;
+//   - `creases` (the remesher's adaptive method): the input is piecewise linear, and where it
+//     folds by a dihedral angle θ along an edge that is not a feature (fandisk's fading crease,
+//     a coarsely faceted fillet) its vertex curvature, spread over the 1-ring, underestimates
+//     what an output edge crossing the fold loses: a chord of length l across the fold, whose
+//     ends lie l/2 from it on the two faces, passes (l/4) sin θ from the fold line, linear in l
+//     rather than quadratic. So the fold's two vertices get l ≤ 4ε / sin θ, if both faces
+//     reach at least 2ε / sin θ from the fold (on a finely sampled surface a single fold cannot
+//     cost ε, and scan noise must not refine the mesh);
 //   - finally the gradation |l_i − l_j| ≤ γ ‖X_i − X_j‖ (shortest-path pass from the small
 //     targets) so that the density changes smoothly and triangles stay well shaped.
 #pragma once
@@ -32,6 +37,7 @@ struct SizingOptions {
   double max_length = 0;   ///< l_max ≥ l_min
   double gradation = 0.3;  ///< γ > 0: how fast the target may grow with distance
   int smoothing = 1;       ///< 1-ring averages of κ (≥ 0)
+  bool creases = false;    ///< bound l at the input's folds that are not features (above)
 };
 
 /// l(κ, ε) above, unclamped (infinity for κ = 0, 0 when 6ε/κ ≤ 3ε²).
@@ -45,6 +51,11 @@ Eigen::VectorXd sizing_curvature(const TriMesh& mesh, const MeshFeatures& featur
 /// non-positive ε, l_min, l_max < l_min, negative γ or smoothing, or a mismatched κ.
 Eigen::VectorXd curvature_sizing(const TriMesh& mesh, const MeshFeatures& features, const Eigen::VectorXd& kappa,
                                  const SizingOptions& options);
+
+/// The gradation pass alone, in place: l_j ≤ l_i + γ ‖X_i − X_j‖ along the mesh's edges, from
+/// the smallest lengths (a shortest-path pass; values only fall). Throws std::invalid_argument
+/// for a non-compact mesh or one length per vertex missing.
+void grade_sizing(const TriMesh& mesh, Eigen::VectorXd& lengths, double gradation);
 
 /// Vertices an isotropic mesh following `sizing` would have: ∫ 2/(√3 l²) dA (an equilateral
 /// triangle of side l has area √3/4 l² and a closed mesh has two faces per vertex), with 1/l²
