@@ -3,13 +3,15 @@
 // edges and corners survive within 1e-6 of the diagonal; a grid built to make split and collapse
 // cycle terminates and settles; no pass ever leaves a flipped or zero-area face; the size
 // options; uniform, AR and LF; bad arguments; Cancel at a pass boundary; the final quality and
-// valence passes.
+// valence passes; the chord check.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "fires/geometry/mesh_measures.hpp"
@@ -433,4 +435,44 @@ TEST_CASE("the final passes: angles of 25 degrees or more and valence 6, also ne
     CHECK(with.below_30_pct < without.below_30_pct);
     CHECK(with.valence6_pct >= c.valence6_pct);
   }
+}
+
+TEST_CASE("the chord check: where the curvature's prediction falls short, the measured chord error lowers the sizing") {
+  // Horse's hooves end in tight rims whose curvature the 1-ring average of κ underestimates
+  // several times: there the chords of the curvature-driven mesh miss the input by 3 ε. The
+  // chord check measures every chord's midpoint and refines where it misses by more than 1.2 ε.
+  const std::string shared = fires::test::shared_dir();
+  if (shared.empty()) {
+    MESSAGE("skipped: ../shared/meshes not found");
+    return;
+  }
+  const TriMesh input = load_trimesh(shared + "/meshes/horse.ply").mesh;
+  const TriangleBVH surface(input);
+  auto run = [&](bool chord_check) {
+    TriMesh mesh = input;
+    RemeshOptions o;
+    o.chord_check = chord_check;
+    const RemeshReport rep = remesh(mesh, o);
+    CHECK(validate(to_soup(mesh)).ok());
+    double worst = 0;
+    std::size_t over = 0;
+    for (const auto e : mesh.edges()) {
+      const auto h = mesh.halfedge_handle(e, 0);
+      const Vec3 mid = 0.5 * (mesh.point(mesh.from_vertex_handle(h)) + mesh.point(mesh.to_vertex_handle(h)));
+      const double d = std::sqrt(surface.closest(mid).distance_sq) / rep.error;
+      worst = std::max(worst, d);
+      over += d > 1.2;
+    }
+    MESSAGE((chord_check ? std::string("with") : std::string("without"))
+            << " the chord check: " << mesh.n_vertices() << " vertices, worst chord midpoint " << worst << " eps, "
+            << over << " edges beyond 1.2 eps");
+    return std::tuple{worst, over, mesh.n_vertices()};
+  };
+  const auto [worst_off, over_off, n_off] = run(false);
+  const auto [worst_on, over_on, n_on] = run(true);
+  CHECK(worst_off > 2.5);  // the prediction's shortfall this test is about
+  CHECK(worst_on < 0.85 * worst_off);
+  CHECK(over_on < over_off);
+  CHECK(n_on > n_off);
+  CHECK(n_on < 1.2 * n_off);  // local refinement, not a finer mesh everywhere
 }

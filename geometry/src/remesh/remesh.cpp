@@ -47,6 +47,13 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kQualityCollapseLong = 2.0;
 constexpr double kValenceGuardDeg = 23.5;
 constexpr double kRepairDeg = 25.0;
+// The chord check (remesh.hpp): edges whose midpoint lies more than this times ε from the input
+// lower the sizing; run after the relax pass of iterations 3 and 6, so that the splits and
+// collapses of the following iterations act on it and the last ones relax the result. Chosen
+// on the remeshing benchmark's five meshes: with 1.0 at iterations 3, 5 and 7, horse's smallest
+// angle outside sectors fell to 19°; one check (1.0, iteration 5) left horse at 1.006 × pmp's
+// vertex count at pmp's Hausdorff distance.
+constexpr double kChordBound = 1.2;
 using VH = TriMesh::VertexHandle;
 using EH = TriMesh::EdgeHandle;
 using HH = TriMesh::HalfedgeHandle;
@@ -63,6 +70,13 @@ double angle_of(const Vec3& u, const Vec3& v) {
 // Smallest interior angle of a triangle, radians (0 when degenerate).
 double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return std::min({angle_of(b - a, c - a), angle_of(a - b, c - b), angle_of(a - c, b - c)});
+}
+
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.sqrnorm();
+  const double t = l2 > 0 ? std::clamp(OpenMesh::dot(p - a, d) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
 }
 
 double percentile(std::vector<double> v, double q) {
@@ -107,15 +121,24 @@ class Remesher {
   bool collapse_allowed(HH h) const;
   bool collapse_ok(HH h, const Vec3& at);
   void collapse(HH h, const Hit& at);
-  std::size_t flip_edges();
-  /// Valence flips (as flip_edges) that keep the smallest angle of the two faces at least
-  /// min(its old value, `limit`): after the quality pass, they restore valence 6 without bringing
-  /// back an angle below the limit.
-  std::size_t valence_flips_keeping_angles(double limit);
+  /// STEP 0's flips (and the valence rounds after the quality pass): sweeps over the interior
+  /// non-feature edges flipping those that lower Σ (valence − target)² over their four vertices.
+  /// `angle_limit` > 0 (radians): only flips that keep the smallest angle of the two faces at
+  /// least min(its old value, angle_limit), so that valence 6 comes back after the quality pass
+  /// without an angle below the limit.
+  std::size_t valence_flips(double angle_limit);
+  /// Flips e; the two new faces keep the patch of the old ones (a flipped edge is never a feature).
+  void flip_keeping_patch(EH e);
   bool flip_geometry_ok(EH e) const;
   void relax(RegularizationMethod method, int iterations, RegularizationReport* out);
   void project_free_vertices(TriMesh& mesh);
   void update_targets();
+  /// Measures every edge's chord against the input (its midpoint's distance to the surface, or
+  /// to its polyline for a feature edge) and lowers the sizing where it exceeds the bound; returns how many.
+  std::size_t bound_chord_errors();
+  /// Largest distance of polyline `chain`'s vertices between the points a and b (on it) to the
+  /// chord ab.
+  double chord_deviation(int chain, const Vec3& a, const Vec3& b) const;
   /// `moves_only`: vertex moves only (no flip, no collapse), so valences stay as they are.
   void quality_pass(RemeshReport& rep, bool moves_only = false, double limit_deg = -1);
   double star_min_angle(VH v) const;
@@ -223,6 +246,7 @@ void Remesher::choose_sizing() {
   const std::size_t n = ref_.n_vertices();
   auto sizing_for = [&](const Eigen::VectorXd& kappa, double eps, double lo, double hi) {
     SizingOptions so;
+    so.creases = o_.method == RemeshMethod::Adaptive;
     so.error = eps;
     so.min_length = lo;
     so.max_length = hi;
@@ -490,6 +514,11 @@ bool Remesher::collapse_ok(HH h, const Vec3& pt) {
       const double factor = feature(m_.edge_handle(h)) ? std::min(collapse_long_, 4.0 / 3.0) : collapse_long_;
       if ((pt - m_.point(w)).norm() > factor * std::min(m_.property(target_, to), m_.property(target_, w)))
         return false;
+      // Adaptive: nor may the new chord leave the polyline by more than the chord check's bound.
+      if (s == from && feature(m_.edge_handle(h)) && o_.method == RemeshMethod::Adaptive && o_.chord_check) {
+        const int chain = m_.property(echain_, m_.edge_handle(h));
+        if (chain >= 0 && chord_deviation(chain, pt, m_.point(w)) > kChordBound * error_) return false;
+      }
     }
   const FH fl = m_.face_handle(h), fr = m_.face_handle(m_.opposite_halfedge_handle(h));
   const double cos_limit = std::cos(60.0 * kPi / 180.0);
@@ -596,7 +625,14 @@ bool Remesher::flip_geometry_ok(EH e) const {
   return angle_of(m1, m2) <= limit;
 }
 
-std::size_t Remesher::flip_edges() {
+void Remesher::flip_keeping_patch(EH e) {
+  const int patch = m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0)));
+  m_.flip(e);
+  m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0))) = patch;
+  m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 1))) = patch;
+}
+
+std::size_t Remesher::valence_flips(double angle_limit) {
   std::size_t total = 0;
   std::vector<int> deviation(m_.n_vertices());  // valence − target (6 inside, 4 on the boundary)
   for (const auto v : m_.vertices()) deviation[v.idx()] = static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
@@ -612,45 +648,14 @@ std::size_t Remesher::flip_edges() {
       const int before = da * da + db * db + dc * dc + dd * dd;
       const int after = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
       if (after >= before) continue;
+      if (angle_limit > 0) {
+        const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c), pd = m_.point(d);
+        const double old_min = std::min(min_angle(pa, pb, pc), min_angle(pb, pa, pd));
+        const double new_min = std::min(min_angle(pa, pd, pc), min_angle(pd, pb, pc));
+        if (new_min < std::min(old_min, angle_limit)) continue;
+      }
       if (!m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
-      const int patch = m_.property(patch_, m_.face_handle(h));
-      m_.flip(e);
-      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0))) = patch;
-      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 1))) = patch;
-      --deviation[a.idx()], --deviation[b.idx()], ++deviation[c.idx()], ++deviation[d.idx()];
-      ++flips;
-    }
-    total += flips;
-    if (!flips) break;
-  }
-  return total;
-}
-
-std::size_t Remesher::valence_flips_keeping_angles(double limit) {
-  std::size_t total = 0;
-  std::vector<int> deviation(m_.n_vertices());
-  for (const auto v : m_.vertices()) deviation[v.idx()] = static_cast<int>(m_.valence(v)) - (m_.is_boundary(v) ? 4 : 6);
-  for (int sweep = 0; sweep < 10; ++sweep) {
-    std::size_t flips = 0;
-    for (const auto e : m_.edges()) {
-      if (feature(e) || m_.is_boundary(e)) continue;
-      const HH h = m_.halfedge_handle(e, 0), g = m_.halfedge_handle(e, 1);
-      const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-      const VH c = m_.to_vertex_handle(m_.next_halfedge_handle(h));
-      const VH d = m_.to_vertex_handle(m_.next_halfedge_handle(g));
-      const int da = deviation[a.idx()], db = deviation[b.idx()], dc = deviation[c.idx()], dd = deviation[d.idx()];
-      const int before = da * da + db * db + dc * dc + dd * dd;
-      const int after = (da - 1) * (da - 1) + (db - 1) * (db - 1) + (dc + 1) * (dc + 1) + (dd + 1) * (dd + 1);
-      if (after >= before) continue;
-      const Vec3 pa = m_.point(a), pb = m_.point(b), pc = m_.point(c), pd = m_.point(d);
-      const double old_min = std::min(min_angle(pa, pb, pc), min_angle(pb, pa, pd));
-      const double new_min = std::min(min_angle(pa, pd, pc), min_angle(pd, pb, pc));
-      if (new_min < std::min(old_min, limit)) continue;
-      if (!m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
-      const int patch = m_.property(patch_, m_.face_handle(h));
-      m_.flip(e);
-      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 0))) = patch;
-      m_.property(patch_, m_.face_handle(m_.halfedge_handle(e, 1))) = patch;
+      flip_keeping_patch(e);
       --deviation[a.idx()], --deviation[b.idx()], ++deviation[c.idx()], ++deviation[d.idx()];
       ++flips;
     }
@@ -686,6 +691,72 @@ void Remesher::update_targets() {
     const Hit hit = closest_anywhere(m_.point(v));
     if (hit.triangle >= 0) m_.property(target_, v) = hit.sizing;
   }
+}
+
+double Remesher::chord_deviation(int chain, const Vec3& a, const Vec3& b) const {
+  int sa = -1, sb = -1;
+  closest_on_chain(chain, a, sa);
+  closest_on_chain(chain, b, sb);
+  if (sa > sb) std::swap(sa, sb);
+  const auto& c = chains_[chain];
+  const int n = static_cast<int>(c.size()) - 1;  // segments
+  // The polyline vertices between the two ends; on a closed loop the shorter way round.
+  const bool wrap = chain_closed_[chain] && 2 * (sb - sa) > n;
+  double worst = 0;
+  const int count = wrap ? n - (sb - sa) : sb - sa;
+  for (int k = 1; k <= count; ++k) {
+    const int i = wrap ? (sb + k) % n : sa + k;
+    worst = std::max(worst, segment_distance(c[i], a, b));
+  }
+  return worst;
+}
+
+std::size_t Remesher::bound_chord_errors() {
+  const double delta = kChordBound * error_;
+  std::size_t lowered = 0;
+  auto lower = [&](int face, double want) {
+    if (face < 0 || face >= static_cast<int>(ref_tri_.size())) return;
+    for (const int i : ref_tri_[face]) ref_sizing_[i] = std::min(ref_sizing_[i], want);
+  };
+  for (const auto e : m_.edges()) {
+    const HH h = m_.halfedge_handle(e, m_.is_boundary(m_.halfedge_handle(e, 0)) ? 1 : 0);
+    const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+    const Vec3 mid = 0.5 * (m_.point(a) + m_.point(b));
+    double dev = 0;
+    int face = -1;
+    if (feature(e)) {
+      // A feature edge is a chord of its polyline: measured against the polyline.
+      const int chain = m_.property(echain_, e);
+      if (chain < 0) continue;
+      dev = chord_deviation(chain, m_.point(a), m_.point(b));
+      if (!(dev > delta)) continue;
+      face = closest_anywhere(mid).triangle;
+    } else {
+      const Hit hit = closest_in_patch(m_.property(patch_, m_.face_handle(h)), mid, m_.property(hint_, a));
+      if (hit.triangle < 0) continue;
+      dev = (hit.point - mid).norm();
+      if (!(dev > delta)) continue;
+      face = hit.triangle;
+    }
+    // The chord's deviation grows as its length squared on a smooth surface.
+    const double want = std::max(lmin_, (m_.point(a) - m_.point(b)).norm() * std::sqrt(delta / dev));
+    lower(face, want);
+    lower(m_.property(hint_, a), want);
+    lower(m_.property(hint_, b), want);
+    ++lowered;
+  }
+  if (!lowered) return 0;
+  grade_sizing(ref_, ref_sizing_, o_.gradation);
+  // The vertices read their targets at the next projection; until then (the next split and
+  // collapse passes) the mean over their last reference face.
+  for (const auto v : m_.vertices()) {
+    const int face = m_.property(hint_, v);
+    if (role(v) != FeatureRole::Free || face < 0 || face >= static_cast<int>(ref_tri_.size())) continue;
+    const auto& t = ref_tri_[face];
+    m_.property(target_, v) =
+        std::min(m_.property(target_, v), (ref_sizing_[t[0]] + ref_sizing_[t[1]] + ref_sizing_[t[2]]) / 3.0);
+  }
+  return lowered;
 }
 
 void Remesher::relax(RegularizationMethod method, int iterations, RegularizationReport* out) {
@@ -765,12 +836,9 @@ void Remesher::quality_pass(RemeshReport& rep, bool moves_only, double limit_deg
       const VH vc = m_.to_vertex_handle(m_.next_halfedge_handle(h)),
                vd = m_.to_vertex_handle(m_.next_halfedge_handle(g));
       if (!(new_min > old_min + 1e-9) || too_long(vc, vd) || !m_.is_flip_ok(e) || !flip_geometry_ok(e)) continue;
-      const int patch = m_.property(patch_, f0);
-      m_.flip(e);
-      for (const FH f : {m_.face_handle(m_.halfedge_handle(e, 0)), m_.face_handle(m_.halfedge_handle(e, 1))}) {
-        m_.property(patch_, f) = patch;
+      flip_keeping_patch(e);
+      for (const FH f : {m_.face_handle(m_.halfedge_handle(e, 0)), m_.face_handle(m_.halfedge_handle(e, 1))})
         fmin[f.idx()] = face_min(f);
-      }
       ++rep.quality_flips;
       ++changed;
     }
@@ -1031,12 +1099,13 @@ RemeshReport Remesher::run() {
       h.collapses = collapse_short_edges();
       observe("collapse");
       if (cancelled()) break;
-      h.flips = flip_edges();
+      h.flips = valence_flips(-1);
       observe("flip");
       if (cancelled()) break;
       RegularizationReport r;
       relax(method, 1, &r);
       update_targets();
+      if (o_.method == RemeshMethod::Adaptive && o_.chord_check && (it == 2 || it == 5)) bound_chord_errors();
       observe("relax");
       h.area_variance = r.area_variance.back();
       h.vertices = m_.n_vertices();
@@ -1061,7 +1130,7 @@ RemeshReport Remesher::run() {
         // moves for the faces below the quality angle (valences unchanged), then a last quality
         // pass on the faces below kRepairDeg (valence flips may leave a few just under 25°).
         for (int round = 0; round < 2 && !cancelled(); ++round) {
-          rep.valence_flips += valence_flips_keeping_angles(kValenceGuardDeg * kPi / 180.0);
+          rep.valence_flips += valence_flips(kValenceGuardDeg * kPi / 180.0);
           quality_pass(rep, true);
         }
         if (!cancelled()) quality_pass(rep, false, std::min(kRepairDeg, o_.quality_angle_deg));

@@ -21,6 +21,15 @@
 //      4 on the boundary), never feature edges, only where the two faces' normals differ by at
 //      most `flip_normal_deg` before and after ("the flip tool is applied only when the
 //      deviation in curvature normals is acceptable", §2.2.3), and never creating a flipped face.
+// Chord check (Adaptive, `chord_check`): after the relax pass of iterations 3 and 6 every
+// edge's midpoint is projected onto the input (a feature edge's onto its polyline); where it
+// lies more than 1.2 ε away,
+// the sizing field around the edge (on the input's faces nearest its midpoint and its two ends)
+// falls to l · sqrt(1.2 ε / d), d the distance (a chord's deviation grows as its length squared),
+// and is graded again (sizing.hpp). The curvature-driven target is a prediction; this measures
+// the error where the prediction was wrong (tight ridges, hooves, creases of a coarse input) and
+// only ever lowers the target, so it cannot make splits and collapses cycle. With it, no
+// collapse may leave a feature chord more than 1.2 ε from its polyline either.
 // Termination: the split sweep visits a finite list of edges (at most 8 sweeps), each collapse
 // removes a vertex, each flip strictly lowers the integer Σ (valence − target)², the quality pass
 // (below) only performs operations that remove a vertex or strictly raise the smallest angle of
@@ -89,6 +98,7 @@ struct RemeshOptions {
   bool quality_pass = true;
   double quality_angle_deg = 30.0;
   bool valence_pass = true;  ///< the valence rounds after the quality pass (see above)
+  bool chord_check = true;   ///< Adaptive: the chord check (see above)
   std::function<void(const std::string& stage, int done, int total)> progress;
   /// Called with the working mesh (compact) after every pass: "split", "collapse", "flip",
   /// "relax", "quality". For viewers that show the progress, and for tests.
