@@ -12,7 +12,7 @@ target_include_directories(fires_render PUBLIC include)
 # libimgui.a holds the GLFW and OpenGL3 backends, so glfw comes after it; the OpenGL3 backend
 # loads its entry points with dlopen.
 target_link_libraries(fires_render PUBLIC fires_geometry Eigen3::Eigen PkgConfig::IMGUI glfw OpenGL::OpenGL OpenGL::EGL
-                                          Threads::Threads ${CMAKE_DL_LIBS})
+                                          Threads::Threads ${CMAKE_DL_LIBS} nlohmann_json::nlohmann_json)
 
 # Tests that draw start their GL context themselves (EGL needs no display); under ASan they read
 # the driver-only LeakSanitizer suppressions next to this file.

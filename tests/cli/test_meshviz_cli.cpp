@@ -20,6 +20,7 @@
 #include "fires/geometry/primitives.hpp"
 #include "fires/render/color_map.hpp"
 #include "fires/render/image.hpp"
+#include "fires/render/view_json.hpp"
 #include "bad_mesh_inputs.hpp"
 #include "fires/test/process.hpp"
 
@@ -53,18 +54,9 @@ Snapshot snapshot(const std::string& file, const std::string& png, std::vector<s
   return s;
 }
 
-Matrix4d matrix(const json& rows) {
-  Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = rows[r][c].get<double>();
-  return m;
-}
-
 // Pixel coordinates (top-left origin) of a world point under the snapshot's reported camera.
 Vector2d project(const json& info, const Vector3d& p) {
-  const Eigen::Vector4d clip = matrix(info["camera"]["projection"]) * matrix(info["camera"]["view"]) * p.homogeneous();
-  const double w = info["size"][0], h = info["size"][1];
-  return {(clip.x() / clip.w() + 1) * 0.5 * w, (1 - clip.y() / clip.w()) * 0.5 * h};
+  return fires::render::view_params_from_json(info["camera"]).project(p).head<2>();
 }
 
 const std::array<int, 3> kBackground = {31, 33, 38};  // RenderOptions::background in 8 bits
@@ -349,7 +341,7 @@ TEST_CASE("top and side presets put the bounding box where the documented camera
     view.block<1, 3>(2, 0) = p.eye_dir.transpose();
     view.block<3, 1>(0, 3) = -view.block<3, 3>(0, 0) * eye;
     // 1e-6: the viewer frames the single-precision display copy of the vertices.
-    CHECK((matrix(s.info["camera"]["view"]) - view).cwiseAbs().maxCoeff() < 1e-6);
+    CHECK((fires::render::view_params_from_json(s.info["camera"]).view - view).cwiseAbs().maxCoeff() < 1e-6);
     // Pixel box of the big box and of the marker, against their projections.
     auto projected_box = [&](const std::vector<Vector3d>& pts) {
       Eigen::AlignedBox2d b;
@@ -404,7 +396,7 @@ TEST_CASE("meshviz --pick at the projected pixel of a vertex returns it, the lib
     const Eigen::SparseMatrix<double, Eigen::RowMajor> Wx = W.Wx;
     // The view the picks use: from a snapshot of the same size (the same camera).
     const Snapshot s = snapshot(file, dir / "pick-view.png", {"--size", "800x600"});
-    const Vector3d eye(s.info["camera"]["eye"][0], s.info["camera"]["eye"][1], s.info["camera"]["eye"][2]);
+    const Vector3d eye = fires::render::view_params_from_json(s.info["camera"]).eye;
     const fires::geometry::Coordinates normals = fires::geometry::vertex_normals(mesh);
     int checked = 0, occluded = 0;
     for (std::size_t i = 0; i < mesh.n_vertices() && checked < 4; i += 97) {

@@ -20,7 +20,7 @@
 
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
-#include "snapshot_view.hpp"
+#include "fires/render/view_json.hpp"
 #include "fires/test/process.hpp"
 #include "fires/test/support.hpp"
 
@@ -81,7 +81,7 @@ void check_final_frame(const std::string& out) {
   const render::Image im = render::read_png((fs::path(out) / "final.png").string());
   CHECK(im.width == shot["width"].get<int>());
   CHECK(im.height == shot["height"].get<int>());
-  const render::ViewParams v = test::snapshot_view(shot);
+  const render::ViewParams v = render::view_params_from_json(shot);
   const auto at = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d px = v.project(p);
     return im.rgb(static_cast<int>(px.x()), static_cast<int>(px.y()));

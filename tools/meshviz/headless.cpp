@@ -12,18 +12,13 @@
 #include "fires/render/overlay.hpp"
 #include "fires/render/picking.hpp"
 #include "fires/render/renderer.hpp"
+#include "fires/render/view_json.hpp"
 
 namespace fires::meshviz {
 
 using json = nlohmann::json;
 
 namespace {
-
-json matrix_json(const Eigen::Matrix4d& m) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  return rows;
-}
 
 json row_json(const SparseRow& row) {
   json entries = json::array();
@@ -81,10 +76,7 @@ int run_headless(const Options& o) {
               {"size", {o.width, o.height}},
               {"vertices", state.statistics().vertices},
               {"faces", state.statistics().faces},
-              {"camera",
-               {{"view", matrix_json(view.view)},
-                {"projection", matrix_json(view.projection)},
-                {"eye", {view.eye.x(), view.eye.y(), view.eye.z()}}}}};
+              {"camera", render::view_params_json(view)}};
   std::ostringstream human;
 
   // Picking needs no GL: a ray cast through the same view the snapshot uses.

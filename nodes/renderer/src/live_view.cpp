@@ -26,6 +26,7 @@
 #include "fires/render/pen_navigation.hpp"
 #include "fires/render/picking.hpp"
 #include "fires/render/renderer.hpp"
+#include "fires/render/view_json.hpp"
 
 namespace fires::renderer {
 namespace r = fires::render;
@@ -116,11 +117,6 @@ void write_text_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
-nlohmann::json matrix_json(const Eigen::Matrix4d& m) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int i = 0; i < 4; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
-  return rows;
-}
 }  // namespace
 
 struct LiveView::Impl {
@@ -514,28 +510,24 @@ struct LiveView::Impl {
       for (const auto& l : it->second.data->lines) ids.push_back(l.id);
     const Counts c = counts();
     const std::string json_path = path.substr(0, path.size() - 4) + ".json";
-    write_text_atomically(json_path,
-                          nlohmann::json{{"png", path},
-                                         {"width", view.width},
-                                         {"height", view.height},
-                                         {"view", matrix_json(view.view)},
-                                         {"projection", matrix_json(view.projection)},
-                                         {"curves", ids},
-                                         {"buttons", buttons},
-                                         {"picked", picked ? nlohmann::json(picked->id) : nlohmann::json()},
-                                         {"status_box", {status_box.x, status_box.y, status_box.w, status_box.h}},
-                                         {"surface_revision", surface_revision},
-                                         {"network_revision", network_drawn},
-                                         {"tool", current_tool},
-                                         {"diagnostic", last_diagnostic},
-                                         {"navigating", navigate->load()},
-                                         {"window", gl.window != nullptr},
-                                         {"posted", c.posted},
-                                         {"skipped", c.skipped},
-                                         {"events", c.events},
-                                         {"events_dropped", c.events_dropped},
-                                         {"frames", c.frames}}
-                              .dump());
+    nlohmann::json shot = r::view_params_json(view);  // width, height, view, projection, eye
+    shot.update(nlohmann::json{{"png", path},
+                               {"curves", ids},
+                               {"buttons", buttons},
+                               {"picked", picked ? nlohmann::json(picked->id) : nlohmann::json()},
+                               {"status_box", {status_box.x, status_box.y, status_box.w, status_box.h}},
+                               {"surface_revision", surface_revision},
+                               {"network_revision", network_drawn},
+                               {"tool", current_tool},
+                               {"diagnostic", last_diagnostic},
+                               {"navigating", navigate->load()},
+                               {"window", gl.window != nullptr},
+                               {"posted", c.posted},
+                               {"skipped", c.skipped},
+                               {"events", c.events},
+                               {"events_dropped", c.events_dropped},
+                               {"frames", c.frames}});
+    write_text_atomically(json_path, shot.dump());
     ++snapshots;
   }
 
