@@ -2,8 +2,10 @@
 // state inputs are keep-last and events a bounded queue inside the stage, so the receive loop only
 // hands messages over and the pipeline never waits for drawing. Message ↔ struct conversion and
 // wiring only; the stage is fires/renderer/live_view.hpp.
+#include <chrono>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "fires/graph_file/run_node.hpp"
 #include "fires/renderer/from_msgs.hpp"
@@ -103,12 +105,19 @@ int main(int argc, char** argv) {
       }
     });
     node.on_start([view] { view->start(); });
+    // The last frame (final.png + final.json, each written to a temporary file and renamed) is
+    // drawn inside view->stop(), so it is on disk before this node sends its ends of stream and
+    // exits. A failure to draw or write it is an exit code 1, never a silent 0 without final.png.
     node.on_stop([view, &node] {
+      const auto t0 = std::chrono::steady_clock::now();
       view->stop();
+      const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const renderer::Counts c = view->counts();
-      node.log().info("renderer: {} frames, {} PNGs, {} curves shown, {} state updates skipped, {} events dropped",
-                      c.frames, c.snapshots, c.curves_shown, c.skipped, c.events_dropped);
-      if (!view->error().empty()) node.log().error("renderer: {}", view->error());
+      node.log().info(
+          "renderer: {} frames, {} PNGs, {} curves shown, {} state updates skipped, {} events dropped; "
+          "last frame written in {:.3f} s",
+          c.frames, c.snapshots, c.curves_shown, c.skipped, c.events_dropped, stop_s);
+      if (!view->error().empty()) throw std::runtime_error("renderer: " + view->error());
     });
   });
 }

@@ -103,10 +103,16 @@ TEST_CASE("renderer panel -> Command -> fires-iss-editor: tool, select_near, set
     REQUIRE(finished);
     ::usleep(500000);  // the last diagnostics travel on their own socket
     launch.signal(SIGINT);
-    const int code = launch.wait_exit(30);
+    const int code = launch.wait_exit(60);
     CAPTURE(launch.output());
     REQUIRE(code == 0);
+    // The renderer stopped by itself (the graph's stop_timeout is wide for this), after its last
+    // frame was written: the log line comes after final.png and final.json are renamed into place.
+    CHECK(launch.output().find("did not stop within") == std::string::npos);
+    CHECK(launch.output().find("last frame written in") != std::string::npos);
   }
+  REQUIRE_MESSAGE(fs::exists(fs::path(out) / "final.png"), "the renderer wrote no final.png");
+  REQUIRE_MESSAGE(fs::exists(fs::path(out) / "final.json"), "the renderer wrote no final.json");
 
   recording::RecordingReader reader(rec);
   const auto* t_commands = reader.find_topic("renderer/commands");

@@ -16,7 +16,7 @@
 
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
-#include "snapshot_view.hpp"
+#include "fires/render/view_json.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/test/process.hpp"
 #include "fires/test/support.hpp"
@@ -119,7 +119,9 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
   // 2. The recording replayed through a real smoother into the renderer, throttled to 5 fps.
   const std::string graph = tmp / "replay-renderer.yaml";
   test::write_file(graph,
-                   "graph: replay-renderer\nnodes:\n"
+                   // The renderer writes final.png/.json after SIGINT: the default stop_timeout (1.5 s)
+                   // could kill it mid-write on a loaded machine (tests/render/graphs/renderer-editor.yaml).
+                   "graph: replay-renderer\nstop_timeout: 30\nnodes:\n"
                    "  - {id: fuser, executable: fires, args: [replay, " +
                        rec + ", --node, fuser]," +
                        " outputs: {pose: PenPose}}\n"
@@ -146,9 +148,10 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
     lines = wait_for_curves(launch, curves, live_n, 60);
     ::usleep(1500000);  // a few more frames at 5 fps
     launch.signal(SIGINT);
-    const int code = launch.wait_exit(30);
+    const int code = launch.wait_exit(60);
     CAPTURE(launch.output());
     REQUIRE(code == 0);
+    CHECK(launch.output().find("did not stop within") == std::string::npos);
     summary = last_json_line(launch.output());
   }
   CHECK(count_type(lines, "curve") == live_n);
@@ -174,6 +177,7 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
 
   // Snapshots written; the final one shows every finished curve where it projects.
   REQUIRE(fs::exists(fs::path(out) / "final.png"));
+  REQUIRE(fs::exists(fs::path(out) / "final.json"));
   CHECK(fs::exists(fs::path(out) / "snapshot-0.png"));
   const json shot = json::parse(std::ifstream(fs::path(out) / "final.json"));
   CAPTURE(shot.dump());
@@ -184,7 +188,7 @@ TEST_CASE("fires replay of a tracking run -> curve smoother -> renderer at 5 fps
     fs::copy_file(fs::path(out) / "final.png", fs::path(keep) / "renderer-replay.png",
                   fs::copy_options::overwrite_existing);
   const render::Image im = render::read_png((fs::path(out) / "final.png").string());
-  const render::ViewParams v = test::snapshot_view(shot);
+  const render::ViewParams v = render::view_params_from_json(shot);
   const auto& box = shot["status_box"];
   for (const auto& l : lines) {
     if (l["type"] != "curve") continue;

@@ -14,6 +14,7 @@
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
 #include "fires/render/pen_navigation.hpp"
+#include "fires/render/view_json.hpp"
 #include "fires/renderer/live_view.hpp"
 #include "fires/test/support.hpp"
 
@@ -34,18 +35,6 @@ Params small(const std::string& dir) {
 nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   return nlohmann::json::parse(f);
-}
-
-render::ViewParams view_of(const nlohmann::json& j) {
-  render::ViewParams v;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) {
-      v.view(i, k) = j["view"][i][k].get<double>();
-      v.projection(i, k) = j["projection"][i][k].get<double>();
-    }
-  v.width = j["width"];
-  v.height = j["height"];
-  return v;
 }
 
 bool reddish(const std::array<int, 3>& c) { return c[0] > 150 && c[1] < 100 && c[2] < 100; }
@@ -175,7 +164,7 @@ TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the
   const render::Image im = render::read_png(png);
   if (const char* keep = std::getenv("FIRES_RENDER_TEST_OUT"))
     fs::copy_file(png, std::string(keep) + "/renderer-curves.png", fs::copy_options::overwrite_existing);
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   CHECK(covered(im, v, j["status_box"], a, reddish) > 0.9);
   CHECK(covered(im, v, j["status_box"], b, bluish) > 0.9);
   CHECK(covered(im, v, j["status_box"], c, reddish) > 0.9);
@@ -192,21 +181,37 @@ TEST_CASE("the throttled render thread writes a PNG per new surface revision and
   Params p = small(dir.path());
   p.fps = 5;
   LiveView view(p);
+  // Waits for the render thread's counts, not for wall time: the first frame (GL set-up) may take
+  // seconds under ASan on a loaded machine. 60 s is only the give-up time of a broken thread.
+  const auto wait_for = [&](const auto& done) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!done(view.counts()) && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return done(view.counts());
+  };
+  const auto t0 = std::chrono::steady_clock::now();
   view.start();
   view.post_surface(sphere(1, 0.05));
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  REQUIRE(wait_for([](const Counts& c) { return c.snapshots >= 1; }));  // surface-1.png
+  // Right after a frame, the next is 0.2 s away (5 fps): revision 3 replaces 2 before it is drawn.
+  const std::uint64_t after = view.counts().frames;
+  REQUIRE(wait_for([&](const Counts& c) { return c.frames > after; }));
   view.post_surface(sphere(2, 0.08));
-  view.post_surface(sphere(3, 0.1));  // replaces revision 2 before a frame takes it
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  view.post_surface(sphere(3, 0.1));
+  REQUIRE(wait_for([](const Counts& c) { return c.snapshots >= 2; }));  // surface-3.png
   view.stop();
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(view.error() == "");
   CHECK(fs::exists(dir / "surface-1.png"));
   CHECK_FALSE(fs::exists(dir / "surface-2.png"));
   CHECK(fs::exists(dir / "surface-3.png"));
   REQUIRE(fs::exists(dir / "final.png"));
   const Counts c = view.counts();
-  CHECK(c.frames >= 4);
-  CHECK(c.frames <= 10);  // 1.4 s at 5 fps, plus the final frame
+  CHECK(c.snapshots == 3);  // surface-1, surface-3, final
+  CHECK(c.frames >= 4);     // surface 1, the frame waited for, surface 3, final
+  // Throttled: never more than one frame a period (deadlines advance by 1/fps, never back), plus
+  // the first and the final frame — whatever the machine's speed.
+  CHECK(c.frames <= static_cast<std::uint64_t>(elapsed_s * p.fps) + 2);
   CHECK(c.skipped == 1);
   // The sphere is drawn in its mean-curvature colour (one colour: H is constant) with a legend.
   const render::Image im = render::read_png(dir / "final.png");
@@ -232,7 +237,7 @@ TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose")
   const Eigen::Matrix4d expected = nav.update(tip, dir_to_leds, 1'000'000'000);
   const auto j = read_json(dir / "nav.json");
   CHECK(j["navigating"] == true);
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   CHECK((v.view - expected).norm() < 1e-6);
   // The eye looks along −direction: a point ahead of the tip projects to the image centre.
   const Eigen::Vector3d ahead = v.project(tip - 0.2 * dir_to_leds);
@@ -240,7 +245,7 @@ TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose")
   CHECK(ahead.y() == doctest::Approx(120).epsilon(0.01));
   view.set_navigating(false);
   view.render_once(dir / "free.png");
-  CHECK((view_of(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
+  CHECK((render::view_params_from_json(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
 }
 
 TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sharpness become Commands") {
@@ -291,7 +296,7 @@ TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sha
 
   // A click on the curve (where it projects, away from the panel) picks it: SelectNear there.
   const auto j = read_json(dir / "layout.json");
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   const Eigen::Vector3d px = v.project(a[10]);
   click(px.x(), px.y());
   cmds = view.take_commands();

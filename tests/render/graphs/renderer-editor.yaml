@@ -3,6 +3,11 @@
 # panel by script (Hole, Insert, a click on a network curve, Apply sharpness, Undo twice) and shows
 # the editor's network and diagnostics; the editor acts on each Command.
 graph: renderer-editor
+# The test stops the graph with SIGINT and then reads final.json, which the renderer writes after
+# the stop (a last frame drawn, read back, PNG-encoded and fsynced): 0.06 s idle in Release, 0.5 s
+# under ASan at load 8, more at load 16+, while the default stop_timeout (1.5 s) kills a node still
+# writing and the launch still exits 0. 30 s: the test judges the final frame, not how fast it is.
+stop_timeout: 30
 nodes:
   - id: source
     executable: fires-test-scene-source
