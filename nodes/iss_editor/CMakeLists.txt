@@ -2,7 +2,7 @@
 # pen events; the tools are fires::geometry::iss) and the node fires-iss-editor.
 add_library(fires_iss_editor STATIC src/editor.cpp)
 target_include_directories(fires_iss_editor PUBLIC include)
-target_link_libraries(fires_iss_editor PUBLIC fires_geometry)
+target_link_libraries(fires_iss_editor PUBLIC fires_geometry fires_msgs)
 
 fires_doctest(test_iss_editor SOURCES tests/test_iss_editor.cpp LIBS fires_iss_editor TIMEOUT 60)
 

@@ -13,7 +13,6 @@ using namespace fires;
 using namespace fires::runtime;
 namespace m = fires::msgs;
 namespace ed = fires::iss_editor;
-static_assert(static_cast<int>(ed::Tool::Navigate) == static_cast<int>(m::Tool::Navigate), "ed::Tool mirrors msgs");
 
 // A bad session file at start is bad configuration (exit 2 with its sentence), as bad params are.
 std::shared_ptr<ed::Editor> make_editor(const Node& node) {
@@ -39,7 +38,7 @@ ed::Command to_command(const m::Command& c) {
     case m::CommandKind::Load: out.action = ed::Action::Load; break;
     case m::CommandKind::Custom: throw std::invalid_argument("a custom command the editor does not know");
   }
-  out.tool = static_cast<ed::Tool>(c.tool());
+  out.tool = c.tool();
   if (c.point()) out.point = Eigen::Vector3d(c.point()->x(), c.point()->y(), c.point()->z());
   out.radius = c.radius();
   out.value = c.value();
@@ -78,7 +77,7 @@ int main(int argc, char** argv) {
     };
     node.on_start([editor, emit]() mutable { emit({true, {}}, now_ns()); });
     node.on_message<m::SmoothedCurve>("curves", [editor, emit](const Message<m::SmoothedCurve>& msg) mutable {
-      ed::Curve c{msg->stroke_id(), {}, msg->sharp(), static_cast<ed::Tool>(msg->tool()), msg->end_ns()};
+      ed::Curve c{msg->stroke_id(), {}, msg->sharp(), msg->tool(), msg->end_ns()};
       if (msg->points())
         for (const auto* p : *msg->points()) c.points.emplace_back(p->x(), p->y(), p->z());
       emit(editor->on_curve(c, now_ns()), msg.info.source_ns);
@@ -86,7 +85,7 @@ int main(int argc, char** argv) {
     node.on_message<m::PenEvent>("events", [editor, emit](const Message<m::PenEvent>& msg) mutable {
       const auto k = msg->kind();
       const std::int64_t t = now_ns();
-      if (k == m::PenEventKind::ToolSelected) emit(editor->on_tool_selected(static_cast<ed::Tool>(msg->tool()), t), t);
+      if (k == m::PenEventKind::ToolSelected) emit(editor->on_tool_selected(msg->tool(), t), t);
       if (k == m::PenEventKind::Confirm) emit(editor->on_command({ed::Action::Confirm}, t), t);
       if (k == m::PenEventKind::Cancel) emit(editor->on_pen_cancel(t), t);
       if (k == m::PenEventKind::Undo) emit(editor->on_command({ed::Action::Undo}, t), t);

@@ -1,6 +1,7 @@
 // fires/iss_editor/editor.hpp — the iss_editor stage: drawn curves, pen events and commands in,
-// edits of the ISS session (fires/geometry/iss/session.hpp) and diagnostics out. Plain structs,
-// no messages, no ZeroMQ: the node's main converts and wires (docs/interaction.md is the contract).
+// edits of the ISS session (fires/geometry/iss/session.hpp) and diagnostics out. Plain structs (only
+// the tool is the messages' enum), no ZeroMQ: the node's main converts and wires (docs/interaction.md
+// is the contract).
 //
 // Single-stroke tools (insert, hole, mirror, delete, sharpness, select) act on each curve as it
 // arrives. Multi-stroke tools collect first:
@@ -22,24 +23,13 @@
 #include <vector>
 
 #include "fires/geometry/iss/session.hpp"
+#include "fires/msgs/messages.hpp"
 
 namespace fires::iss_editor {
 
-/// Mirrors fires.msgs.Tool value for value (the main static_asserts it).
-enum class Tool : std::uint8_t {
-  None = 0,
-  Draw = 1,
-  Insert = 2,
-  Hole = 3,
-  Glue = 4,
-  Skin = 5,
-  Mirror = 6,
-  Align = 7,
-  Delete = 8,
-  Sharpness = 9,
-  Select = 10,
-  Navigate = 11
-};
+/// The tools are the messages' own enum (msgs/schemas/pen.fbs), so a tool from a PenEvent or a
+/// Command is passed on as it is, with no second list to keep in step.
+using Tool = msgs::Tool;
 const char* tool_name(Tool t);
 
 struct Params {
