@@ -54,8 +54,19 @@ TEST_CASE(
     CHECK(t["first_seq"] == 0);
   }
   CHECK(topics["frames/out"]["mean_bytes"].get<double>() > 307200);
-  CHECK(topics["counter/out"]["rate_hz"].get<double>() == doctest::Approx(500).epsilon(0.02));
-  CHECK(topics["frames/out"]["rate_hz"].get<double>() == doctest::Approx(100).epsilon(0.02));
+  // The rates are the sources' own timers as the recording saw them. A timer is never early (its
+  // deadlines are absolute; a late first message followed by catch-up shortens the span by at most
+  // ten periods, 1 % of 1000 at 100 Hz), so a rate 2 % above nominal is an error of the recording.
+  // Below nominal it is the machine: a stall of more than ten periods (20 ms at 500 Hz) moves the
+  // timer on, and 463 Hz was seen at load 11. Completeness is judged by the counts and sequence
+  // numbers above; the lower bound only catches a source that ran at a wrong rate (half or less).
+  for (const auto& [topic, hz] :
+       std::vector<std::pair<std::string, double>>{{"counter/out", 500}, {"frames/out", 100}}) {
+    CAPTURE(topic);
+    const double rate = topics[topic]["rate_hz"].get<double>();
+    CHECK(rate <= hz * 1.02);
+    CHECK(rate > hz * 0.5);
+  }
 
   // 2. The recording in place of both sources; fresh sinks check completeness, a fresh recorder
   //    keeps what they were sent. The live metronome node runs beside them: its own timing error

@@ -2,13 +2,16 @@
 // a writer killed with SIGKILL, and clear errors for files that are not recordings.
 #include <doctest/doctest.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <sqlite3.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <new>
 
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
@@ -159,6 +162,13 @@ TEST_CASE("a writer killed with SIGKILL leaves a readable file missing at most ~
   const std::string path = dir / "killed.db";
   int pipefd[2];
   REQUIRE(::pipe(pipefd) == 0);
+  // The publish time of the child's last push, shared with this process: the loss is measured
+  // against what the writer was handed, so a stall of the pushing thread itself (a loaded machine)
+  // is not counted as data the writer lost.
+  void* shared =
+      ::mmap(nullptr, sizeof(std::atomic<std::int64_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  REQUIRE(shared != MAP_FAILED);
+  auto* last_pushed = new (shared) std::atomic<std::int64_t>(0);
   const pid_t pid = ::fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
@@ -173,6 +183,7 @@ TEST_CASE("a writer killed with SIGKILL leaves a readable file missing at most ~
       const auto t = now_ns();
       w.push(message(a, i, t, 64));
       if (i % 10 == 0) w.push(message(b, i / 10, t, 300'000));
+      last_pushed->store(t);
       ::usleep(1000);
     }
   }
@@ -181,11 +192,12 @@ TEST_CASE("a writer killed with SIGKILL leaves a readable file missing at most ~
   REQUIRE(::read(pipefd[0], &c, 1) == 1);
   ::close(pipefd[0]);
   ::usleep(1'500'000);
-  const auto killed_at = now_ns();
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
   REQUIRE(WIFSIGNALED(status));
+  const std::int64_t killed_at = last_pushed->load();
+  ::munmap(shared, sizeof(std::atomic<std::int64_t>));
 
   recording::RecordingReader r(path);
   const auto s = r.summarize();
@@ -194,7 +206,7 @@ TEST_CASE("a writer killed with SIGKILL leaves a readable file missing at most ~
   CHECK(s.topics[0].messages > 500);
   CHECK(s.topics[0].gaps == 0);
   const double missing_s = ns_to_s(killed_at - s.topics[0].last_publish_ns);
-  MESSAGE("data missing after SIGKILL: " << missing_s * 1e3 << " ms");
+  MESSAGE("data pushed but missing after SIGKILL: " << missing_s * 1e3 << " ms");
   CHECK(missing_s <= 0.1);
   // The stats rows were committed with the messages they count.
   CHECK(s.topics[0].recorder->stored == s.topics[0].messages);

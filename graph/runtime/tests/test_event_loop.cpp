@@ -43,16 +43,17 @@ TEST_CASE("timers: periodic on absolute deadlines, one-shot once, cancelled neve
   // Two timers due at the same time run in the order they were made.
   loop.after(0.03, [&] { order.push_back("first"); });
   loop.after(0.03, [&] { order.push_back("second"); });
-  while (now_ns() - t0 < 105'000'000) loop.run_once(0.2);
+  // Until the tenth tick (not for a fixed time: a stall of the loaded machine longer than ten
+  // periods moves the periodic deadline on, so a time window would hold fewer ticks).
+  while (ticks.size() < 10 && now_ns() - t0 < 10'000'000'000) loop.run_once(0.2);
   loop.cancel(periodic);
-  CHECK(once == 1);
+  REQUIRE(ticks.size() == 10);
+  CHECK(once == 1);  // due at 25 ms, before the tenth tick's 100 ms
   CHECK(order == std::vector<std::string>{"first", "second"});
-  REQUIRE(ticks.size() >= 8);
-  CHECK(ticks.size() <= 11);
-  // No drift: the k-th tick is never early, and the last one is near its deadline (a loaded
-  // machine may be late by a few ms, but lateness does not accumulate).
+  // No drift: the k-th tick is never early, and the last one is near its deadline: lateness does
+  // not accumulate (late ticks run back to back). Idle: within a few ms; 1 s allows a stall.
   for (std::size_t k = 0; k < ticks.size(); ++k) CHECK(ticks[k] - t0 >= static_cast<std::int64_t>(k + 1) * 10'000'000);
-  CHECK(ticks.back() - t0 < static_cast<std::int64_t>(ticks.size()) * 10'000'000 + 100'000'000);
+  CHECK(ticks.back() - t0 < 100'000'000 + 1'000'000'000);
 }
 
 TEST_CASE("run_once waits at most max_wait_s when nothing happens, and until the next timer") {

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 #include "fires/graph_file/graph_file.hpp"
@@ -146,6 +147,7 @@ TEST_CASE("garbage on an input is dropped, counted, and logged at most once per 
   zmq::message_t s;
   REQUIRE(evil.recv(s));
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto flood_start = now_ns();
   const int sent = 3000;
   for (int i = 0; i < sent; ++i) {
     const std::string junk = "junk" + std::to_string(i);
@@ -157,6 +159,9 @@ TEST_CASE("garbage on an input is dropped, counted, and logged at most once per 
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   sink.request_stop(0);
   ts.join();
+  // The whole time garbage could arrive, as measured: ~1.8 s on an idle machine, longer when the
+  // sender or the sink is descheduled (a loaded machine, ASan) — the limit follows the clock.
+  const double flood_s = ns_to_s(now_ns() - flood_start);
   CHECK(handled == 0);
   int rejected_diags = 0;
   while (auto ev = diag.sub.receive()) {
@@ -167,9 +172,10 @@ TEST_CASE("garbage on an input is dropped, counted, and logged at most once per 
       CHECK(d->text()->str().find("truncated or corrupt envelope") != std::string::npos);
     }
   }
-  // ~1.6 s of flooding: at most one line per second (plus the first).
+  // At most one line per second of flooding, plus the first.
+  CAPTURE(flood_s);
   CHECK(rejected_diags >= 1);
-  CHECK(rejected_diags <= 3);
+  CHECK(rejected_diags <= 1 + static_cast<int>(std::ceil(flood_s)));
 }
 
 TEST_CASE("timers: periodic, one-shot, cancel") {
