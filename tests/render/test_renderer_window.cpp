@@ -121,6 +121,7 @@ void check_final_frame(const std::string& out) {
 void check_no_leftovers(const std::string& output) {
   const auto pids = test::launcher_pids(output);
   CHECK(pids.count("renderer") == 1);
+  CHECK(output.find("did not stop within") == std::string::npos);  // it stopped by itself, not killed
   for (const auto& [node, list] : pids)
     for (const pid_t pid : list) {
       CAPTURE(node);
