@@ -6,6 +6,8 @@ target_include_directories(fires_stereo_matcher PUBLIC include)
 target_link_libraries(fires_stereo_matcher PUBLIC fires_vision Eigen3::Eigen)
 
 fires_doctest(test_stereo_matcher SOURCES tests/test_stereo_matcher.cpp LIBS fires_stereo_matcher TIMEOUT 60 LABELS tracking)
+# The vision tests' rigs and LED layout (vision/tests/rigs.hpp), shared as a header-only fixture.
+target_include_directories(test_stereo_matcher PRIVATE ${CMAKE_SOURCE_DIR}/vision/tests)
 
 add_executable(fires-stereo-matcher stereo_matcher_main.cpp)
 target_link_libraries(fires-stereo-matcher PRIVATE fires_runtime fires_graph_file fires_stereo_matcher)

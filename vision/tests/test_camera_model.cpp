@@ -13,6 +13,7 @@
 #include "fires/vision/rig.hpp"
 #include "fires/vision/stereo_rig.hpp"
 #include "fires/test/support.hpp"
+#include "rigs.hpp"
 
 using namespace fires;
 using namespace fires::vision;
@@ -27,20 +28,7 @@ Pose test_pose() {
   return {Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix(), {-0.06, 0.01, 0.02}};
 }
 
-// A converging rig with every distortion coefficient and an anisotropic K, so no code path relies
-// on the parallel special case.
-StereoRig converging() {
-  StereoRig g;
-  Eigen::Matrix3d K;
-  K << 800, 0, 512, 0, 790, 380, 0, 0, 1;
-  g.left = CameraModel::from_K("left", K, {-0.08, 0.01, 0.0005, -0.0003, 0.001}, 1024, 768);
-  K(0, 2) = 500;
-  g.right = CameraModel::from_K("right", K, {-0.06, 0.02, -0.0004, 0.0002, 0.0}, 1024, 768);
-  g.R = Eigen::AngleAxisd(-0.12, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-        Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  g.T = Eigen::Vector3d(-0.20, 0.004, 0.01);
-  return g;
-}
+using test_rigs::converging;
 }  // namespace
 
 TEST_CASE("projection equals cv::projectPoints with the same 5 distortion coefficients") {

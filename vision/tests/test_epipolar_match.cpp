@@ -10,27 +10,14 @@
 
 #include "fires/vision/epipolar_match.hpp"
 #include "fires/vision/triangulation.hpp"
+#include "rigs.hpp"
 
 using namespace fires;
 using vision::BlobObs;
 
-namespace {
-vision::StereoRig minoru() {
-  return vision::StereoRig::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05);
-}
-
-struct PenLeds {
-  Eigen::Vector3d dir;
-  std::array<Eigen::Vector3d, 4> p;
-};
-PenLeds pen_at(const Eigen::Vector3d& tip, const Eigen::Vector3d& dir) {
-  PenLeds L;
-  L.dir = dir.normalized();
-  const double l[4] = {0, 0.070, 0.110, 0.160};
-  for (int i = 0; i < 4; ++i) L.p[i] = tip + l[i] * L.dir;
-  return L;
-}
-}  // namespace
+using vision::test_rigs::minoru;
+using vision::test_rigs::pen_at;
+using vision::test_rigs::PenLeds;
 
 TEST_CASE("matcher: true pairs pass with their epipolar chi2, far pairs and bad depths are rejected") {
   const auto g = minoru();

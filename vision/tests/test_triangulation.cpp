@@ -9,28 +9,14 @@
 #include <Eigen/Geometry>
 
 #include "fires/vision/triangulation.hpp"
+#include "rigs.hpp"
 
 using namespace fires::vision;
 
 namespace {
 
-// The Minoru-like rig of docs/architecture.md §7: 640×480, 60° horizontal FOV, 60 mm baseline, k1 = −0.05.
-StereoRig minoru() { return StereoRig::parallel(320.0 / std::tan(M_PI / 6), 319.5, 239.5, 640, 480, 0.060, -0.05); }
-
-// A converging rig with every distortion coefficient and a skewless but anisotropic K, so no
-// code path relies on the parallel special case.
-StereoRig converging() {
-  StereoRig g;
-  Eigen::Matrix3d K;
-  K << 800, 0, 512, 0, 790, 380, 0, 0, 1;
-  g.left = CameraModel::from_K("left", K, {-0.08, 0.01, 0.0005, -0.0003, 0.001}, 1024, 768);
-  K(0, 2) = 500;
-  g.right = CameraModel::from_K("right", K, {-0.06, 0.02, -0.0004, 0.0002, 0.0}, 1024, 768);
-  g.R = Eigen::AngleAxisd(-0.12, Eigen::Vector3d::UnitY()).toRotationMatrix() *
-        Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  g.T = Eigen::Vector3d(-0.20, 0.004, 0.01);
-  return g;
-}
+using test_rigs::converging;
+using test_rigs::minoru;
 
 // A point of the working volume of issue 8: z ∈ [0.2, 1.5] m, |x| ≤ 0.3 z, |y| ≤ 0.2 z.
 Eigen::Vector3d volume_point(std::mt19937_64& rng) {
