@@ -1,6 +1,7 @@
 #include "fires/geometry/curvature.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 
 #include "fires/geometry/differential_operators.hpp"
@@ -8,16 +9,28 @@
 
 namespace fires::geometry {
 
+namespace {
+// A triangle's vertex indices and positions, in the face's order.
+struct FaceCorners {
+  std::array<int, 3> idx;
+  std::array<Eigen::Vector3d, 3> p;
+};
+FaceCorners face_corners(const TriMesh& mesh, TriMesh::FaceHandle fh) {
+  FaceCorners f;
+  int k = 0;
+  for (const auto vh : mesh.fv_range(fh)) {
+    f.idx[k] = vh.idx();
+    f.p[k++] = to_eigen(mesh.point(vh));
+  }
+  return f;
+}
+}  // namespace
+
 Coordinates vertex_normals(const TriMesh& mesh) {
   require_compact(mesh, "vertex_normals");
   Coordinates n = Coordinates::Zero(mesh.n_vertices(), 3);
   for (const auto fh : mesh.faces()) {
-    Eigen::Vector3d p[3];
-    int idx[3], k = 0;
-    for (const auto vh : mesh.fv_range(fh)) {
-      idx[k] = vh.idx();
-      p[k++] = to_eigen(mesh.point(vh));
-    }
+    const auto [idx, p] = face_corners(mesh, fh);
     const Eigen::Vector3d c = (p[1] - p[0]).cross(p[2] - p[0]);  // 2A · n̂: area weighting
     for (int j = 0; j < 3; ++j) n.row(idx[j]) += c.transpose();
   }
@@ -61,12 +74,7 @@ Eigen::VectorXd angle_deficits(const TriMesh& mesh) {
   require_compact(mesh, "angle_deficits");
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(mesh.n_vertices());
   for (const auto fh : mesh.faces()) {
-    Eigen::Vector3d p[3];
-    int idx[3], k = 0;
-    for (const auto vh : mesh.fv_range(fh)) {
-      idx[k] = vh.idx();
-      p[k++] = to_eigen(mesh.point(vh));
-    }
+    const auto [idx, p] = face_corners(mesh, fh);
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
       // atan2 is exact for slivers and gives 0 (not NaN) for zero-length edges.
@@ -105,12 +113,7 @@ namespace {
 Coordinates max_weighted_normals(const TriMesh& mesh) {
   Coordinates n = Coordinates::Zero(mesh.n_vertices(), 3);
   for (const auto fh : mesh.faces()) {
-    Eigen::Vector3d p[3];
-    int idx[3], k = 0;
-    for (const auto vh : mesh.fv_range(fh)) {
-      idx[k] = vh.idx();
-      p[k++] = to_eigen(mesh.point(vh));
-    }
+    const auto [idx, p] = face_corners(mesh, fh);
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector3d a = p[(c + 1) % 3] - p[c], b = p[(c + 2) % 3] - p[c];
       const double d = a.squaredNorm() * b.squaredNorm();

@@ -57,8 +57,7 @@ SparseMatrix anisotropic_stiffness(const TriMesh& mesh, const FaceCurvature& fc,
 }  // namespace
 
 SmoothingReport anisotropic_mean_curvature_flow(TriMesh& mesh, const AmcfOptions& o) {
-  if (o.iterations < 1) throw std::invalid_argument("AMCF: iterations must be at least 1");
-  if (!(o.tau >= 0) || !std::isfinite(o.tau)) throw std::invalid_argument("AMCF: tau must be a non-negative number");
+  detail::require_steps("AMCF", o.iterations, o.tau);
   if (!(o.threshold >= 0) || !std::isfinite(o.threshold))
     throw std::invalid_argument("AMCF: threshold must be non-negative");
   require_compact(mesh, "AMCF");

@@ -8,9 +8,7 @@
 namespace fires::geometry {
 
 SmoothingReport bilaplacian_flow(TriMesh& mesh, const BlfOptions& o) {
-  if (o.iterations < 1) throw std::invalid_argument("bi-Laplacian flow: iterations must be at least 1");
-  if (!(o.tau >= 0) || !std::isfinite(o.tau))
-    throw std::invalid_argument("bi-Laplacian flow: tau must be a non-negative number");
+  detail::require_steps("bi-Laplacian flow", o.iterations, o.tau);
   require_compact(mesh, "bi-Laplacian flow");
   detail::Stopwatch clock;
   SmoothingReport rep;

@@ -3,7 +3,10 @@
 
 #include <chrono>
 #include <memory>
+#include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "fires/geometry/coordinates.hpp"
@@ -44,6 +47,13 @@ class ConstrainedSystem {
   LinearSolver solver_;
   std::optional<DirichletProblem> problem_;
 };
+
+/// The checks every flow makes of its step count and time step (tau 0: chosen by the flow).
+/// Throws std::invalid_argument naming the method.
+inline void require_steps(const std::string& method, int iterations, double tau) {
+  if (iterations < 1) throw std::invalid_argument(method + ": iterations must be at least 1");
+  if (!(tau >= 0) || !std::isfinite(tau)) throw std::invalid_argument(method + ": tau must be a non-negative number");
+}
 
 inline std::vector<int> fixed_vertices(const TriMesh& mesh, bool fix_boundary) {
   return fix_boundary ? boundary_vertices(mesh) : std::vector<int>{};

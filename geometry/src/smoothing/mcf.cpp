@@ -10,9 +10,7 @@
 namespace fires::geometry {
 
 SmoothingReport mean_curvature_flow(TriMesh& mesh, const McfOptions& o) {
-  if (o.iterations < 1) throw std::invalid_argument("mean curvature flow: iterations must be at least 1");
-  if (!(o.tau >= 0) || !std::isfinite(o.tau))
-    throw std::invalid_argument("mean curvature flow: tau must be a non-negative number");
+  detail::require_steps("mean curvature flow", o.iterations, o.tau);
   require_compact(mesh, "mean curvature flow");
   detail::Stopwatch clock;
   SmoothingReport rep;

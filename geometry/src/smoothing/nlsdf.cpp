@@ -111,9 +111,7 @@ const char* to_string(NlsdfSimilarity similarity) {
 
 SmoothingReport nonlocal_surface_diffusion_flow(TriMesh& mesh, const NlsdfOptions& o) {
   const char* who = o.nonlocal ? "NL-SDF" : "SDF";
-  if (o.iterations < 1) throw std::invalid_argument(std::string(who) + ": iterations must be at least 1");
-  if (o.tau && (!(*o.tau >= 0) || !std::isfinite(*o.tau)))
-    throw std::invalid_argument(std::string(who) + ": tau must be a non-negative number");
+  detail::require_steps(who, o.iterations, o.tau.value_or(0));  // no tau: chosen by the flow
   if (!(o.sigma >= 0) || !std::isfinite(o.sigma))
     throw std::invalid_argument(std::string(who) + ": sigma must be positive (or 0 for the default)");
   const bool guided = o.nonlocal && o.similarity == NlsdfSimilarity::Guided;

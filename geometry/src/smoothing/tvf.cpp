@@ -12,9 +12,8 @@
 namespace fires::geometry {
 
 SmoothingReport total_variation_flow(TriMesh& mesh, const TvfOptions& o) {
-  if (o.iterations < 1) throw std::invalid_argument("TVF: iterations must be at least 1");
+  detail::require_steps("TVF", o.iterations, o.tau);
   if (o.outer_iterations < 1) throw std::invalid_argument("TVF: outer_iterations must be at least 1");
-  if (!(o.tau >= 0) || !std::isfinite(o.tau)) throw std::invalid_argument("TVF: tau must be a non-negative number");
   require_compact(mesh, "TVF");
   detail::Stopwatch clock;
   SmoothingReport rep;
