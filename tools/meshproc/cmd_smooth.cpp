@@ -128,28 +128,25 @@ int cmd_smooth(int argc, char** argv) {
   const bool fix_boundary = !free_boundary;
   SolverOptions so{solver};
   SmoothingReport rep;
-  if (method == "mcf" || method == "mcf-explicit") {
-    McfOptions o;
+  // The options MCF and BLF share: the same flags mean the same for both.
+  const auto laplacian_flow = [&](auto& o) {
     o.iterations = iterations.value_or(10);
     o.tau = tau;
-    o.explicit_scheme = method == "mcf-explicit";
     o.weights = weights;
     o.normalization = normalization;
     o.update_laplacian = update_laplacian;
     o.fix_boundary = fix_boundary;
     o.solver = so;
     o.progress = std::ref(progress);
+  };
+  if (method == "mcf" || method == "mcf-explicit") {
+    McfOptions o;
+    laplacian_flow(o);
+    o.explicit_scheme = method == "mcf-explicit";
     rep = mean_curvature_flow(m.mesh, o);
   } else if (method == "blf") {
     BlfOptions o;
-    o.iterations = iterations.value_or(10);
-    o.tau = tau;
-    o.weights = weights;
-    o.normalization = normalization;
-    o.update_laplacian = update_laplacian;
-    o.fix_boundary = fix_boundary;
-    o.solver = so;
-    o.progress = std::ref(progress);
+    laplacian_flow(o);
     rep = bilaplacian_flow(m.mesh, o);
   } else if (method == "amcf") {
     AmcfOptions o;

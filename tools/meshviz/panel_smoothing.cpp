@@ -103,61 +103,53 @@ class SmoothingPanel : public Panel {
                      std::to_string(done) + "/" + std::to_string(total));
           };
           SmoothingReport rep;
+          // What every flow takes from the panel: steps, time step, fixed boundary, progress.
+          const auto common = [&](auto& o) {
+            o.iterations = iterations;
+            o.tau = tau;
+            o.fix_boundary = fix;
+            o.progress = progress;
+          };
           switch (method) {
             case kMcf:
             case kMcfExplicit: {
               McfOptions o;
-              o.iterations = iterations;
-              o.tau = tau;
+              common(o);
               o.explicit_scheme = method == kMcfExplicit;
               o.weights = w;
-              o.fix_boundary = fix;
-              o.progress = progress;
               rep = mean_curvature_flow(mesh, o);
               break;
             }
             case kBlf: {
               BlfOptions o;
-              o.iterations = iterations;
-              o.tau = tau;
+              common(o);
               o.weights = w;
-              o.fix_boundary = fix;
-              o.progress = progress;
               rep = bilaplacian_flow(mesh, o);
               break;
             }
             case kAmcf: {
               AmcfOptions o;
-              o.iterations = iterations;
-              o.tau = tau;
+              common(o);
               o.threshold = threshold;
               o.anisotropic = !isotropic;
-              o.fix_boundary = fix;
-              o.progress = progress;
               rep = anisotropic_mean_curvature_flow(mesh, o);
               break;
             }
             case kTvf: {
               TvfOptions o;
-              o.iterations = iterations;
-              o.tau = tau;
-              o.fix_boundary = fix;
-              o.progress = progress;
+              common(o);
               rep = total_variation_flow(mesh, o);
               break;
             }
             default: {
               NlsdfOptions o;
-              o.iterations = iterations;
-              o.tau = tau;
+              common(o);
               o.sigma = sigma;
               o.lambda = lambda;
               o.nonlocal = method == kNlsdf;
               o.scalar = scalar;
               o.preserve_volume = volume;
               o.weights = w;
-              o.fix_boundary = fix;
-              o.progress = progress;
               rep = nonlocal_surface_diffusion_flow(mesh, o);
               break;
             }
