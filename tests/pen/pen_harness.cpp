@@ -70,10 +70,13 @@ PenRig::PenRig(std::vector<std::string> sim_args, const std::string& driver_para
       "nodes:\n"
       "  - id: driver\n"
       "    executable: fires-pen-driver\n"
-      // max_stall 3 s: at the accelerated 1000 Hz a scheduling stall of the shared machine must not
+      // max_stall 30 s: at the accelerated 1000 Hz a scheduling stall of the shared machine must not
       // read as 256+ lost packets (the allowance is in seconds, the counter wraps every 0.256 s).
+      // At load 12–20 the receive spread reached 0.6 s and a stall beyond the former 3 s happened
+      // (Release and ASan); no test here loses 256 packets in a row, so the allowance hides nothing
+      // (restoring wraps from the time hint is test_pen_driver's counter test).
       "    params: {device: \"" +
-      link + "\", wait_for_device: 10, stats_period: 0.2, max_stall: 3" +
+      link + "\", wait_for_device: 10, stats_period: 0.2, max_stall: 30" +
       (driver_params.empty() ? "" : ", " + driver_params) +
       "}\n"
       "    outputs: {imu: ImuSample, events: PenEvent, link: PenLinkStats}\n"

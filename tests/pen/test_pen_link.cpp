@@ -52,11 +52,8 @@ double angle_diff(double a, double b) { return std::abs(std::remainder(a - b, 2 
 TEST_CASE("60 s at 100 Hz (accelerated ×10) decode bit-identical to the ground truth with zero loss") {
   // 100 packets per simulated second, 10 simulated seconds per wall second (UART included): 6000
   // packets in 6 s; transmission jitter up to 20 ms (simulated) exercises the device clock.
-  // max_stall 5 s: at ×10 the counter wraps every 0.256 s of wall time, and a process stall of over
-  // 1 s (the default allowance) was seen under ASan at load 16–19 (sample indices 1280 = 5 wraps
-  // off). Nothing is lost in this run, so a wider allowance hides no loss.
   PenRig rig({"--time-scale", "10", "--init-time", "0.1", "--motion", "tour", "--seed", "3", "--jitter", "0.02"},
-             "rate_hz: 1000, max_stall: 5");
+             "rate_hz: 1000");
   const bool done = rig.wait_until([&] { return rig.got.imu_count >= 6000; }, 40);
   rig.stop();
   CAPTURE(rig.driver_output);
@@ -86,6 +83,12 @@ TEST_CASE("60 s at 100 Hz (accelerated ×10) decode bit-identical to the ground 
       rx_err.push_back((static_cast<double>(s.host_receive_ns) - sample_ns) * 1e-6);
     }
   }
+  // The longest wait between two packets at the driver, for reading a failure: a stall longer than
+  // the driver's max_stall (pen_harness.cpp) reads as 256+ lost packets.
+  std::int64_t longest_gap_ns = 0;
+  for (std::size_t k = 1; k < 6000; ++k)
+    longest_gap_ns = std::max(longest_gap_ns, S[k]->host_receive_ns - S[k - 1]->host_receive_ns);
+  MESSAGE("longest wait between packets at the driver: " << longest_gap_ns * 1e-9 << " s");
   CHECK(identical == 6000);
   CHECK(lost == 0);
   // Device clock: the sample instants are recovered far more tightly than the receive times.

@@ -328,7 +328,8 @@ TEST_CASE("fires topics, fires latency and fires tap --hz --bw --latency describ
   CHECK(s["rate_hz"].get<double>() * s["interval_mean_s"].get<double>() == doctest::Approx(1).epsilon(0.01));
   CHECK(s["interval_min_s"].get<double>() <= s["interval_max_s"].get<double>());
   CHECK(s["mean_bytes"] == 40.0);
-  CHECK(s["bandwidth_Bps"].get<double>() == doctest::Approx(40e3).epsilon(0.1));
+  // Bandwidth is bytes over the same span as the rate: 40 bytes × the rate, whatever the machine.
+  CHECK(s["bandwidth_Bps"].get<double>() == doctest::Approx(40 * s["rate_hz"].get<double>()).epsilon(1e-9));
   CHECK(s["latency_p50_s"].get<double>() > 0);
   CHECK(s["latency_p99_s"].get<double>() >= s["latency_p50_s"].get<double>());
 
