@@ -4,16 +4,26 @@
 // For each rate the graph is launched (`fires launch`, its own namespace and pen tty) with the
 // pen drawing a figure-eight; the tool subscribes to every stage's output like `fires tap` and
 // measures, per message, now − source_ns (source_ns = the capture instant of the oldest sensor
-// data used: the earlier camera's exposure start). For the smoothed preview it also reports the
-// pipeline-added latency: preview publish − the instant both frames of the pair were complete
-// (source_ns + the pair's exposure offset + the exposure time), i.e. what the processes add on
-// top of the cameras' own exposure and desynchronisation.
+// data used: the earlier camera's exposure start). Three figures per rate for the smoothed preview:
+//   total           now − source_ns at the tool (p50_ms, p99_ms, max_ms);
+//   after exposure  preview publish − the instant both frames of the pair were complete
+//                   (source_ns + the pair's exposure offset + the exposure time): the processes
+//                   plus the camera's readout/rendering (pipeline_added_*);
+//   pipeline        preview publish − the publish of the later of the pair's two camera frames:
+//                   only what the graph's processes add (pipeline_*), neither exposure nor readout
+//                   (the synthetic camera's rendering, a real camera's transfer).
+// The pipeline is split into hops from the envelopes' publish stamps, keyed by frame index and
+// source_ns (hops: later frame → both blob lists → matcher → triangulator → identifier → fuser →
+// preview), so a slow hop shows where the time goes. To see the frames' publish stamps the tool
+// subscribes to both cameras' frames too (2 × 307 KB per pair over ipc; its CPU time is reported).
 //
 //   build/bin/latency-test --rates 30,100,120 --seconds 8
 // Last stdout line: {"experiment":"latency-test","rates":[{"hz":h,"p50_ms":a,"p99_ms":b,"max_ms":c,
-//   "pipeline_added_p50_ms":..,"pipeline_added_p99_ms":..,"stages":[...]}]}
+//   "pipeline_added_p50_ms":..,"pipeline_added_p99_ms":..,"pipeline_p50_ms":..,"pipeline_p99_ms":..,
+//   "hops":[...],"stages":[...],"graph_cpu_s":..,"tool_cpu_s":..,"load_before":..}]}
 #include <poll.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -53,6 +63,21 @@ struct Series {
     return {{"messages", s.size()}, {"p50_ms", q(0.5)}, {"p99_ms", q(0.99)}, {"max_ms", s.back() * 1e3}};
   }
 };
+
+/// CPU seconds (user + system) of this process or of its waited-for descendants.
+double cpu_seconds(int who) {
+  rusage ru{};
+  ::getrusage(who, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+}
+
+/// The 1-minute load average.
+double load_average() {
+  double l = NAN;
+  std::ifstream("/proc/loadavg") >> l;
+  return l;
+}
 
 std::string self_dir() {
   std::error_code ec;
@@ -161,10 +186,10 @@ int main(int argc, char** argv) {
           throw std::runtime_error("the graph was not ready within 30 s:\n" + log);
         ::usleep(20000);
       }
-      // Every stage's output, as `fires tap` finds them.
-      const std::vector<std::string> stages = {"blobleft/blobs",      "blobright/blobs", "matcher/matches",
-                                               "triangulator/points", "identifier/pose", "fuser/pose",
-                                               "smoother/preview"};
+      // Every stage's output, as `fires tap` finds them (the frames for their publish stamps).
+      const std::vector<std::string> stages = {"camleft/frames",  "camright/frames", "blobleft/blobs",
+                                               "blobright/blobs", "matcher/matches", "triangulator/points",
+                                               "identifier/pose", "fuser/pose",      "smoother/preview"};
       std::vector<std::unique_ptr<runtime::TopicSubscriber>> subs;
       for (const auto& t : stages) {
         std::string err;
@@ -176,7 +201,19 @@ int main(int argc, char** argv) {
       std::map<std::string, Series> per_stage;
       Series added, added_rx;
       std::map<std::int64_t, double> pair_offset;  // source_ns → |exposure offset| of the pair
+      // Publish stamps: per camera by frame index (frames, blob lists), per stage by source_ns.
+      std::map<std::uint64_t, std::int64_t> frame_pub[2], blob_pub[2];
+      struct Pair {
+        std::uint64_t left = 0, right = 0;
+        std::int64_t publish = 0;
+      };
+      std::map<std::int64_t, Pair> matcher_pub;
+      std::map<std::int64_t, std::int64_t> triangulator_pub, identifier_pub, fuser_pub;
+      std::vector<std::pair<std::int64_t, std::int64_t>> previews;  // (source_ns, publish_ns)
       double exposure_s = 0.004;
+      const double cpu_children0 = cpu_seconds(RUSAGE_CHILDREN), cpu_self0 = cpu_seconds(RUSAGE_SELF);
+      const double load_before = load_average();
+      const std::int64_t t_measure = now_ns();
       const std::int64_t t_end = now_ns() + static_cast<std::int64_t>((3.0 + draw_s + 1.0) * 1e9);
       std::vector<zmq::pollitem_t> items;
       for (auto& s : subs) items.push_back({static_cast<void*>(s->socket()), 0, ZMQ_POLLIN, 0});
@@ -187,26 +224,66 @@ int main(int argc, char** argv) {
           while (auto ev = subs[i]->receive()) {
             if (ev->kind != runtime::EventKind::Data) continue;
             const auto* env = ev->data->envelope;
-            const std::int64_t src = env->source_ns();
+            const std::int64_t src = env->source_ns(), pub = env->publish_ns();
             const double lat = static_cast<double>(ev->data->receive_ns - src) * 1e-9;
             per_stage[stages[i]].v.push_back(lat);
-            if (stages[i] == "blobleft/blobs") {
+            const std::string& st = stages[i];
+            if (st == "camleft/frames" || st == "camright/frames") {
+              const auto* f = flatbuffers::GetRoot<msgs::CameraFrame>(ev->data->payload);
+              frame_pub[st == "camright/frames"].emplace(f->frame_index(), pub);
+            } else if (st == "blobleft/blobs" || st == "blobright/blobs") {
               const auto* bl = flatbuffers::GetRoot<msgs::BlobList>(ev->data->payload);
               if (bl->exposure_s() > 0) exposure_s = bl->exposure_s();
-            } else if (stages[i] == "matcher/matches") {
+              blob_pub[st == "blobright/blobs"].emplace(bl->frame_index(), pub);
+            } else if (st == "matcher/matches") {
               const auto* sm = flatbuffers::GetRoot<msgs::StereoMatches>(ev->data->payload);
               pair_offset[src] = std::abs(sm->time_offset_s());
-              while (pair_offset.size() > 2000) pair_offset.erase(pair_offset.begin());
-            } else if (stages[i] == "smoother/preview") {
+              matcher_pub.emplace(src, Pair{sm->left_frame_index(), sm->right_frame_index(), pub});
+            } else if (st == "triangulator/points") {
+              triangulator_pub.emplace(src, pub);
+            } else if (st == "identifier/pose") {
+              identifier_pub.emplace(src, pub);
+            } else if (st == "fuser/pose") {
+              fuser_pub.emplace(src, pub);
+            } else if (st == "smoother/preview") {
+              previews.emplace_back(src, pub);
               const auto it = pair_offset.find(src);
               if (it != pair_offset.end()) {
                 const double available = static_cast<double>(src) * 1e-9 + it->second + exposure_s;
-                added.v.push_back(static_cast<double>(env->publish_ns()) * 1e-9 - available);
+                added.v.push_back(static_cast<double>(pub) * 1e-9 - available);
                 added_rx.v.push_back(static_cast<double>(ev->data->receive_ns) * 1e-9 - available);
               }
             }
           }
         }
+      }
+      // Pipeline and hops, once every stamp has arrived (a frame may reach the tool after the
+      // preview made from it: the sockets are read one after the other).
+      const char* hop_names[] = {"frame->blobs",          "blobs->matcher",
+                                 "matcher->triangulator", "triangulator->identifier",
+                                 "identifier->fuser",     "fuser->preview"};
+      Series pipeline, hop[6];
+      std::size_t unmatched_previews = 0;
+      for (const auto& [src, pub] : previews) {
+        const auto m = matcher_pub.find(src);
+        const auto tr = triangulator_pub.find(src), id = identifier_pub.find(src), fu = fuser_pub.find(src);
+        if (m == matcher_pub.end() || tr == triangulator_pub.end() || id == identifier_pub.end() ||
+            fu == fuser_pub.end()) {
+          ++unmatched_previews;
+          continue;
+        }
+        const auto fl = frame_pub[0].find(m->second.left), fr = frame_pub[1].find(m->second.right);
+        const auto bl = blob_pub[0].find(m->second.left), br = blob_pub[1].find(m->second.right);
+        if (fl == frame_pub[0].end() || fr == frame_pub[1].end() || bl == blob_pub[0].end() ||
+            br == blob_pub[1].end()) {
+          ++unmatched_previews;
+          continue;
+        }
+        const std::int64_t later_frame = std::max(fl->second, fr->second);
+        const std::int64_t stamps[] = {
+            later_frame, std::max(bl->second, br->second), m->second.publish, tr->second, id->second, fu->second, pub};
+        pipeline.v.push_back(static_cast<double>(pub - later_frame) * 1e-9);
+        for (int h = 0; h < 6; ++h) hop[h].v.push_back(static_cast<double>(stamps[h + 1] - stamps[h]) * 1e-9);
       }
       launcher.signal(SIGINT);
       if (!launcher.wait_for(10)) {
@@ -217,6 +294,12 @@ int main(int argc, char** argv) {
       subs.clear();
       json r;
       r["hz"] = hz;
+      r["load_before"] = load_before;
+      r["load_after"] = load_average();
+      // The launcher waits for its nodes, so they count among this process's waited-for children.
+      r["graph_cpu_s"] = cpu_seconds(RUSAGE_CHILDREN) - cpu_children0;
+      r["tool_cpu_s"] = cpu_seconds(RUSAGE_SELF) - cpu_self0;
+      r["run_s"] = static_cast<double>(now_ns() - t_measure) * 1e-9;
       const json pv = per_stage["smoother/preview"].summary();
       if (!pv.contains("p50_ms"))
         throw std::runtime_error("no preview message arrived at " + std::string(hzbuf) + " Hz:\n" + log);
@@ -230,6 +313,19 @@ int main(int argc, char** argv) {
       r["pipeline_added_max_ms"] = ad.value("max_ms", NAN);
       r["pipeline_added_at_receive_p50_ms"] = adr.value("p50_ms", NAN);
       r["pipeline_added_at_receive_p99_ms"] = adr.value("p99_ms", NAN);
+      const json pl = pipeline.summary();
+      r["pipeline_p50_ms"] = pl.value("p50_ms", NAN);
+      r["pipeline_p99_ms"] = pl.value("p99_ms", NAN);
+      r["pipeline_max_ms"] = pl.value("max_ms", NAN);
+      r["pipeline_messages"] = pl.value("messages", 0);
+      r["pipeline_unmatched"] = unmatched_previews;
+      json hops = json::array();
+      for (int h = 0; h < 6; ++h) {
+        json x = hop[h].summary();
+        x["hop"] = hop_names[h];
+        hops.push_back(x);
+      }
+      r["hops"] = hops;
       json st = json::array();
       for (const auto& s : stages) {
         json x = per_stage[s].summary();
@@ -242,10 +338,20 @@ int main(int argc, char** argv) {
       if (trajectory.empty()) std::filesystem::remove(motion, ec);
       if (!json_only) {
         std::printf(
-            "%g Hz: capture -> preview p50 %.2f ms, p99 %.2f ms, max %.2f ms; pipeline-added p50 %.2f ms, p99 %.2f "
-            "ms\n",
+            "%g Hz: total (now - exposure start) p50 %.2f ms, p99 %.2f ms, max %.2f ms; after exposure p50 %.2f ms, "
+            "p99 %.2f ms; pipeline p50 %.2f ms, p99 %.2f ms, max %.2f ms (%d previews)\n",
             hz, r["p50_ms"].get<double>(), r["p99_ms"].get<double>(), r["max_ms"].get<double>(),
-            r["pipeline_added_p50_ms"].get<double>(), r["pipeline_added_p99_ms"].get<double>());
+            r["pipeline_added_p50_ms"].get<double>(), r["pipeline_added_p99_ms"].get<double>(),
+            r["pipeline_p50_ms"].get<double>(), r["pipeline_p99_ms"].get<double>(), r["pipeline_max_ms"].get<double>(),
+            r["pipeline_messages"].get<int>());
+        std::printf("  load %.2f -> %.2f; CPU: graph %.2f s, this tool %.2f s in %.1f s\n", load_before,
+                    r["load_after"].get<double>(), r["graph_cpu_s"].get<double>(), r["tool_cpu_s"].get<double>(),
+                    r["run_s"].get<double>());
+        std::printf("  %-26s %9s %9s %9s\n", "pipeline hop (publish)", "p50 ms", "p99 ms", "max ms");
+        for (const auto& x : hops)
+          if (x.contains("p50_ms"))
+            std::printf("  %-26s %9.3f %9.3f %9.3f\n", x["hop"].get<std::string>().c_str(), x["p50_ms"].get<double>(),
+                        x["p99_ms"].get<double>(), x["max_ms"].get<double>());
         std::printf("  %-22s %9s %9s %9s %8s\n", "stage (now - source_ns)", "p50 ms", "p99 ms", "max ms", "msgs");
         for (const auto& x : st)
           if (x.contains("p50_ms"))
