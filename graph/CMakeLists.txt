@@ -6,6 +6,7 @@ add_library(fires_runtime STATIC
   runtime/src/log.cpp
   runtime/src/interface.cpp
   runtime/src/wire.cpp
+  runtime/src/buffer_pool.cpp
   runtime/src/endpoints.cpp
   runtime/src/event_loop.cpp
   runtime/src/control_link.cpp
@@ -44,6 +45,8 @@ target_compile_definitions(fires PRIVATE FIRES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Unit tests beside their libraries (no process is started; the node tests run nodes on threads).
 fires_doctest(test_runtime_event_loop SOURCES runtime/tests/test_event_loop.cpp LIBS fires_runtime TIMEOUT 30)
 fires_doctest(test_runtime_node SOURCES runtime/tests/test_node.cpp LIBS fires_runtime fires_graph_file TIMEOUT 60)
+fires_doctest(test_runtime_buffer_pool SOURCES runtime/tests/test_buffer_pool.cpp LIBS fires_runtime fires_graph_file
+              TIMEOUT 60)
 fires_doctest(test_runtime_wire_fuzz SOURCES runtime/tests/test_wire_fuzz.cpp LIBS fires_runtime TIMEOUT 60)
 fires_doctest(test_graph_file SOURCES graph_file/tests/test_graph_file.cpp LIBS fires_graph_file TIMEOUT 30)
 fires_doctest(test_recording SOURCES recording/tests/test_recording.cpp LIBS fires_recording fires_runtime

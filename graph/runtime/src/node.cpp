@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "fires/msgs/schema.hpp"
+#include "fires/runtime/buffer_pool.hpp"
 #include "fires/runtime/clock.hpp"
 #include "fires/runtime/control_link.hpp"
 #include "fires/runtime/endpoints.hpp"
@@ -39,6 +40,8 @@ struct OutputPort {
   std::string type;
   std::unique_ptr<runtime::TopicPublisher> pub;
   flatbuffers::FlatBufferBuilder fbb{1024};
+  /// Buffers of this output's large messages, back from ZeroMQ once sent (buffer_pool.hpp).
+  std::shared_ptr<BufferPool> pool = BufferPool::create();
   TrafficCounter traffic;
   bool internal = false;
 };
@@ -47,11 +50,10 @@ void publish_builder(OutputPort& port, flatbuffers::FlatBufferBuilder& fbb, std:
   const std::size_t size = fbb.GetSize();
   if (size >= kLargeMessage) {
     // Hand the builder's buffer to ZeroMQ without copying; give the port a fresh builder sized
-    // for the next message of this stream.
-    auto* db = new flatbuffers::DetachedBuffer(fbb.Release());
-    zmq::message_t msg(
-        db->data(), db->size(), [](void*, void* hint) { delete static_cast<flatbuffers::DetachedBuffer*>(hint); }, db);
-    port.fbb = flatbuffers::FlatBufferBuilder(size + size / 8 + 1024);
+    // for the next message of this stream, drawing from the port's pool (a recycled block: no
+    // page faults per frame).
+    zmq::message_t msg = message_from_builder(fbb);
+    port.fbb = flatbuffers::FlatBufferBuilder(size + size / 8 + 1024, BufferPool::allocator(port.pool), true);
     port.pub->send(std::move(msg), source_ns);
   } else {
     port.pub->send_copy(fbb.GetBufferPointer(), size, source_ns);
