@@ -6,9 +6,13 @@
 //               now − send time (raw: stamp written in the payload before send; runtime:
 //               source_ns taken before building the message, measured in the input callback,
 //               i.e. after envelope and payload verification) → p50/p99/max;
-//   throughput: the publisher sends back to back, the subscriber times first..last message.
+//   throughput: the publisher sends back to back, the subscriber times first..last message;
+//               raw and runtime alternate --repeat times (default 3) and the best rate of each
+//               counts (on a shared machine the best run is the least disturbed one); CPU time
+//               (user + system, both processes, start-up included) per message is the median.
 // Each role runs in its own process. Prints a table and ratios; --json adds a summary line.
 #include <signal.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -168,7 +172,16 @@ int node_role(int argc, char** argv, bool publisher) {
 struct Stats {
   double p50 = 0, p99 = 0, max = 0, rate = 0, mbps = 0;
   std::size_t received = 0, expected = 0;
+  double cpu_s = 0;  // user + system of both processes (all their threads)
 };
+
+/// CPU seconds of the waited-for children so far.
+double children_cpu_s() {
+  rusage ru{};
+  ::getrusage(RUSAGE_CHILDREN, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+}
 
 Stats summarise(const json& j, std::size_t size) {
   Stats s;
@@ -195,6 +208,7 @@ Stats run_raw(const std::string& ep, std::size_t size, std::size_t count, double
   const std::string report = dir + "/raw.json";
   fs::remove(report);
   const int hwm = rate > 0 ? 1000 : 0;
+  const double cpu0 = children_cpu_s();
   SpawnOptions so;
   so.capture_stdout = so.capture_stderr = false;
   so.argv = {self_path(), "raw-sub", ep, std::to_string(count), report, std::to_string(hwm)};
@@ -204,7 +218,9 @@ Stats run_raw(const std::string& ep, std::size_t size, std::size_t count, double
   Subprocess pub(so);
   pub.wait_for(120);
   sub.wait_for(120);
-  return summarise(json::parse(std::ifstream(report)), size);
+  Stats s = summarise(json::parse(std::ifstream(report)), size);
+  s.cpu_s = children_cpu_s() - cpu0;
+  return s;
 }
 
 Stats run_runtime(const std::string& transport, int port, std::size_t size, std::size_t count, double rate,
@@ -222,6 +238,7 @@ Stats run_runtime(const std::string& transport, int port, std::size_t size, std:
                         "}}\n    params: {count: " + std::to_string(count) + ", report: \"" + report + "\"}\n";
   const std::string gpath = dir + "/bench.yaml";
   std::ofstream(gpath) << g;
+  const double cpu0 = children_cpu_s();
   SpawnOptions so;
   so.capture_stdout = so.capture_stderr = false;
   so.env["FIRES_RUN_DIR"] = dir + "/run";
@@ -232,7 +249,9 @@ Stats run_runtime(const std::string& transport, int port, std::size_t size, std:
   Subprocess pub(so);
   pub.wait_for(120);
   sub.wait_for(120);
-  return summarise(json::parse(std::ifstream(report)), size);
+  Stats s = summarise(json::parse(std::ifstream(report)), size);
+  s.cpu_s = children_cpu_s() - cpu0;
+  return s;
 }
 
 std::string human(std::size_t size) {
@@ -251,16 +270,42 @@ int main(int argc, char** argv) {
   if (role == "node-pub" || role == "node-sub") return node_role(argc - 1, argv + 1, role == "node-pub");
   bool json_out = false;
   double seconds = 2.0;
+  std::vector<std::string> transports = {"ipc", "tcp"};
+  std::vector<std::size_t> payloads = {100, 4096, 307200, 1228800};
+  int repeat = 3;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--json") {
       json_out = true;
     } else if (a == "--seconds" && i + 1 < argc) {
       seconds = std::stod(argv[++i]);
+    } else if (a == "--repeat" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
+      if (repeat < 1 || repeat > 20) {
+        std::cerr << "bench-runtime: --repeat must be in [1, 20]\n";
+        return 2;
+      }
+    } else if (a == "--transport" && i + 1 < argc) {
+      const std::string t = argv[++i];
+      if (t != "ipc" && t != "tcp") {
+        std::cerr << "bench-runtime: --transport must be ipc or tcp, not '" << t << "'\n";
+        return 2;
+      }
+      transports = {t};
+    } else if (a == "--payload" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      char* end = nullptr;
+      const auto n = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end != '\0' || n < 16 || n > 64'000'000) {
+        std::cerr << "bench-runtime: --payload must be a byte count in [16, 64000000], not '" << v << "'\n";
+        return 2;
+      }
+      payloads = {static_cast<std::size_t>(n)};
     } else if (a == "-h" || a == "--help") {
-      std::cout << "bench-runtime [--seconds S] [--json]\n"
+      std::cout << "bench-runtime [--seconds S] [--repeat N] [--transport ipc|tcp] [--payload BYTES] [--json]\n"
                    "Per-hop latency (p50/p99/max at a fixed rate, S seconds per case) and throughput of the\n"
-                   "FIRES runtime vs raw cppzmq PUB/SUB over ipc and tcp loopback, payloads 100 B .. 1.2 MB.\n";
+                   "FIRES runtime vs raw cppzmq PUB/SUB over ipc and tcp loopback, payloads 100 B .. 1.2 MB\n"
+                   "(--transport and --payload run one case only).\n";
       return 0;
     } else {
       std::cerr << "bench-runtime: unknown option '" << a << "' (try --help)\n";
@@ -271,12 +316,12 @@ int main(int argc, char** argv) {
   char tmpl[] = "/tmp/fires-bench-XXXXXX";
   const std::string dir = ::mkdtemp(tmpl);
   json rows = json::array();
-  std::printf("%-4s %-7s | %-26s | %-26s | %-6s | %-22s | %-22s | %s\n", "tx", "payload", "raw p50/p99/max us",
-              "runtime p50/p99/max us", "ratio", "raw thru msg/s (MB/s)", "rt thru msg/s (MB/s)",
-              "latency-run loss raw/rt");
-  int port = 47900 + (::getpid() % 500) * 4;
-  for (const std::string tx : {"ipc", "tcp"}) {
-    for (std::size_t size : {std::size_t{100}, std::size_t{4096}, std::size_t{307200}, std::size_t{1228800}}) {
+  std::printf("%-4s %-7s | %-26s | %-26s | %-6s | %-22s | %-22s | %-10s | %-22s | %s\n", "tx", "payload",
+              "raw p50/p99/max us", "runtime p50/p99/max us", "ratio", "raw thru msg/s (MB/s)", "rt thru msg/s (MB/s)",
+              "thru ratio", "thru CPU us/msg raw/rt", "latency-run loss raw/rt");
+  int port = 41000 + (::getpid() % 500) * 40;
+  for (const std::string& tx : transports) {
+    for (std::size_t size : payloads) {
       const double rate = size > 400'000 ? 250.0 : 1000.0;
       const auto n = static_cast<std::size_t>(rate * seconds);
       const std::size_t flood = size > 400'000 ? 400 : size > 10'000 ? 2000 : 50'000;
@@ -284,18 +329,37 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench-runtime: %s %s ...\n", tx.c_str(), human(size).c_str());
       const Stats raw = run_raw(ep, size, n, rate, dir);
       const Stats rt = run_runtime(tx, port + 1, size, n, rate, dir);
-      const Stats raw_t =
-          run_raw(tx == "ipc" ? ep + "t" : "tcp://127.0.0.1:" + std::to_string(port + 2), size, flood, 0, dir);
-      const Stats rt_t = run_runtime(tx, port + 3, size, flood, 0, dir);
-      port += 4;
+      // Throughput: best rate of `repeat` alternating runs, median CPU time.
+      Stats raw_t, rt_t;
+      std::vector<double> raw_cpu, rt_cpu;
+      for (int r = 0; r < repeat; ++r) {
+        const int p = port + 2 + 2 * r;
+        const Stats a = run_raw(tx == "ipc" ? ep + "t" : "tcp://127.0.0.1:" + std::to_string(p), size, flood, 0, dir);
+        const Stats b = run_runtime(tx, p + 1, size, flood, 0, dir);
+        if (a.rate > raw_t.rate) raw_t = a;
+        if (b.rate > rt_t.rate) rt_t = b;
+        raw_cpu.push_back(a.cpu_s);
+        rt_cpu.push_back(b.cpu_s);
+      }
+      std::sort(raw_cpu.begin(), raw_cpu.end());
+      std::sort(rt_cpu.begin(), rt_cpu.end());
+      raw_t.cpu_s = raw_cpu[raw_cpu.size() / 2];
+      rt_t.cpu_s = rt_cpu[rt_cpu.size() / 2];
+      port += 2 + 2 * repeat;
       const double ratio = raw.p50 > 0 ? rt.p50 / raw.p50 : 0;
       char a[64], b[64], c[64], d[64];
       std::snprintf(a, sizeof a, "%.1f / %.1f / %.0f", raw.p50, raw.p99, raw.max);
       std::snprintf(b, sizeof b, "%.1f / %.1f / %.0f", rt.p50, rt.p99, rt.max);
       std::snprintf(c, sizeof c, "%.0f (%.0f)", raw_t.rate, raw_t.mbps);
       std::snprintf(d, sizeof d, "%.0f (%.0f)", rt_t.rate, rt_t.mbps);
-      std::printf("%-4s %-7s | %-26s | %-26s | %5.2fx | %-22s | %-22s | %zu/%zu\n", tx.c_str(), human(size).c_str(), a,
-                  b, ratio, c, d, raw.expected - raw.received, rt.expected - rt.received);
+      const double thru_ratio = raw_t.rate > 0 ? rt_t.rate / raw_t.rate : 0;
+      const double raw_cpu_us = raw_t.cpu_s * 1e6 / static_cast<double>(flood),
+                   rt_cpu_us = rt_t.cpu_s * 1e6 / static_cast<double>(flood);
+      char e[64];
+      std::snprintf(e, sizeof e, "%.1f / %.1f", raw_cpu_us, rt_cpu_us);
+      std::printf("%-4s %-7s | %-26s | %-26s | %5.2fx | %-22s | %-22s | %9.2fx | %-22s | %zu/%zu\n", tx.c_str(),
+                  human(size).c_str(), a, b, ratio, c, d, thru_ratio, e, raw.expected - raw.received,
+                  rt.expected - rt.received);
       std::fflush(stdout);
       rows.push_back({{"transport", tx},
                       {"payload_bytes", size},
@@ -309,6 +373,9 @@ int main(int argc, char** argv) {
                       {"raw_lost", raw.expected - raw.received},
                       {"raw_throughput_msgs", raw_t.rate},
                       {"runtime_throughput_msgs", rt_t.rate},
+                      {"throughput_ratio", thru_ratio},
+                      {"raw_throughput_cpu_us_per_msg", raw_cpu_us},
+                      {"runtime_throughput_cpu_us_per_msg", rt_cpu_us},
                       {"runtime_throughput_lost", rt_t.expected - rt_t.received}});
     }
   }
