@@ -172,7 +172,8 @@ int node_role(int argc, char** argv, bool publisher) {
 struct Stats {
   double p50 = 0, p99 = 0, max = 0, rate = 0, mbps = 0;
   std::size_t received = 0, expected = 0;
-  double cpu_s = 0;  // user + system of both processes (all their threads)
+  double cpu_s = 0;   // user + system of both processes (all their threads)
+  double faults = 0;  // minor page faults of both processes
 };
 
 /// CPU seconds of the waited-for children so far.
@@ -181,6 +182,13 @@ double children_cpu_s() {
   ::getrusage(RUSAGE_CHILDREN, &ru);
   return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
          static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-6;
+}
+
+/// Minor page faults of the waited-for children so far (a fresh buffer per message shows here).
+double children_faults() {
+  rusage ru{};
+  ::getrusage(RUSAGE_CHILDREN, &ru);
+  return static_cast<double>(ru.ru_minflt);
 }
 
 Stats summarise(const json& j, std::size_t size) {
@@ -208,7 +216,7 @@ Stats run_raw(const std::string& ep, std::size_t size, std::size_t count, double
   const std::string report = dir + "/raw.json";
   fs::remove(report);
   const int hwm = rate > 0 ? 1000 : 0;
-  const double cpu0 = children_cpu_s();
+  const double cpu0 = children_cpu_s(), faults0 = children_faults();
   SpawnOptions so;
   so.capture_stdout = so.capture_stderr = false;
   so.argv = {self_path(), "raw-sub", ep, std::to_string(count), report, std::to_string(hwm)};
@@ -220,6 +228,7 @@ Stats run_raw(const std::string& ep, std::size_t size, std::size_t count, double
   sub.wait_for(120);
   Stats s = summarise(json::parse(std::ifstream(report)), size);
   s.cpu_s = children_cpu_s() - cpu0;
+  s.faults = children_faults() - faults0;
   return s;
 }
 
@@ -238,7 +247,7 @@ Stats run_runtime(const std::string& transport, int port, std::size_t size, std:
                         "}}\n    params: {count: " + std::to_string(count) + ", report: \"" + report + "\"}\n";
   const std::string gpath = dir + "/bench.yaml";
   std::ofstream(gpath) << g;
-  const double cpu0 = children_cpu_s();
+  const double cpu0 = children_cpu_s(), faults0 = children_faults();
   SpawnOptions so;
   so.capture_stdout = so.capture_stderr = false;
   so.env["FIRES_RUN_DIR"] = dir + "/run";
@@ -251,6 +260,7 @@ Stats run_runtime(const std::string& transport, int port, std::size_t size, std:
   sub.wait_for(120);
   Stats s = summarise(json::parse(std::ifstream(report)), size);
   s.cpu_s = children_cpu_s() - cpu0;
+  s.faults = children_faults() - faults0;
   return s;
 }
 
@@ -316,9 +326,9 @@ int main(int argc, char** argv) {
   char tmpl[] = "/tmp/fires-bench-XXXXXX";
   const std::string dir = ::mkdtemp(tmpl);
   json rows = json::array();
-  std::printf("%-4s %-7s | %-26s | %-26s | %-6s | %-22s | %-22s | %-10s | %-22s | %s\n", "tx", "payload",
+  std::printf("%-4s %-7s | %-26s | %-26s | %-6s | %-22s | %-22s | %-10s | %-22s | %-17s | %s\n", "tx", "payload",
               "raw p50/p99/max us", "runtime p50/p99/max us", "ratio", "raw thru msg/s (MB/s)", "rt thru msg/s (MB/s)",
-              "thru ratio", "thru CPU us/msg raw/rt", "latency-run loss raw/rt");
+              "thru ratio", "thru CPU us/msg raw/rt", "faults/msg raw/rt", "latency-run loss raw/rt");
   int port = 41000 + (::getpid() % 500) * 40;
   for (const std::string& tx : transports) {
     for (std::size_t size : payloads) {
@@ -331,7 +341,7 @@ int main(int argc, char** argv) {
       const Stats rt = run_runtime(tx, port + 1, size, n, rate, dir);
       // Throughput: best rate of `repeat` alternating runs, median CPU time.
       Stats raw_t, rt_t;
-      std::vector<double> raw_cpu, rt_cpu;
+      std::vector<double> raw_cpu, rt_cpu, raw_faults, rt_faults;
       for (int r = 0; r < repeat; ++r) {
         const int p = port + 2 + 2 * r;
         const Stats a = run_raw(tx == "ipc" ? ep + "t" : "tcp://127.0.0.1:" + std::to_string(p), size, flood, 0, dir);
@@ -340,7 +350,13 @@ int main(int argc, char** argv) {
         if (b.rate > rt_t.rate) rt_t = b;
         raw_cpu.push_back(a.cpu_s);
         rt_cpu.push_back(b.cpu_s);
+        raw_faults.push_back(a.faults);
+        rt_faults.push_back(b.faults);
       }
+      std::sort(raw_faults.begin(), raw_faults.end());
+      std::sort(rt_faults.begin(), rt_faults.end());
+      raw_t.faults = raw_faults[raw_faults.size() / 2];
+      rt_t.faults = rt_faults[rt_faults.size() / 2];
       std::sort(raw_cpu.begin(), raw_cpu.end());
       std::sort(rt_cpu.begin(), rt_cpu.end());
       raw_t.cpu_s = raw_cpu[raw_cpu.size() / 2];
@@ -355,10 +371,12 @@ int main(int argc, char** argv) {
       const double thru_ratio = raw_t.rate > 0 ? rt_t.rate / raw_t.rate : 0;
       const double raw_cpu_us = raw_t.cpu_s * 1e6 / static_cast<double>(flood),
                    rt_cpu_us = rt_t.cpu_s * 1e6 / static_cast<double>(flood);
-      char e[64];
+      char e[64], f[64];
       std::snprintf(e, sizeof e, "%.1f / %.1f", raw_cpu_us, rt_cpu_us);
-      std::printf("%-4s %-7s | %-26s | %-26s | %5.2fx | %-22s | %-22s | %9.2fx | %-22s | %zu/%zu\n", tx.c_str(),
-                  human(size).c_str(), a, b, ratio, c, d, thru_ratio, e, raw.expected - raw.received,
+      std::snprintf(f, sizeof f, "%.1f / %.1f", raw_t.faults / static_cast<double>(flood),
+                    rt_t.faults / static_cast<double>(flood));
+      std::printf("%-4s %-7s | %-26s | %-26s | %5.2fx | %-22s | %-22s | %9.2fx | %-22s | %-17s | %zu/%zu\n", tx.c_str(),
+                  human(size).c_str(), a, b, ratio, c, d, thru_ratio, e, f, raw.expected - raw.received,
                   rt.expected - rt.received);
       std::fflush(stdout);
       rows.push_back({{"transport", tx},
@@ -376,6 +394,8 @@ int main(int argc, char** argv) {
                       {"throughput_ratio", thru_ratio},
                       {"raw_throughput_cpu_us_per_msg", raw_cpu_us},
                       {"runtime_throughput_cpu_us_per_msg", rt_cpu_us},
+                      {"raw_throughput_faults_per_msg", raw_t.faults / static_cast<double>(flood)},
+                      {"runtime_throughput_faults_per_msg", rt_t.faults / static_cast<double>(flood)},
                       {"runtime_throughput_lost", rt_t.expected - rt_t.received}});
     }
   }
