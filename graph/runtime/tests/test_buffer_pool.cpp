@@ -156,8 +156,12 @@ TEST_CASE("many large messages sent without a copy arrive intact and every buffe
 }
 
 TEST_CASE("a node publishes large messages through its pool and the sink gets every byte") {
+  // Two nodes in one process: the source's end of stream waits for the sink's acknowledgement,
+  // which does not reach it here before drain_timeout (test_runtime_node's pairs wait the default
+  // 10 s too); 1 s keeps the test short and changes nothing it checks.
   auto g = parse(R"(
 graph: large
+drain_timeout: 1
 nodes:
   - id: src
     executable: x
