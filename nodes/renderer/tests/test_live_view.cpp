@@ -14,6 +14,7 @@
 #include "fires/render/camera.hpp"
 #include "fires/render/image.hpp"
 #include "fires/render/pen_navigation.hpp"
+#include "fires/render/view_json.hpp"
 #include "fires/renderer/live_view.hpp"
 #include "fires/test/support.hpp"
 
@@ -34,18 +35,6 @@ Params small(const std::string& dir) {
 nlohmann::json read_json(const std::string& path) {
   std::ifstream f(path);
   return nlohmann::json::parse(f);
-}
-
-render::ViewParams view_of(const nlohmann::json& j) {
-  render::ViewParams v;
-  for (int i = 0; i < 4; ++i)
-    for (int k = 0; k < 4; ++k) {
-      v.view(i, k) = j["view"][i][k].get<double>();
-      v.projection(i, k) = j["projection"][i][k].get<double>();
-    }
-  v.width = j["width"];
-  v.height = j["height"];
-  return v;
 }
 
 bool reddish(const std::array<int, 3>& c) { return c[0] > 150 && c[1] < 100 && c[2] < 100; }
@@ -175,7 +164,7 @@ TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the
   const render::Image im = render::read_png(png);
   if (const char* keep = std::getenv("FIRES_RENDER_TEST_OUT"))
     fs::copy_file(png, std::string(keep) + "/renderer-curves.png", fs::copy_options::overwrite_existing);
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   CHECK(covered(im, v, j["status_box"], a, reddish) > 0.9);
   CHECK(covered(im, v, j["status_box"], b, bluish) > 0.9);
   CHECK(covered(im, v, j["status_box"], c, reddish) > 0.9);
@@ -190,32 +179,32 @@ TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the
 TEST_CASE("a new surface revision is drawn and written at once, not at the next frame tick; one PNG at the end") {
   test::TempDir dir;
   Params p = small(dir.path());
-  p.fps = 0.1;  // a tick every 10 s: a surface written within the bounds below was not waiting for one
+  p.fps = 0.02;  // a tick every 50 s: a surface written within the bound below was not waiting for one
   LiveView view(p);
-  view.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the first frame is drawn at the start
-  // Waits for surface-<revision>.json (written after its PNG): 5 s, half the tick period, is wide for a
-  // 320 × 240 view drawn by Mesa's software rasteriser on a loaded two-core machine under ASan (it takes
-  // milliseconds alone).
-  const auto written_within = [&](std::uint64_t revision) {
-    const auto start = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - start < std::chrono::seconds(5)) {
-      if (fs::exists(dir / ("surface-" + std::to_string(revision) + ".json"))) return true;
+  // Waits for the render thread's counts, not for wall time: the first frame (GL set-up) may take
+  // seconds under ASan on a loaded machine. `limit` is the give-up time of a broken thread.
+  const auto wait_for = [&](const auto& done, std::chrono::seconds limit) {
+    const auto give_up = std::chrono::steady_clock::now() + limit;
+    while (!done(view.counts()) && std::chrono::steady_clock::now() < give_up)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return false;
+    return done(view.counts());
   };
+  view.start();
+  REQUIRE(wait_for([](const Counts& c) { return c.frames >= 1; }, std::chrono::seconds(30)));  // the first frame
+  // After it, the next tick is 50 s away; 10 s is wide for a 320 × 240 view drawn by Mesa's software
+  // rasteriser on a loaded two-core machine under ASan (milliseconds alone).
   view.post_surface(sphere(1, 0.05));
-  CHECK(written_within(1));
+  CHECK(wait_for([](const Counts& c) { return c.snapshots >= 1; }, std::chrono::seconds(10)));  // surface-1.png
   view.post_surface(sphere(2, 0.1));
-  CHECK(written_within(2));
+  CHECK(wait_for([](const Counts& c) { return c.snapshots >= 2; }, std::chrono::seconds(10)));  // surface-2.png
   view.stop();
   CHECK(view.error() == "");
   CHECK(fs::exists(dir / "surface-1.png"));
   CHECK(fs::exists(dir / "surface-2.png"));
   REQUIRE(fs::exists(dir / "final.png"));
   const Counts c = view.counts();
-  CHECK(c.frames == 4);  // the first, one per surface, the final one: no tick came due
+  CHECK(c.snapshots == 3);  // surface-1, surface-2, final
+  CHECK(c.frames == 4);     // the first, one per surface, the final one: no tick came due
   CHECK(c.skipped == 0);
   // The JSON beside a surface's PNG says where its time went, stage after stage.
   const auto t = read_json(dir / "surface-2.json")["timing_ns"];
@@ -262,7 +251,7 @@ TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose")
   const Eigen::Matrix4d expected = nav.update(tip, dir_to_leds, 1'000'000'000);
   const auto j = read_json(dir / "nav.json");
   CHECK(j["navigating"] == true);
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   CHECK((v.view - expected).norm() < 1e-6);
   // The eye looks along −direction: a point ahead of the tip projects to the image centre.
   const Eigen::Vector3d ahead = v.project(tip - 0.2 * dir_to_leds);
@@ -270,7 +259,7 @@ TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose")
   CHECK(ahead.y() == doctest::Approx(120).epsilon(0.01));
   view.set_navigating(false);
   view.render_once(dir / "free.png");
-  CHECK((view_of(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
+  CHECK((render::view_params_from_json(read_json(dir / "free.json")).view - expected).norm() > 1e-3);
 }
 
 TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sharpness become Commands") {
@@ -321,7 +310,7 @@ TEST_CASE("the command panel: tool buttons, Undo, a click on a curve and its sha
 
   // A click on the curve (where it projects, away from the panel) picks it: SelectNear there.
   const auto j = read_json(dir / "layout.json");
-  const render::ViewParams v = view_of(j);
+  const render::ViewParams v = render::view_params_from_json(j);
   const Eigen::Vector3d px = v.project(a[10]);
   click(px.x(), px.y());
   cmds = view.take_commands();
