@@ -6,10 +6,13 @@
 // is keep-last — a newer value replaces one not drawn yet and is counted as skipped — and
 // events (finished curves, diagnostics) go through bounded queues: none is lost while there is
 // room, and what does not fit is refused and counted. A render thread of its own (start/stop)
-// draws at most `fps` frames per second with fires::render. Headless (EGL), it writes
+// draws `fps` frames per second with fires::render, plus one at once for each new surface (posting a
+// surface wakes it: the picture is the latency budget's last part). Headless (EGL), it writes
 // `surface-<revision>.png` for every new surface revision it draws, `snapshot-<n>.png` every
 // `snapshot_every` seconds if set, and `final.png` at stop; each PNG has a `.json` beside it with
-// the view and projection matrices, the ids of the curves drawn and the skip counts.
+// the view and projection matrices, the ids of the curves drawn, the skip counts and `timing_ns`
+// (the frame's stages, CLOCK_MONOTONIC: surface_posted, frame, installed, drawn, read, encoded,
+// written; 0 for a stage the frame did not have).
 // Colours: finished curves and network curves red, sharp ones blue (Figs. 7.2–7.10); the preview
 // stroke yellow; the pen green with its tip's trail; ground truth white; the surface in mean
 // curvature colours with a legend. Navigation by the pen: the camera behind the tip looking where
@@ -33,7 +36,7 @@
 namespace fires::renderer {
 
 struct Params {
-  double fps = 30;                   // at most this many frames are drawn per second
+  double fps = 30;                   // frames drawn per second (plus one per new surface revision)
   bool headless = true;              // EGL offscreen, PNGs; false: a GLFW window
   std::string out_dir = "renderer";  // where the headless PNGs go
   std::int64_t width = 960, height = 540;
@@ -47,7 +50,7 @@ struct Params {
 
   template <class V>
   void visit(V&& v) {
-    v("fps", fps, "frames drawn per second, at most (the pipeline never waits for them)");
+    v("fps", fps, "frames drawn per second, plus one at once per new surface (the pipeline never waits for them)");
     v("headless", headless, "draw offscreen (EGL) and write PNGs; false opens a window");
     v("out_dir", out_dir, "folder of the headless PNGs (surface-<revision>.png, snapshot-<n>.png, final.png)");
     v("width", width, "image width, px");
