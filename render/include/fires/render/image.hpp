@@ -34,7 +34,7 @@ class ImageFileError : public std::runtime_error {
 
 /// The bytes of `image` as an RGBA PNG, encoded for speed (libpng, zlib level 1, the Up row filter:
 /// about 5 ms for 960 × 540 instead of 40–65 ms at stb's default level 8 with its per-row filter
-/// search; lossless either way, the file is larger). `path` only names the image in errors.
+/// search; lossless either way; a charger view: 32 KB, stb 37 KB). `path` only names the image in errors.
 /// Throws ImageFileError (empty image, encoder failure).
 std::vector<std::uint8_t> encode_png(const Image& image, const std::string& path = "image");
 
