@@ -422,6 +422,11 @@ void AsyncRecordingWriter::finish() {
     // Fold the WAL into the database so the file is complete on its own.
     if (sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr) != SQLITE_OK)
       fail(path_ + ": final checkpoint failed: " + sqlite_error(db_));
+    // Back to a rollback journal: a finished recording in WAL mode makes every later read-only
+    // open (fires info, replay, RecordingReader) create FILE-shm and FILE-wal beside it, which a
+    // read-only connection cannot remove again. Leaving WAL mode deletes the WAL file too.
+    else if (sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, nullptr) != SQLITE_OK)
+      fail(path_ + ": leaving WAL mode failed: " + sqlite_error(db_));
   }
   if (sqlite3_close(db_) != SQLITE_OK && !failed_) fail(path_ + ": close failed: " + sqlite_error(db_));
   db_ = nullptr;

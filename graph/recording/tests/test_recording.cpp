@@ -68,6 +68,13 @@ TEST_CASE("a recording round-trips messages, topics, meta and the recorder's acc
     w.finish();
   }
   CHECK_FALSE(fs::exists(path + "-wal"));  // folded into the database at finish
+  {
+    // A finished recording is no longer in WAL mode: reading it leaves no -wal / -shm beside it.
+    recording::RecordingReader first(path);
+    CHECK(first.topics().size() == 2);
+  }
+  CHECK_FALSE(fs::exists(path + "-wal"));
+  CHECK_FALSE(fs::exists(path + "-shm"));
   recording::RecordingReader r(path);
   REQUIRE(r.topics().size() == 2);
   CHECK(r.find_topic("cam/frame")->decl.schema.find("table Counter") != std::string::npos);
