@@ -42,6 +42,7 @@ add_custom_target(fires_msgs_generated DEPENDS ${headers})
 add_library(fires_msgs
   src/schema.cpp
   src/json.cpp
+  src/instants.cpp
   ${gen_dir}/embedded_schema.cpp
   ${headers})
 add_dependencies(fires_msgs fires_msgs_generated)
@@ -50,3 +51,4 @@ target_link_libraries(fires_msgs PUBLIC flatbuffers::flatbuffers_shared)
 add_subdirectory(mesh_codec)
 
 fires_doctest(test_msgs_codec SOURCES tests/test_codec.cpp LIBS fires_msgs)
+fires_doctest(test_msgs_instants SOURCES tests/test_instants.cpp LIBS fires_msgs)

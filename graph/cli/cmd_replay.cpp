@@ -13,7 +13,9 @@
 //   T0 + (p − origin) / rate, and its source_ns s becomes T0 + (s − origin) / rate,
 // where origin is the recording's first publish time (+ --start) and T0 the replay's start: one
 // offset for every stamp (and every replay process of the same file), so latencies downstream
-// stay meaningful and messages that shared a capture time still share it.
+// stay meaningful and messages that shared a capture time still share it. The instants inside the
+// payload (every `_ns` field, fires/msgs/instants.hpp) are moved the same way, so a replayed
+// message is the recorded one on the replay's clock.
 #include <malloc.h>
 #include <unistd.h>
 
@@ -33,6 +35,7 @@
 #include "fires/graph_file/graph_file.hpp"
 #include "fires/graph_file/run_node.hpp"
 #include "fires/launch/launcher.hpp"
+#include "fires/msgs/instants.hpp"
 #include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
 #include "fires/runtime/clock.hpp"
@@ -322,6 +325,10 @@ class Player {
             "a recorded " + type + " failed verification and was skipped (" + std::to_string(bad_) + " so far)");
       return;
     }
+    // The payload's own instants (a BlobList's exposure start, an IMU sample's receive time) move
+    // with the envelope's: downstream nodes compare the two (fires/msgs/instants.hpp).
+    msgs::remap_instants(type, reinterpret_cast<std::uint8_t*>(buf_.data()), size,
+                         [this](std::int64_t t) { return at(t); });
     const auto source = view_.source_ns > 0 ? at(view_.source_ns) : 0;
     outputs_[view_.topic].publish(p, size, source);
     ++published_;

@@ -23,7 +23,9 @@
 #include "fires/launch/launcher.hpp"
 #include "fires/mesh_codec/surface_mesh_codec.hpp"
 #include "fires/motion/session.hpp"
+#include "fires/msgs/instants.hpp"
 #include "fires/msgs/messages.hpp"
+#include "fires/msgs/schema.hpp"
 #include "fires/recording/recording.hpp"
 #include "fires/sketch/measures.hpp"
 
@@ -115,6 +117,65 @@ RunRecord read_run(const std::string& db) {
       out.curves_ns.push_back(m.publish_ns);
     }
   }
+  return out;
+}
+
+/// Every recorded payload of one topic, its instants moved by `shift` ns (fires/msgs/instants.hpp),
+/// each in 8-byte aligned storage.
+struct Payloads {
+  std::vector<std::vector<std::uint64_t>> words;
+  std::vector<std::size_t> sizes;
+  std::vector<std::int64_t> source_ns;
+};
+
+Payloads topic_payloads(const recording::RecordingReader& r, const std::string& topic, std::int64_t shift) {
+  Payloads out;
+  const auto* t = r.find_topic(topic);
+  if (!t) return out;
+  auto cur = r.read({t->id}, 0, std::numeric_limits<std::int64_t>::max());
+  recording::MessageView m;
+  while (cur.next(m)) {
+    std::vector<std::uint64_t> w((m.payload.size() + 7) / 8);
+    std::memcpy(w.data(), m.payload.data(), m.payload.size());
+    auto* p = reinterpret_cast<std::uint8_t*>(w.data());
+    if (!msgs::verify_by_name(t->decl.type, p, m.payload.size())) continue;
+    if (shift != 0)
+      msgs::remap_instants(t->decl.type, p, m.payload.size(), [shift](std::int64_t x) { return x + shift; });
+    out.words.push_back(std::move(w));
+    out.sizes.push_back(m.payload.size());
+    out.source_ns.push_back(m.source_ns);
+  }
+  return out;
+}
+
+/// Stage by stage, how much of a replay's recording equals the live run's: per topic the message
+/// counts, how many messages at the same position are byte-identical once the replay's instants are
+/// moved back onto the live clock, and the first position that differs (null: none).
+json compare_stages(const std::string& live_db, const std::string& replay_db) {
+  const recording::RecordingReader live(live_db), rep(replay_db);
+  // The replay moved every instant by one offset (cmd_replay.cpp): read it off the first left blob list.
+  const auto l0 = topic_payloads(live, "blobleft/blobs", 0), r0 = topic_payloads(rep, "blobleft/blobs", 0);
+  const std::int64_t offset = !l0.source_ns.empty() && !r0.source_ns.empty() ? r0.source_ns[0] - l0.source_ns[0] : 0;
+  json out = {{"offset_ns", offset}};
+  json stages = json::object();
+  for (const char* topic : {"blobleft/blobs", "blobright/blobs", "pen/imu", "pen/events", "matcher/matches",
+                            "triangulator/points", "identifier/pose", "fuser/pose", "smoother/strokes",
+                            "smoother/curves", "editor/network", "reconstructor/surface"}) {
+    const auto a = topic_payloads(live, topic, 0), b = topic_payloads(rep, topic, -offset);
+    std::size_t same = 0;
+    std::optional<std::size_t> first;
+    for (std::size_t i = 0; i < std::min(a.sizes.size(), b.sizes.size()); ++i) {
+      const bool eq = a.sizes[i] == b.sizes[i] && std::memcmp(a.words[i].data(), b.words[i].data(), a.sizes[i]) == 0;
+      same += eq;
+      if (!eq && !first) first = i;
+    }
+    if (!first && a.sizes.size() != b.sizes.size()) first = std::min(a.sizes.size(), b.sizes.size());
+    stages[topic] = {{"live", a.sizes.size()},
+                     {"replay", b.sizes.size()},
+                     {"identical", same},
+                     {"first_difference", first ? json(*first) : json(nullptr)}};
+  }
+  out["stages"] = stages;
   return out;
 }
 
@@ -234,7 +295,9 @@ int cmd_sketch(int argc, char** argv) {
   o.record = (work / "recording.db").string();
   o.record_topics = {"blobleft/blobs",     "blobright/blobs",       "pen/imu",
                      "pen/events",         "smoother/curves",       "editor/network",
-                     "editor/diagnostics", "reconstructor/surface", "reconstructor/diagnostics"};
+                     "editor/diagnostics", "reconstructor/surface", "reconstructor/diagnostics",
+                     "matcher/matches",    "triangulator/points",   "identifier/pose",
+                     "fuser/pose",         "smoother/strokes"};
   if (record_frames) {
     o.record_topics.push_back("camleft/frames");
     o.record_topics.push_back("camright/frames");
@@ -393,6 +456,11 @@ int cmd_sketch(int argc, char** argv) {
         for (const auto& p : run.last_surface->mesh.points)
           dmax = std::max(dmax, std::sqrt(tree.closest(p).distance_sq));
         cmp["surface_to_live_surface_max_m"] = dmax;
+      }
+      try {
+        cmp.update(compare_stages(fs::absolute(replay).string(), o.record));
+      } catch (const std::exception& e) {
+        cmp["stages"] = e.what();
       }
       rep["replay"] = cmp;
       rep["replay_of"] = fs::absolute(replay).string();

@@ -37,6 +37,13 @@ int main(int argc, char** argv) {
       return static_cast<double>(ns - *base) * 1e-9;
     };
     auto out = node.output<m::PenPose>("pose");
+    // Samples that came after the fuser had moved past their time are handled differently from
+    // punctual ones (orientation only, or a vision fix moved to the filter's time): a replay that
+    // differs from its live run starts where these counts differ.
+    node.on_stop([fuser, &node] {
+      node.log().info("late IMU samples {}, late vision poses {}, rejected vision fixes {}", fuser->late_imu(),
+                      fuser->late_vision(), fuser->rejected_vision());
+    });
 
     if (node.input_connected("imu"))
       node.on_message<m::ImuSample>("imu", [fuser, secs, device_time](const Message<m::ImuSample>& msg) {
