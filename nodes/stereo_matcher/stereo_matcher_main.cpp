@@ -4,6 +4,7 @@
 // (thesis §4). Message ↔ struct conversion and wiring only; the stage is
 // fires/stereo_matcher/stereo_matcher.hpp.
 #include <cmath>
+#include <deque>
 
 #include "fires/graph_file/run_node.hpp"
 #include "fires/msgs/eigen.hpp"
@@ -28,20 +29,29 @@ std::int64_t exposure_mid_ns(const m::BlobList& b, std::int64_t source_ns) {
 struct Matcher {
   stereo_matcher::StereoMatcher stage;
   Output<m::StereoMatches> out;
-  /// The newest BlobList of each camera as received (area and peak are published unchanged).
-  std::vector<m::Blob> blobs[2];
+  /// The recent BlobLists of each camera by frame index, as received (area and peak are published
+  /// unchanged); the stage pairs frames in exposure order, so a pair's may not be the newest.
+  std::deque<std::pair<std::uint64_t, std::vector<m::Blob>>> blobs[2];
 
   void on_blobs(Side side, const Message<m::BlobList>& msg) {
     stereo_matcher::BlobFrame f{
         msg->frame_index(), exposure_mid_ns(msg.msg, msg.info.source_ns), msg.info.source_ns, {}};
     auto& kept = blobs[side == Side::Left ? 0 : 1];
-    kept.clear();
+    kept.emplace_back(msg->frame_index(), std::vector<m::Blob>{});
+    if (kept.size() > 4 * stereo_matcher::StereoMatcher::kMaxQueuedFrames) kept.pop_front();
     if (msg->blobs())
       for (const auto* b : *msg->blobs()) {
-        kept.push_back(*b);
+        kept.back().second.push_back(*b);
         f.blobs.push_back({m::to_eigen(b->centroid()), m::to_eigen(b->covariance())});
       }
-    if (const auto r = stage.add_frame(side, std::move(f))) publish(*r);
+    for (const auto& r : stage.push(side, std::move(f))) publish(r);
+  }
+
+  const std::vector<m::Blob>& raw(int side, std::uint64_t index) const {
+    static const std::vector<m::Blob> none;
+    for (auto it = blobs[side].rbegin(); it != blobs[side].rend(); ++it)
+      if (it->first == index) return it->second;
+    return none;
   }
 
   void publish(const stereo_matcher::PairResult& r) {
@@ -56,7 +66,7 @@ struct Matcher {
     for (const auto& x : r.matches)
       sm.emplace_back(static_cast<std::uint16_t>(x.left), static_cast<std::uint16_t>(x.right), x.epipolar_px, x.score,
                       static_cast<std::int16_t>(x.order_left));
-    const auto lb = aligned(blobs[0], r.left), rb = aligned(blobs[1], r.right);
+    const auto lb = aligned(raw(0, r.left_index), r.left), rb = aligned(raw(1, r.right_index), r.right);
     const auto vl = b.CreateVectorOfStructs(lb);
     const auto vr = b.CreateVectorOfStructs(rb);
     const auto vm = b.CreateVectorOfStructs(sm);
@@ -103,6 +113,9 @@ int main(int argc, char** argv) {
         Matcher{stereo_matcher::StereoMatcher(p), node.output<m::StereoMatches>("matches"), {}});
     node.on_message<m::BlobList>("left", [mt](const auto& msg) { mt->on_blobs(Side::Left, msg); });
     node.on_message<m::BlobList>("right", [mt](const auto& msg) { mt->on_blobs(Side::Right, msg); });
+    node.on_stop([mt] {
+      for (const auto& r : mt->stage.drain()) mt->publish(r);
+    });
     if (node.input_connected("pose"))
       node.on_message<m::PenPose>("pose", [mt](const Message<m::PenPose>& msg) {
         if (!msg->valid() || !msg->direction() || !msg->tip()) return;

@@ -50,6 +50,49 @@ std::optional<PairResult> StereoMatcher::add_frame(Side side, BlobFrame f) {
   return try_pair();
 }
 
+std::vector<PairResult> StereoMatcher::push(Side side, BlobFrame f) {
+  const int s = side == Side::Left ? 0 : 1;
+  if (newest_ns_[s] != 0 && f.mid_ns > newest_ns_[s]) {
+    const double dt = static_cast<double>(f.mid_ns - newest_ns_[s]) * 1e-9;
+    frame_period_s_[s] = frame_period_s_[s] > 0 ? 0.9 * frame_period_s_[s] + 0.1 * dt : dt;
+  }
+  newest_ns_[s] = std::max(newest_ns_[s], f.mid_ns);
+  auto& q = queued_[s];
+  const auto at =
+      std::upper_bound(q.begin(), q.end(), f.mid_ns, [](std::int64_t t, const BlobFrame& b) { return t < b.mid_ns; });
+  q.insert(at, std::move(f));
+  std::vector<PairResult> out;
+  for (;;) {
+    // The earliest queued frame of either camera (left first on a tie).
+    int e = -1;
+    if (!queued_[0].empty()) e = 0;
+    if (!queued_[1].empty() && (e < 0 || queued_[1].front().mid_ns < queued_[0].front().mid_ns)) e = 1;
+    if (e < 0) break;
+    const int o = 1 - e;
+    const std::int64_t t = queued_[e].front().mid_ns;
+    const bool nothing_earlier_to_come = !queued_[o].empty() || newest_ns_[o] >= t ||
+                                         (newest_ns_[o] != 0 && frame_period_s_[o] > 0 &&
+                                          static_cast<double>(t - newest_ns_[o]) * 1e-9 < 0.75 * frame_period_s_[o]);
+    if (!nothing_earlier_to_come && queued_[e].size() <= kMaxQueuedFrames) break;
+    BlobFrame next = std::move(queued_[e].front());
+    queued_[e].pop_front();
+    if (auto r = add_frame(e == 0 ? Side::Left : Side::Right, std::move(next))) out.push_back(std::move(*r));
+  }
+  return out;
+}
+
+std::vector<PairResult> StereoMatcher::drain() {
+  std::vector<PairResult> out;
+  while (!queued_[0].empty() || !queued_[1].empty()) {
+    const int e =
+        queued_[1].empty() || (!queued_[0].empty() && queued_[0].front().mid_ns <= queued_[1].front().mid_ns) ? 0 : 1;
+    BlobFrame next = std::move(queued_[e].front());
+    queued_[e].pop_front();
+    if (auto r = add_frame(e == 0 ? Side::Left : Side::Right, std::move(next))) out.push_back(std::move(*r));
+  }
+  return out;
+}
+
 std::optional<PairResult> StereoMatcher::try_pair() {
   if (!left_.has || left_.used || !right_.has || right_.used) return std::nullopt;
   const double max_off = p_.max_pair_offset > 0 ? p_.max_pair_offset : (period_s_ > 0 ? 0.55 * period_s_ : 0.02);
@@ -76,8 +119,11 @@ void StereoMatcher::set_pose(const Eigen::Vector3d& direction, const Eigen::Vect
 
 void StereoMatcher::set_imu_pitch(double pitch, std::int64_t t_ns) {
   if (!std::isfinite(pitch)) return;
-  imu_pitch_ = pitch;
-  imu_ns_ = t_ns;
+  const auto at =
+      std::upper_bound(imu_.begin(), imu_.end(), t_ns,
+                       [](std::int64_t t, const std::pair<std::int64_t, double>& s) { return t < s.first; });
+  imu_.insert(at, {t_ns, pitch});
+  while (imu_.size() > 2 && imu_.back().first - imu_.front().first > 1'000'000'000) imu_.pop_front();
 }
 
 std::optional<vision::OrderPrior> StereoMatcher::prior(std::int64_t t_ns, PriorSource& source) const {
@@ -87,11 +133,17 @@ std::optional<vision::OrderPrior> StereoMatcher::prior(std::int64_t t_ns, PriorS
     return vision::OrderPrior{pose_dir_, pose_tip_};
   }
   const Eigen::Vector3d somewhere(0, 0, 0.5 * (p_.match.min_depth + std::min(p_.match.max_depth, 1.5)));
-  if (imu_ns_ != 0 && std::abs(static_cast<double>(t_ns - imu_ns_)) * 1e-9 <= p_.prior_timeout &&
-      std::abs(std::sin(imu_pitch_)) > std::sin(10 * M_PI / 180)) {
-    // The accelerometer pitch says whether the LEDs are above or below the tip.
-    source = PriorSource::Imu;
-    return vision::OrderPrior{imu_pitch_ > 0 ? up_ : Eigen::Vector3d(-up_), somewhere};
+  if (!imu_.empty()) {
+    auto it = std::upper_bound(imu_.begin(), imu_.end(), t_ns,
+                               [](std::int64_t t, const std::pair<std::int64_t, double>& s) { return t < s.first; });
+    if (it != imu_.begin()) --it;  // the newest sample at or before t_ns, else the oldest kept
+    const auto [imu_ns, pitch] = *it;
+    if (std::abs(static_cast<double>(t_ns - imu_ns)) * 1e-9 <= p_.prior_timeout &&
+        std::abs(std::sin(pitch)) > std::sin(10 * M_PI / 180)) {
+      // The accelerometer pitch says whether the LEDs are above or below the tip.
+      source = PriorSource::Imu;
+      return vision::OrderPrior{pitch > 0 ? up_ : Eigen::Vector3d(-up_), somewhere};
+    }
   }
   if (p_.default_prior_up) {
     source = PriorSource::Default;  // a pen is held like a pen: LEDs above the tip

@@ -218,3 +218,96 @@ TEST_CASE("stereo matcher stage: Params{} are the node's defaults, pairing polic
   CHECK_THROWS_WITH_AS(stereo_matcher::StereoMatcher(g, bad), doctest::Contains("max_pair_offset"),
                        std::invalid_argument);
 }
+
+TEST_CASE("push pairs in exposure order: the same pairs, tracks and priors however the two cameras interleave") {
+  const auto g = minoru();
+  const stereo_matcher::Params p;
+  const std::int64_t t0 = 7'000'000'000, period = 33'333'333, offset = 10'000'000;
+  constexpr int kFrames = 40;
+  // A moving pen, the right camera exposed 10 ms after the left; frame 17 of the right camera lost.
+  std::vector<std::pair<stereo_matcher::Side, stereo_matcher::BlobFrame>> left, right;
+  for (int k = 0; k < kFrames; ++k) {
+    const std::int64_t tl = t0 + k * period, tr = tl + offset;
+    auto pen = [&](std::int64_t t) {
+      const double s = static_cast<double>(t - t0) * 1e-9;
+      return pen_at({0.08 * std::sin(2.0 * s), 0.05 - 0.1 * s, 0.6}, {0.2, -1.0, 0.3});
+    };
+    left.push_back({stereo_matcher::Side::Left, frame_of(g, true, pen(tl), k, tl)});
+    if (k != 17) right.push_back({stereo_matcher::Side::Right, frame_of(g, false, pen(tr), k, tr)});
+  }
+  auto imu_pitch = [&](stereo_matcher::StereoMatcher& m, std::int64_t t) { m.set_imu_pitch(t % 2 ? 0.6 : -0.6, t); };
+  // Reference: one frame at a time in exposure order (the order a live run usually delivers).
+  std::vector<std::pair<stereo_matcher::Side, stereo_matcher::BlobFrame>> in_order;
+  std::merge(left.begin(), left.end(), right.begin(), right.end(), std::back_inserter(in_order),
+             [](const auto& a, const auto& b) { return a.second.mid_ns < b.second.mid_ns; });
+  auto run = [&](const std::vector<std::pair<stereo_matcher::Side, stereo_matcher::BlobFrame>>& arrivals,
+                 std::vector<std::size_t>* immediate) {
+    stereo_matcher::StereoMatcher m(g, p);
+    std::vector<stereo_matcher::PairResult> out;
+    std::int64_t next_imu = t0 - 100'000'000, fed_to = next_imu;
+    for (const auto& [side, f] : arrivals) {
+      // IMU samples every 5 ms up to the newest frame arrived, pitch sign alternating: only the
+      // sample at or before a pair's instant may decide its prior.
+      fed_to = std::max(fed_to, f.mid_ns);
+      for (; next_imu <= fed_to; next_imu += 5'000'001) imu_pitch(m, next_imu);
+      const auto r = m.push(side, f);
+      if (immediate) immediate->push_back(r.size());
+      out.insert(out.end(), r.begin(), r.end());
+    }
+    const auto rest = m.drain();
+    out.insert(out.end(), rest.begin(), rest.end());
+    return out;
+  };
+  std::vector<std::size_t> per_arrival;
+  const auto ref = run(in_order, &per_arrival);
+  REQUIRE(ref.size() == kFrames - 1);  // every left frame but the one whose right partner was lost
+  // No added wait in exposure order: each pair comes out at the arrival of its right frame — once
+  // the left camera's period is known (the first pair waits for the second left frame).
+  CHECK(per_arrival[1] == 0);
+  CHECK(per_arrival[2] == 1);
+  for (std::size_t i = 3; i < in_order.size(); ++i)
+    CHECK(per_arrival[i] == (in_order[i].first == stereo_matcher::Side::Right ? 1u : 0u));
+
+  auto same = [&](const std::vector<stereo_matcher::PairResult>& got) {
+    REQUIRE(got.size() == ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      CAPTURE(i);
+      CHECK(got[i].left_index == ref[i].left_index);
+      CHECK(got[i].right_index == ref[i].right_index);
+      CHECK(got[i].t_ref_ns == ref[i].t_ref_ns);
+      CHECK(got[i].prior_source == ref[i].prior_source);
+      CHECK(got[i].prior->direction == ref[i].prior->direction);
+      REQUIRE(got[i].right.size() == ref[i].right.size());
+      for (std::size_t b = 0; b < ref[i].right.size(); ++b) CHECK(got[i].right[b].px == ref[i].right[b].px);  // exact
+      REQUIRE(got[i].matches.size() == ref[i].matches.size());
+      for (std::size_t k = 0; k < ref[i].matches.size(); ++k) CHECK(got[i].matches[k].cost == ref[i].matches[k].cost);
+    }
+  };
+  // The right camera's messages two frames late; the left camera's late instead; random merges that
+  // keep each camera's own order.
+  for (int shift : {2, -2}) {
+    CAPTURE(shift);
+    std::vector<std::pair<stereo_matcher::Side, stereo_matcher::BlobFrame>> late;
+    const auto& first = shift > 0 ? left : right;
+    const auto& second = shift > 0 ? right : left;
+    const std::size_t lag = static_cast<std::size_t>(std::abs(shift));
+    for (std::size_t i = 0; i < first.size() + lag; ++i) {
+      if (i < first.size()) late.push_back(first[i]);
+      if (i >= lag && i - lag < second.size()) late.push_back(second[i - lag]);
+    }
+    for (std::size_t i = first.size() + lag; i - lag < second.size(); ++i) late.push_back(second[i - lag]);
+    REQUIRE(late.size() == in_order.size());
+    same(run(late, nullptr));
+  }
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<std::pair<stereo_matcher::Side, stereo_matcher::BlobFrame>> mixed;
+    std::size_t a = 0, b = 0;
+    while (a < left.size() || b < right.size()) {
+      // At most 3 frames (100 ms) ahead of the other camera: within the queue's bound.
+      const bool take_left = b == right.size() || (a < left.size() && a < b + 3 && (a + 3 <= b || rng() % 2));
+      mixed.push_back(take_left ? left[a++] : right[b++]);
+    }
+    same(run(mixed, nullptr));
+  }
+}

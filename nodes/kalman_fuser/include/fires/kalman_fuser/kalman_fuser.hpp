@@ -11,6 +11,7 @@
 #include <string>
 
 #include "fires/kalman_fuser/pen_fuser.hpp"
+#include "fires/kalman_fuser/vision_hold.hpp"
 
 namespace fires::kalman_fuser {
 
@@ -18,6 +19,8 @@ struct Params {
   FuserParams filter;
   /// "device": the driver's device-clock estimate of the sample time; "host": its receive time.
   std::string imu_time = "device";
+  /// The reorder window in front of the filter (vision_hold.hpp): longest wait for the IMU, s.
+  double imu_wait = VisionHoldParams{}.max_wait_s;
 
   /// Calls v(name, field, doc) for every parameter, in the order the node declares them.
   template <class V>
@@ -41,6 +44,8 @@ struct Params {
     v("max_dead_reckoning", f.max_dead_reckoning_s, "longest dead-reckoned span after the last vision fix, s");
     v("imu_timeout", f.imu_timeout_s, "the IMU counts as present when its last sample is at most this old, s");
     v("imu_time", imu_time, "IMU sample time: device (the driver's device-clock estimate) | host (receive time)");
+    v("imu_wait", imu_wait,
+      "a vision pose waits at most this long for the IMU sample at or after its time (time-ordered fusion), s");
     v("imu_position", f.imu_position, "IMU position in the pen frame, m");
     v("world_up", f.up, "up in the world frame (gravity points the other way)");
     v("gravity", f.gravity, "gravity magnitude, m/s²");
@@ -49,6 +54,7 @@ struct Params {
   void validate() const {
     filter.validate();
     if (imu_time != "device" && imu_time != "host") throw std::invalid_argument("imu_time must be device or host");
+    VisionHoldParams{imu_wait}.validate();
   }
 };
 

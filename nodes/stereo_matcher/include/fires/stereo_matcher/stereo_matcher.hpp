@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,10 +118,25 @@ class StereoMatcher {
 
   /// The node's policy: tracks the frame, then returns the matches when it completes a pair.
   std::optional<PairResult> add_frame(Side side, BlobFrame frame);
+  /// add_frame in exposure order, whatever order the two cameras' frames arrive in: queues the
+  /// frame, then hands queued frames of both cameras to add_frame earliest first, each as soon as
+  /// the other camera's next frame cannot be earlier — the other camera has a later frame queued,
+  /// or the frame is less than 3/4 of the other camera's frame period after its newest one (a
+  /// camera's frames are not a quarter period early; a skipped frame only makes the gap longer). So pairs, blob tracks and the time origin
+  /// depend on the two streams alone, not on how their messages interleaved (a replay gives the
+  /// live run's pairs). It waits for no frame that add_frame would not wait for anyway: a left
+  /// frame 10 ms before its right partner goes when the right one comes. More than
+  /// kMaxQueuedFrames frames of one camera (the other stalled) are released regardless. Returns
+  /// the pairs completed, in order.
+  std::vector<PairResult> push(Side side, BlobFrame frame);
+  /// Hands every queued frame to add_frame (the end of the streams).
+  std::vector<PairResult> drain();
+  static constexpr std::size_t kMaxQueuedFrames = 8;
   /// The fuser's pose (unit direction tip → LEDs, tip) and the IMU pitch, for the prior.
   void set_pose(const Eigen::Vector3d& direction, const Eigen::Vector3d& tip, std::int64_t t_ns);
   void set_imu_pitch(double pitch, std::int64_t t_ns);
-  /// The prior at t_ns by the rule above.
+  /// The prior at t_ns by the rule above; the IMU pitch used is the newest sample at or before
+  /// t_ns (else the oldest kept), so it does not depend on how far the IMU stream ran ahead.
   std::optional<vision::OrderPrior> prior(std::int64_t t_ns, PriorSource& source) const;
 
   /// Building blocks of add_frame: update one camera's blob track with its newest frame, and
@@ -152,8 +168,13 @@ class StereoMatcher {
   std::uint64_t unpaired_ = 0;
   Eigen::Vector3d pose_dir_ = Eigen::Vector3d::UnitY(), pose_tip_ = Eigen::Vector3d::Zero();
   std::int64_t pose_ns_ = 0;
-  double imu_pitch_ = 0;
-  std::int64_t imu_ns_ = 0;
+  /// Recent IMU pitch samples (time ns, pitch rad), in time order; 1 s of them is kept.
+  std::deque<std::pair<std::int64_t, double>> imu_;
+  /// push(): frames not yet handed to add_frame, and per camera the newest frame's exposure
+  /// mid-point and its frame period (running mean over its own frames).
+  std::deque<BlobFrame> queued_[2];
+  std::int64_t newest_ns_[2] = {0, 0};
+  double frame_period_s_[2] = {0, 0};
 };
 
 }  // namespace fires::stereo_matcher
