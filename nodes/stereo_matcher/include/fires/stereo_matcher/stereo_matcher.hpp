@@ -125,13 +125,15 @@ class StereoMatcher {
   /// camera's frames are not a quarter period early; a skipped frame only makes the gap longer). So pairs, blob tracks and the time origin
   /// depend on the two streams alone, not on how their messages interleaved (a replay gives the
   /// live run's pairs). It waits for no frame that add_frame would not wait for anyway: a left
-  /// frame 10 ms before its right partner goes when the right one comes. More than
-  /// kMaxQueuedFrames frames of one camera (the other stalled) are released regardless. Returns
-  /// the pairs completed, in order.
+  /// frame 10 ms before its right partner goes when the right one comes, and while one camera is
+  /// stalled no pair can form either way. More than kMaxQueuedFrames frames of one camera (the
+  /// other stalled for ~2 s at 30 Hz, or gone) are released regardless — a replay measured a
+  /// 0.47 s stall of one camera's messages on a loaded machine, which 8 frames did not cover.
+  /// Returns the pairs completed, in order.
   std::vector<PairResult> push(Side side, BlobFrame frame);
   /// Hands every queued frame to add_frame (the end of the streams).
   std::vector<PairResult> drain();
-  static constexpr std::size_t kMaxQueuedFrames = 8;
+  static constexpr std::size_t kMaxQueuedFrames = 64;
   /// The fuser's pose (unit direction tip → LEDs, tip) and the IMU pitch, for the prior.
   void set_pose(const Eigen::Vector3d& direction, const Eigen::Vector3d& tip, std::int64_t t_ns);
   void set_imu_pitch(double pitch, std::int64_t t_ns);
