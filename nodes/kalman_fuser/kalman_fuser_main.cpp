@@ -143,9 +143,8 @@ int main(int argc, char** argv) {
       auto q = [&](double f) { return w.empty() ? 0.0 : w[static_cast<std::size_t>(f * (w.size() - 1))] * 1e3; };
       node.log().info(
           "vision poses waited for the IMU: p50 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms over {}; {} released "
-          "by the {:.0f} ms limit",
-          q(0.5), q(0.99), q(1.0), w.size(), hold->timed_out(),
-          node.input_connected("imu") ? read_params<kalman_fuser::Params>(node).imu_wait * 1e3 : 0.0);
+          "by the {:.0f} ms limit ({} of them while the IMU was streaming, late)",
+          q(0.5), q(0.99), q(1.0), w.size(), hold->timed_out(), wait_ms, hold->timed_out_late());
     });
   });
 }

@@ -34,7 +34,7 @@ namespace fires::kalman_fuser {
 
 struct VisionHoldParams {
   /// Longest a vision pose waits for the IMU, s (0: no wait, arrival order).
-  double max_wait_s = 0.03;
+  double max_wait_s = 0.05;
   void validate() const {
     if (!(max_wait_s >= 0 && max_wait_s <= 1)) throw std::invalid_argument("imu_wait must be in [0, 1] s");
   }
@@ -74,6 +74,9 @@ class VisionHold {
   static constexpr std::size_t kMaxWaits = 1'000'000;
   const std::vector<double>& waits() const { return waits_; }
   std::uint64_t timed_out() const { return timed_out_; }
+  /// Of those, the ones released while the IMU was streaming (its newest sample at most 0.1 s
+  /// before the pose), i.e. late rather than absent.
+  std::uint64_t timed_out_late() const { return timed_out_late_; }
 
  private:
   struct Held {
@@ -88,7 +91,12 @@ class VisionHold {
       const bool imu_passed = newest_imu_ns_ >= h.t_ns;
       const bool waited = now_ns - h.arrival_ns >= static_cast<std::int64_t>(p_.max_wait_s * 1e9);
       if (!imu_passed && !waited) break;
-      if (!imu_passed) ++timed_out_;
+      if (!imu_passed) {
+        ++timed_out_;
+        // The IMU was streaming (a sample within 0.1 s before the pose), only late: the case in
+        // which the result depends on timing. Otherwise it was absent (pen not connected).
+        if (h.t_ns - newest_imu_ns_ <= 100'000'000) ++timed_out_late_;
+      }
       if (waits_.size() < kMaxWaits) waits_.push_back(static_cast<double>(now_ns - h.arrival_ns) * 1e-9);
       out.push_back(std::move(held_.front().v));
       held_.pop_front();
@@ -100,7 +108,7 @@ class VisionHold {
   std::deque<Held> held_;
   std::int64_t newest_imu_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
   std::vector<double> waits_;
-  std::uint64_t timed_out_ = 0;
+  std::uint64_t timed_out_ = 0, timed_out_late_ = 0;
 };
 
 }  // namespace fires::kalman_fuser
