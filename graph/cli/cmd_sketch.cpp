@@ -14,6 +14,8 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <yaml-cpp/yaml.h>
 
 #include "commands.hpp"
 #include "fires/geometry/polyline_mesh_io.hpp"
@@ -304,8 +306,10 @@ int cmd_sketch(int argc, char** argv) {
   }
   std::optional<RunRecord> live;
   if (!replay.empty()) {
-    // The sources are the recording: the cameras and the pen simulator still run (the renderer's
-    // truth input, the graph's shape) but only briefly, and nothing reads them.
+    // The sources are the recording: the pen driver and both blob detectors are replaced by what
+    // they published (--replace NODE=replay:DB), and the nodes that only fed them — the pen
+    // simulator and both cameras — do not run at all: the replay runs a copy of the graph without
+    // them (replay-graph.yaml in DIR), and the renderer without the simulator's ground truth.
     const std::string db = fs::absolute(replay).string();
     try {
       live = read_run(db);
@@ -313,12 +317,35 @@ int cmd_sketch(int argc, char** argv) {
       std::cerr << "fires sketch: " << replay << ": " << e.what() << "\n";
       return 2;
     }
-    for (const char* node : {"pen", "blobleft", "blobright"}) o.replaces.push_back(std::string(node) + "=replay:" + db);
-    for (auto& set : o.sets) {
-      if (set.rfind("pensim.duration=", 0) == 0) set = "pensim.duration=2";
-      if (set.rfind("camleft.frames=", 0) == 0) set = "camleft.frames=5";
-      if (set.rfind("camright.frames=", 0) == 0) set = "camright.frames=5";
+    const std::set<std::string> dropped{"pensim", "camleft", "camright"};
+    try {
+      YAML::Node g = YAML::LoadFile(graph_path);
+      YAML::Node kept(YAML::NodeType::Sequence);
+      for (YAML::Node n : g["nodes"]) {
+        const std::string id = n["id"].as<std::string>();
+        if (dropped.count(id)) continue;
+        std::vector<std::string> unwired;  // inputs wired to a dropped node (the renderer's truth)
+        if (n["inputs"] && n["inputs"].IsMap())
+          for (const auto& in : n["inputs"])
+            if (in.second.IsScalar() &&
+                dropped.count(in.second.as<std::string>().substr(0, in.second.as<std::string>().find('/'))))
+              unwired.push_back(in.first.as<std::string>());
+        for (const auto& in : unwired) n["inputs"].remove(in);
+        kept.push_back(n);
+      }
+      g["nodes"] = kept;
+      YAML::Emitter e;
+      e << g;
+      const std::string derived = (work / "replay-graph.yaml").string();
+      write_text_atomic(derived,
+                        "# " + graph_path + " without the nodes a replay of " + db + " replaces\n" + e.c_str() + "\n");
+      o.graph_path = derived;
+    } catch (const std::exception& e) {
+      std::cerr << "fires sketch: " << graph_path << ": " << e.what() << "\n";
+      return 2;
     }
+    for (const char* node : {"pen", "blobleft", "blobright"}) o.replaces.push_back(std::string(node) + "=replay:" + db);
+    std::erase_if(o.sets, [&](const std::string& set) { return dropped.count(set.substr(0, set.find('.'))) > 0; });
     std::erase_if(o.record_topics, [](const std::string& t) { return t.find("frames") != std::string::npos; });
   }
   const int rc = launch::launch(o);

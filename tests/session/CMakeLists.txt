@@ -5,3 +5,9 @@ fires_doctest(test_fires_sketch SOURCES test_fires_sketch.cpp LIBS fires_recordi
 add_dependencies(test_fires_sketch fires fires-pen-sim fires-pen-driver fires-camera-capture fires-blob-detector
                  fires-stereo-matcher fires-triangulator fires-led-identifier fires-kalman-fuser
                  fires-curve-smoother fires-iss-editor fires-reconstructor fires-renderer)
+
+# `fires sketch --replay` against the live run it replays: same network and surface (docs/sessions.md "Replay").
+fires_doctest(test_sketch_replay SOURCES test_sketch_replay.cpp LIBS fires_recording TIMEOUT 240 LABELS sketch)
+add_dependencies(test_sketch_replay fires fires-pen-sim fires-pen-driver fires-camera-capture fires-blob-detector
+                 fires-stereo-matcher fires-triangulator fires-led-identifier fires-kalman-fuser
+                 fires-curve-smoother fires-iss-editor fires-reconstructor fires-renderer)
