@@ -103,8 +103,8 @@ TEST_CASE("fires sketch --replay re-runs a live session from its recording: the 
     CHECK(vertex_m <= 1e-9);
     CHECK(surface_m <= 1e-9);
   } else {
-    // Timing decided some fusions differently: the worst seen so (load average 15, 30 ms wait) was
-    // 0.57 mm between the surfaces, 1.5 mm at a vertex, with the same network.
+    // Timing decided some fusions differently: the worst seen so (load average ~10, a 30 ms wait)
+    // was 0.57 mm between the surfaces, 1.5 mm at a vertex, with the same network.
     MESSAGE("the IMU was later than imu_wait in one run only: checking the measured bound, not identity");
     CHECK(surface_m < 3e-3);
   }
