@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "fires/graph_file/run_node.hpp"
 #include "fires/kalman_fuser/kalman_fuser.hpp"
@@ -107,14 +108,15 @@ int main(int argc, char** argv) {
     // One timer at a time, for the oldest held pose's deadline.
     auto timer = std::make_shared<bool>(false);
     auto arm = std::make_shared<std::function<void()>>();
-    *arm = [hold, fuse, timer, arm, &node] {
+    const std::weak_ptr<std::function<void()>> rearm = arm;  // weak: no cycle through itself
+    *arm = [hold, fuse, timer, rearm, &node] {
       const auto d = hold->deadline();
       if (!d || *timer) return;
       *timer = true;
-      node.after(std::max(0.0, static_cast<double>(*d - now_ns()) * 1e-9), [hold, fuse, timer, arm] {
+      node.after(std::max(0.0, static_cast<double>(*d - now_ns()) * 1e-9), [hold, fuse, timer, rearm] {
         *timer = false;
         for (const auto& pv : hold->expire(now_ns())) (*fuse)(pv);
-        (*arm)();
+        if (const auto a = rearm.lock()) (*a)();
       });
     };
 
