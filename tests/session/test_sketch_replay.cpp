@@ -5,7 +5,7 @@
 // curves, networks, surfaces) byte-identical once the replay's clock offset is taken out, so the
 // surfaces are 0 m apart (the must-show bound is 1e-9 m). That holds while the IMU is at most the
 // fuser's imu_wait (50 ms) behind the vision poses in both runs; the fuser logs how many poses it
-// released by that limit while the IMU was streaming, and when the two runs' counts differ the
+// released by that limit while the IMU was streaming, and when that happened in either run the
 // machine was too loaded for the claim — then only the weaker measured bound is checked.
 #include <doctest/doctest.h>
 
@@ -93,7 +93,7 @@ TEST_CASE("fires sketch --replay re-runs a live session from its recording: the 
   MESSAGE("replay vs live: max vertex distance " << vertex_m << " m, surface to surface " << surface_m
                                                  << " m; poses released by the IMU wait limit while it streamed: live "
                                                  << late_live << ", replay " << late_replay);
-  if (late_live == late_replay) {
+  if (late_live == 0 && late_replay == 0) {
     for (const auto& [topic, s] : r["stages"].items()) {
       CAPTURE(topic);
       CHECK(s["first_difference"].is_null());
@@ -105,7 +105,9 @@ TEST_CASE("fires sketch --replay re-runs a live session from its recording: the 
   } else {
     // Timing decided some fusions differently: the worst seen so (load average ~10, a 30 ms wait)
     // was 0.57 mm between the surfaces, 1.5 mm at a vertex, with the same network.
-    MESSAGE("the IMU was later than imu_wait in one run only: checking the measured bound, not identity");
+    // Seen under the sanitizers (nodes several times slower): 19 such poses in each run, surfaces
+    // 2 µm apart (another sanitizer run had none and was identical).
+    MESSAGE("the IMU was later than imu_wait in a run: checking the measured bound, not identity");
     CHECK(surface_m < 3e-3);
   }
 }
