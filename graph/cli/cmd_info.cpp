@@ -65,6 +65,11 @@ int cmd_info(int argc, char** argv) {
             << "\n";
   std::cout << "graph '" << meta("graph") << "' (namespace " << meta("namespace") << "), recorded by "
             << meta("recorder") << " on " << meta("host") << ", started " << meta("started_utc") << "\n";
+  // A restarted `fires launch --record` recorder goes on in the same file: one segment per run.
+  const int segments = meta("segments").empty() ? 1 : std::atoi(meta("segments").c_str());
+  if (segments > 1)
+    std::cout << segments << " recorder runs (segments): the recorder was restarted " << segments - 1
+              << " time(s); what it missed meanwhile is counted as lost\n";
   std::cout << fmt::format("duration {:.3f} s (first to last publish), {} messages, {} of payload\n", s.duration_s(),
                            s.messages, human_bytes(static_cast<double>(s.bytes)));
   std::cout << fmt::format("  {:<28} {:<22} {:>8} {:>9} {:>10} {:>9} {:>14} {:>8} | {:>6} {:>8} {:>8} {:>9}\n", "topic",
@@ -118,6 +123,7 @@ int cmd_info(int argc, char** argv) {
                                 {"graph", meta("graph")},
                                 {"namespace", meta("namespace")},
                                 {"started_utc", meta("started_utc")},
+                                {"segments", segments},
                                 {"start_ns", s.start_ns},
                                 {"end_ns", s.end_ns},
                                 {"duration_s", s.duration_s()},

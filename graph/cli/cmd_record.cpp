@@ -40,6 +40,9 @@ struct RecTopic {
   bool attached = false;  // attach_seq is known for the current publisher instance
   std::uint64_t attach_seq = 0;
   std::string publisher;
+  // Appended file (a restarted recorder): where the previous recorder stood in this stream, until
+  // the first word from a publisher says whether it is the same instance (see resume() below).
+  std::optional<recording::StreamPosition> resume;
   runtime::TrafficCounter traffic;
   runtime::RollingSamples latency{1024}, transport{1024};
 };
@@ -72,7 +75,7 @@ int cmd_record(int argc, char** argv) {
       "fires record");
   std::string output, graph_path, ns, node_id, control, log_level;
   std::vector<std::string> topics;
-  bool all = false, overwrite = false, json = false;
+  bool all = false, overwrite = false, append = false, json = false;
   double duration = 0, buffer_mb = 512;
   app.add_option("topics", topics, "topics NODE/OUTPUT to record");
   app.add_option("-o,--output", output, "recording to write (FILE.db)")->required();
@@ -85,6 +88,10 @@ int cmd_record(int argc, char** argv) {
                  "memory for messages waiting to be written; beyond it they are dropped and counted")
       ->check(CLI::PositiveNumber);
   app.add_flag("--overwrite", overwrite, "replace an existing file");
+  app.add_flag("--append", append,
+               "go on in an existing recording (a new segment; counts continue, messages missed meanwhile are "
+               "counted as lost); fires launch --record restarts its recorder so")
+      ->excludes("--overwrite");
   app.add_flag("--json", json, "print a JSON summary as the last stdout line");
   // Set by the launcher when it runs the recorder as a node of the graph (--record).
   app.add_option("--id", node_id, "(launcher) node id of this recorder in the graph")->group("");
@@ -166,6 +173,7 @@ int cmd_record(int argc, char** argv) {
   // ---- the file ---------------------------------------------------------------------------
   recording::WriterOptions wo;
   wo.overwrite = overwrite;
+  wo.append = append;
   wo.max_queue_bytes = static_cast<std::size_t>(buffer_mb * 1024 * 1024);
   std::unique_ptr<recording::AsyncRecordingWriter> writer;
   try {
@@ -176,14 +184,20 @@ int cmd_record(int argc, char** argv) {
   }
   char host[256] = {};
   ::gethostname(host, sizeof host - 1);
-  writer->set_meta("graph", g.name);
-  writer->set_meta("namespace", g.ns);
-  writer->set_meta("graph_yaml", graph_file::to_yaml(g));
-  writer->set_meta("recorder", node_mode ? "fires launch --record (node " + node_id + ")" : "fires record");
+  const int segment = writer->segment();
+  if (segment == 1) {  // a later segment keeps the first one's description and start
+    writer->set_meta("graph", g.name);
+    writer->set_meta("namespace", g.ns);
+    writer->set_meta("graph_yaml", graph_file::to_yaml(g));
+    writer->set_meta("recorder", node_mode ? "fires launch --record (node " + node_id + ")" : "fires record");
+    writer->set_meta("host", host);
+    writer->set_meta("started_utc", utc_now());
+    writer->set_meta("started_ns", std::to_string(runtime::now_ns()));
+  } else {
+    std::cerr << "fires record: going on in " << output << " (segment " << segment << ")\n";
+  }
   writer->set_meta("recorder_pid", std::to_string(::getpid()));
-  writer->set_meta("host", host);
-  writer->set_meta("started_utc", utc_now());
-  writer->set_meta("started_ns", std::to_string(runtime::now_ns()));
+  writer->set_meta("segment." + std::to_string(segment) + ".started_utc", utc_now());
 
   const std::string owner_prefix = node_mode ? node_id : "record-" + std::to_string(::getpid());
   for (auto& t : recs) {
@@ -195,6 +209,8 @@ int cmd_record(int argc, char** argv) {
     d.publisher = t.publisher;
     d.endpoint = t.endpoint;
     t.id = writer->add_topic(d);
+    t.resume = writer->resumed_position(t.name);
+    if (t.resume && t.resume->ended) t.ended = true;  // until another instance publishes
     t.sub = std::make_unique<runtime::TopicSubscriber>(t.name, t.endpoint, t.type, owner_prefix + "/" + t.input, 1000);
   }
 
@@ -256,7 +272,27 @@ int cmd_record(int argc, char** argv) {
   };
 
   std::uint64_t rejects_unlogged = 0;
+  // First word of a publisher after this recorder took over a file: the same instance goes on
+  // (what it sent while no recorder ran is counted as lost, and its published count continues),
+  // another one means the previous instance's tail is unknown unless it had ended.
+  auto resume = [&](RecTopic& t, runtime::Event& ev) {
+    const auto inst = t.sub->publisher_instance();
+    if (!t.resume || inst == 0 || ev.kind == runtime::EventKind::Rejected) return;
+    const auto was = *t.resume;
+    t.resume.reset();
+    if (inst == was.instance && !was.ended) {
+      const std::uint64_t at = ev.kind == runtime::EventKind::Data ? ev.data->envelope->seq() : ev.publisher_seq;
+      if (at > was.next_seq) writer->note_lost(t.id, at - was.next_seq);
+      ev.gap = 0;  // counted just now from the position; the fresh subscriber knew none before
+      t.attached = true;
+      t.attach_seq = was.attach_seq;
+    } else if (inst != was.instance) {
+      if (!was.ended) writer->note_published_unknown(t.id);
+      t.ended = false;
+    }
+  };
   auto handle = [&](RecTopic& t, runtime::Event& ev) {
+    resume(t, ev);
     if (ev.upstream_restarted) {
       if (t.attached && !t.ended) writer->note_published_unknown(t.id);  // it restarted without ending
       t.attached = false;
@@ -268,6 +304,7 @@ int cmd_record(int argc, char** argv) {
         if (!t.attached) {
           t.attached = true;
           t.attach_seq = ev.publisher_seq;
+          writer->note_position(t.id, {t.sub->publisher_instance(), t.attach_seq, ev.publisher_seq, false});
         }
         if (!ev.publisher.empty() && ev.publisher != t.publisher) {
           t.publisher = ev.publisher;
@@ -293,14 +330,18 @@ int cmd_record(int argc, char** argv) {
         m.receive_ns = rx.receive_ns;
         m.envelope = {rx.envelope_bytes, rx.envelope_size};
         m.payload = {rx.payload, rx.payload_size};
+        m.instance = env->instance();
+        m.attach_seq = t.attach_seq;
         m.owner = std::shared_ptr<const runtime::Received>(std::move(ev.data));
         writer->push(std::move(m));  // a full queue counts it as overflow
         break;
       }
       case runtime::EventKind::EndOfStream:
         t.ended = true;
-        if (t.attached && ev.publisher_seq >= t.attach_seq)
+        if (t.attached && ev.publisher_seq >= t.attach_seq) {
           writer->note_published(t.id, ev.publisher_seq - t.attach_seq);
+          writer->note_position(t.id, {t.sub->publisher_instance(), t.attach_seq, ev.publisher_seq, true});
+        }
         t.attached = false;
         break;
       case runtime::EventKind::Rejected: {

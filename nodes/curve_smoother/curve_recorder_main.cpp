@@ -1,7 +1,9 @@
 // fires-curve-recorder: keeps every SmoothedCurve (and, when wired, every raw Stroke) of a run in
 // a JSON-lines file — one object per curve — rewritten atomically (temp file + rename) after
-// each message, so the file on disk is always complete.
+// each message, so the file on disk is always complete. Restarted by the launcher (FIRES_RESTART > 0)
+// it goes on with the lines already in the file.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -24,9 +26,16 @@ json points_json(const flatbuffers::Vector<const m::Vec3*>* v) {
 
 class Recorder {
  public:
-  explicit Recorder(std::string path) : path_(std::move(path)) {
+  /// resume: go on with the lines already in the file (a restart by the launcher) instead of
+  /// starting it over, so a restarted recorder loses no curve recorded before.
+  Recorder(std::string path, bool resume) : path_(std::move(path)) {
     if (path_.empty()) throw std::invalid_argument("path must name the JSON-lines file to write");
-    write();  // an empty, valid file from the start (and an early error for an unwritable path)
+    if (resume) {
+      std::ifstream f(path_);
+      for (std::string line; std::getline(f, line);)
+        if (!line.empty() && json::accept(line)) lines_.push_back(line);  // written whole (rename), but be safe
+    }
+    write();  // a valid file from the start (and an early error for an unwritable path)
   }
   void curve(const Message<m::SmoothedCurve>& msg) {
     json j;
@@ -89,7 +98,9 @@ int main(int argc, char** argv) {
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
     std::shared_ptr<Recorder> r;
     try {
-      r = std::make_shared<Recorder>(node.param<std::string>("path"));
+      // FIRES_RESTART: set by the launcher, how often it restarted this node.
+      const char* restart = std::getenv("FIRES_RESTART");
+      r = std::make_shared<Recorder>(node.param<std::string>("path"), restart && std::atoi(restart) > 0);
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument(e.what());
     }

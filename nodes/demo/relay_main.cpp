@@ -15,31 +15,33 @@ int main(int argc, char** argv) {
       .output<msgs::Counter>("out", "transformed counters; source_value kept, hops + 1")
       .param("scale", 1, "multiplier applied to value")
       .param("offset", 0, "added to value after scaling")
-      .param("fail_after", 0, "fault injection: exit with code 1 after forwarding N messages (0 = never)")
+      .param("fail_after", 0, "fault injection: exit with code fail_code after forwarding N messages (0 = never)")
+      .param("fail_code", 1, "exit code of the fail_after fault (2 = what a node says for a bad parameter)")
       .param("hang_after", 0, "fault injection: stop responding after forwarding N messages (0 = never)");
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
     const auto scale = static_cast<std::uint64_t>(node.param<std::int64_t>("scale"));
     const auto offset = static_cast<std::uint64_t>(node.param<std::int64_t>("offset"));
     const auto fail_after = node.param<std::int64_t>("fail_after");
     const auto hang_after = node.param<std::int64_t>("hang_after");
+    const auto fail_code = static_cast<int>(node.param<std::int64_t>("fail_code"));
     auto out = node.output<msgs::Counter>("out");
     auto forwarded = std::make_shared<std::int64_t>(0);
-    node.on_message<msgs::Counter>(
-        "in", [&node, out, scale, offset, fail_after, hang_after, forwarded](const Message<msgs::Counter>& m) mutable {
-          auto& b = out.builder();
-          flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> pad;
-          if (m->padding()) pad = b.CreateVector(m->padding()->data(), m->padding()->size());
-          out.publish(msgs::CreateCounter(b, m->value() * scale + offset, m->source_value(), m->hops() + 1, pad),
-                      m.info.source_ns);
-          ++*forwarded;
-          if (fail_after > 0 && *forwarded == fail_after) {
-            node.log().error("fault injection: exiting with code 1 after {} messages", *forwarded);
-            std::_Exit(1);
-          }
-          if (hang_after > 0 && *forwarded == hang_after) {
-            node.log().warn("fault injection: hanging after {} messages", *forwarded);
-            for (;;) ::pause();
-          }
-        });
+    node.on_message<msgs::Counter>("in", [&node, out, scale, offset, fail_after, fail_code, hang_after,
+                                          forwarded](const Message<msgs::Counter>& m) mutable {
+      auto& b = out.builder();
+      flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> pad;
+      if (m->padding()) pad = b.CreateVector(m->padding()->data(), m->padding()->size());
+      out.publish(msgs::CreateCounter(b, m->value() * scale + offset, m->source_value(), m->hops() + 1, pad),
+                  m.info.source_ns);
+      ++*forwarded;
+      if (fail_after > 0 && *forwarded == fail_after) {
+        node.log().error("fault injection: exiting with code {} after {} messages", fail_code, *forwarded);
+        std::_Exit(fail_code);
+      }
+      if (hang_after > 0 && *forwarded == hang_after) {
+        node.log().warn("fault injection: hanging after {} messages", *forwarded);
+        for (;;) ::pause();
+      }
+    });
   });
 }

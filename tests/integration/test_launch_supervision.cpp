@@ -92,3 +92,26 @@ TEST_CASE("a critical node that fails for good stops the graph with exit code 1"
   for (const auto& [id, list] : test::launcher_pids(crit.output()))
     for (pid_t p : list) CHECK(!test::pid_alive(p));
 }
+
+TEST_CASE("a node that exits with code 2 (bad parameter or usage) is not restarted") {
+  const auto ns = test::unique_namespace("bad");
+  // The supervision graph with the relay's fault reported as exit code 2: restarting cannot help.
+  test::TempDir tmp;
+  std::string g = test::read_file(test::source("tests/integration/graphs/supervision.yaml"));
+  g.replace(g.find("fail_after: 40}"), 15, "fail_after: 40, fail_code: 2}");
+  test::write_file(tmp / "bad-usage.yaml", g);
+  test::Running launch({test::bin("fires"), "launch", tmp / "bad-usage.yaml", "--namespace", ns});
+  REQUIRE_MESSAGE(launch.wait_for_output("relay exited with code 2", 30), launch.output());
+  ::usleep(1'000'000);  // longer than restart_delay_max (0.5 s): a restart would have happened by now
+  const std::string out = launch.output();
+  CAPTURE(out);
+  CHECK(out.find("relay exited with code 2 (bad parameter or usage: it would fail the same way again); not "
+                 "restarting it") != std::string::npos);
+  CHECK(out.find("restarting in") == std::string::npos);
+  const auto pids = test::launcher_pids(out);
+  CHECK(pids.at("relay").size() == 1);
+  // Not critical: the rest keeps running.
+  CHECK(test::pid_alive(pids.at("counter").back()));
+  CHECK(test::pid_alive(pids.at("sink").back()));
+  stop_and_check(launch, 1);
+}

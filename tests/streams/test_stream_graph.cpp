@@ -101,7 +101,10 @@ TEST_CASE("the recorder node subscribes to every topic (or the chosen ones) so t
   CHECK(r->inputs[0].name == "t0");
   CHECK(graph_file::subscribers_of(g, "counter", "out") == std::vector<std::string>{"relay/in", "fires_record/t0"});
   CHECK(r->args[0] == "record");
-  CHECK(r->restart_policy == graph_file::RestartPolicy::Never);
+  // Supervised like any node; a restart goes on in the same file.
+  CHECK(r->restart_policy == graph_file::RestartPolicy::OnFailure);
+  CHECK(r->max_restarts > 0);
+  CHECK(std::find(r->args.begin(), r->args.end(), "--append") != r->args.end());
   // The resolved graph (what the nodes load) reads back.
   graph_file::Diagnostics d;
   auto back = graph_file::parse_graph(graph_file::to_yaml(g), "back.yaml", d);

@@ -45,6 +45,8 @@ std::string clock_prefix() {
   return buf;
 }
 
+constexpr int kExitBadUsage = 2;
+
 enum class ChildState { Running, RestartPending, Finished, Failed };
 
 struct Child {
@@ -157,8 +159,9 @@ class Launcher {
 
   void print_child_line(Child& c, const std::string& line) {
     const std::string text = clock_prefix() + " [" + c.spec->id + "] " + line;
-    std::cout << text << "\n";
-    if (c.log.is_open()) c.log << text << "\n";
+    // Flushed per line: a node's lines must reach a pipe (a test, a tool, `tee`) when they happen.
+    std::cout << text << std::endl;
+    if (c.log.is_open()) c.log << text << std::endl;
   }
 
   void spawn(Child& c) {
@@ -171,6 +174,9 @@ class Launcher {
     so.env = c.spec->env;
     so.env["FIRES_LAUNCHED"] = "1";
     so.env["FIRES_NODE_ID"] = c.spec->id;
+    // How often this node was restarted: a node keeping a file of its own (the curve recorder)
+    // goes on in it after a restart instead of starting it over.
+    so.env["FIRES_RESTART"] = std::to_string(c.restarts);
     try {
       c.proc = std::make_unique<Subprocess>(so);
     } catch (const std::exception& e) {
@@ -226,7 +232,7 @@ class Launcher {
       Child* c = find(idm.to_string());
       if (!c || parts.empty()) continue;
       const std::string kind = parts[0].to_string();
-      if (kind != "hb" && c->state != ChildState::Running) continue;
+      if (kind != "hb" && kind != "bye" && c->state != ChildState::Running) continue;
       if (kind == "bye") {
         c->said_bye = true;
       } else if (kind == "hb") {
@@ -294,9 +300,12 @@ class Launcher {
       return;
     }
     const bool clean = !c.health_killed && WIFEXITED(st) && WEXITSTATUS(st) == 0;
+    // Exit code 2 is a node's "bad parameter / bad usage" (docs/runtime.md): a restart would fail
+    // the same way, so it is never restarted, whatever the policy.
+    const bool bad_usage = !c.health_killed && WIFEXITED(st) && WEXITSTATUS(st) == kExitBadUsage;
     const auto policy = c.spec->restart_policy;
-    const bool wants_restart =
-        policy == graph_file::RestartPolicy::Always || (policy == graph_file::RestartPolicy::OnFailure && !clean);
+    const bool wants_restart = !bad_usage && (policy == graph_file::RestartPolicy::Always ||
+                                              (policy == graph_file::RestartPolicy::OnFailure && !clean));
     if (clean && !wants_restart) {
       say(c.spec->id + " finished (exit code 0)");
       c.state = ChildState::Finished;
@@ -322,7 +331,9 @@ class Launcher {
     c.state = ChildState::Failed;
     failed_for_good_ = true;
     exit_code_ = 1;
-    if (wants_restart)
+    if (bad_usage)
+      say(c.spec->id + " " + why + " (bad parameter or usage: it would fail the same way again); not restarting it");
+    else if (wants_restart)
       say("giving up on " + c.spec->id + " after " + std::to_string(recent) + " restart(s) within " +
           fmt_s(c.spec->restart_window_s) + " s: it " + why);
     else
@@ -426,26 +437,13 @@ class Launcher {
     }
   }
 
+  static bool is_recorder(const Child& c) { return !c.spec->args.empty() && c.spec->args[0] == "record"; }
+
+  // Recorders (`fires record` nodes) stop last: while the others stop they read every end of
+  // stream (or are told the final counts), so a stopped graph's recording still shows
+  // stored + lost + overflow == published. Each phase has the stop timeout.
   void shutdown() {
-    const auto deadline = runtime::now_ns() + runtime::s_to_ns(g_.stop_timeout_s);
-    for (auto& c : children_)
-      if (c->state == ChildState::Running && c->proc && c->proc->running()) {
-        send(*c, "stop");
-        c->proc->signal(SIGTERM);
-      }
-    for (;;) {
-      bool alive = false;
-      for (auto& c : children_) {
-        if (c->state != ChildState::Running || !c->proc) continue;
-        pump_output(*c);
-        if (c->proc->running())
-          alive = true;
-        else
-          on_exit(*c);
-      }
-      if (!alive || runtime::now_ns() >= deadline) break;
-      ::usleep(5000);
-    }
+    for (const bool recorders : {false, true}) stop_children(recorders);
     for (auto& c : children_) {
       if (c->state != ChildState::Running || !c->proc) continue;
       say(c->spec->id + " did not stop within " + fmt_s(g_.stop_timeout_s) + " s; killing it");
@@ -458,6 +456,33 @@ class Launcher {
       if (c->proc && c->proc->pid() > 0) ::kill(-c->proc->pid(), SIGKILL);
   }
 
+  void stop_children(bool recorders) {
+    const auto deadline = runtime::now_ns() + runtime::s_to_ns(g_.stop_timeout_s);
+    bool any = false;
+    for (auto& c : children_)
+      if (is_recorder(*c) == recorders && c->state == ChildState::Running && c->proc && c->proc->running()) {
+        send(*c, "stop");
+        c->proc->signal(SIGTERM);
+        any = true;
+      }
+    if (!any) return;
+    for (;;) {
+      bool alive = false;
+      handle_control();  // the "bye" and final heartbeats announce_end needs
+      for (auto& c : children_) {
+        if (is_recorder(*c) != recorders || c->state != ChildState::Running || !c->proc) continue;
+        pump_output(*c);
+        if (c->proc->running()) {
+          alive = true;
+        } else {
+          on_exit(*c);
+          if (WIFEXITED(c->last_status) && WEXITSTATUS(c->last_status) == 0) announce_end(*c);
+        }
+      }
+      if (!alive || runtime::now_ns() >= deadline) break;
+      ::usleep(5000);
+    }
+  }
   void summary() {
     nlohmann::json nodes = nlohmann::json::array(), topics = nlohmann::json::array();
     std::cout << clock_prefix() << " [fires] summary:\n";

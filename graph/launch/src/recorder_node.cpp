@@ -37,11 +37,12 @@ std::string add_recorder_node(GraphSpec& g, const RecorderNodeOptions& o) {
   std::error_code ec;
   const auto self = fs::read_symlink("/proc/self/exe", ec);
   r.executable = ec ? "fires" : self.string();
-  r.args = {"record", "-o", fs::absolute(o.output).lexically_normal().string()};
-  if (o.overwrite) r.args.push_back("--overwrite");
-  r.restart_policy = RestartPolicy::Never;
-  r.max_restarts = 0;
-  r.critical = true;
+  const std::string path = fs::absolute(o.output).lexically_normal().string();
+  // Supervised like any node: a restarted recorder goes on in the same file (--append: a new
+  // segment, counts continue, what it missed counted as lost). So --record-overwrite replaces
+  // the old file below, once, and never on a restart.
+  r.args = {"record", "-o", path, "--append"};
+  r.critical = true;  // a recording graph without its recorder is pointless: giving up stops it
   r.host = o.host;
   for (const auto& t : topics) {
     const auto slash = t.find('/');
@@ -65,6 +66,8 @@ std::string add_recorder_node(GraphSpec& g, const RecorderNodeOptions& o) {
     r.inputs.push_back(std::move(in));
   }
   if (r.inputs.empty()) return "--record: no topic to record";
+  if (o.overwrite)
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, exists_ec);
   g.nodes.push_back(std::move(r));
   return {};
 }

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include "fires/recording/recording.hpp"
 #include "fires/runtime/clock.hpp"
 #include "sqlite_schema.hpp"
@@ -35,7 +37,13 @@ int wal_hook(void* self, sqlite3*, const char*, int frames) {
 AsyncRecordingWriter::AsyncRecordingWriter(const std::string& path, const WriterOptions& opts)
     : path_(path), opts_(opts) {
   std::error_code ec;
-  if (fs::exists(path, ec)) {
+  const bool reopen = opts.append && fs::exists(path, ec);
+  if (reopen) {
+    // Validates (SQLite, not truncated, the recording tables, the format) without writing, so a
+    // file that is not a recording is refused untouched; a WAL left by a killed recorder is read.
+    RecordingReader check(path);
+    (void)check;
+  } else if (fs::exists(path, ec)) {
     if (!opts.overwrite) throw RecordingError(Kind::Exists, path + " already exists (pass --overwrite to replace it)");
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path + suffix, ec);
   }
@@ -56,11 +64,19 @@ AsyncRecordingWriter::AsyncRecordingWriter(const std::string& path, const Writer
     exec(db_, "PRAGMA journal_mode=WAL", path_);
     exec(db_, "PRAGMA synchronous=NORMAL", path_);
     exec(db_, "PRAGMA wal_autocheckpoint=0", path_);  // the checkpointer thread does it
-    exec(db_, "BEGIN", path_);
-    exec(db_, kSchema, path_);
-    exec(db_, ("INSERT INTO meta VALUES('format','" + std::to_string(kFormatVersion) + "'),('closed','0')").c_str(),
-         path_);
-    exec(db_, "COMMIT", path_);
+    if (reopen) {
+      load_existing();
+    } else {
+      exec(db_, "BEGIN", path_);
+      exec(db_, kSchema, path_);
+      exec(db_, ("INSERT INTO meta VALUES('format','" + std::to_string(kFormatVersion) + "'),('closed','0')").c_str(),
+           path_);
+      exec(db_, "COMMIT", path_);
+    }
+    // This run's segment: written with the first commit (a killed run still shows it).
+    meta_dirty_["segments"] = std::to_string(segment_);
+    meta_dirty_["segment." + std::to_string(segment_) + ".started_ns"] = std::to_string(runtime::now_ns());
+    meta_dirty_["closed"] = "0";
     {
       // Check that WAL mode took (it cannot on some file systems).
       Stmt st{prepare(db_, "PRAGMA journal_mode", path_)};
@@ -91,6 +107,93 @@ AsyncRecordingWriter::~AsyncRecordingWriter() {
   }
 }
 
+void AsyncRecordingWriter::load_existing() {
+  {
+    Stmt st{prepare(db_, "SELECT id,name,type,schema_hash,schema,publisher,endpoint FROM topics ORDER BY id", path_,
+                    Kind::Corrupt)};
+    int rc;
+    while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+      // Topic ids are 1..n (the writer assigns them in order); anything else is not ours.
+      if (sqlite3_column_int(st, 0) != static_cast<int>(topics_.size()) + 1)
+        throw RecordingError(Kind::Corrupt, path_ + ": its topic ids are not 1.." + std::to_string(topics_.size() + 1) +
+                                                " (not written by this recorder); refusing to append");
+      TopicDecl d;
+      d.name = column_text(st, 1);
+      d.type = column_text(st, 2);
+      d.schema_hash = static_cast<std::uint64_t>(sqlite3_column_int64(st, 3));
+      d.schema = column_text(st, 4);
+      d.publisher = column_text(st, 5);
+      d.endpoint = column_text(st, 6);
+      topics_.push_back(std::move(d));
+    }
+    if (rc != SQLITE_DONE)
+      throw RecordingError(Kind::Corrupt, path_ + " is damaged (SQLite: " + sqlite_error(db_) + ")");
+  }
+  const std::size_t n = topics_.size();
+  loaded_topics_ = n;
+  applied_.assign(n, {});
+  resumed_.assign(n, {});
+  resumed_known_.assign(n, false);
+  {
+    Stmt st{prepare(db_, "SELECT topic_id,stored,stored_bytes,lost,overflow,rejected,published FROM stats", path_,
+                    Kind::Corrupt)};
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      const int id = sqlite3_column_int(st, 0);
+      if (id < 1 || id > static_cast<int>(n)) continue;
+      auto& c = applied_[static_cast<std::size_t>(id - 1)].counters;
+      c.stored = static_cast<std::uint64_t>(sqlite3_column_int64(st, 1));
+      c.stored_bytes = static_cast<std::uint64_t>(sqlite3_column_int64(st, 2));
+      c.lost = static_cast<std::uint64_t>(sqlite3_column_int64(st, 3));
+      c.overflow = static_cast<std::uint64_t>(sqlite3_column_int64(st, 4));
+      c.rejected = static_cast<std::uint64_t>(sqlite3_column_int64(st, 5));
+      if (sqlite3_column_type(st, 6) != SQLITE_NULL)
+        c.published = static_cast<std::uint64_t>(sqlite3_column_int64(st, 6));
+    }
+  }
+  {
+    // meta: segments, position/TOPIC = "instance(hex) attach_seq next_seq ended published_known".
+    Stmt st{prepare(db_, "SELECT key,value FROM meta", path_, Kind::Corrupt)};
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      const std::string key = column_text(st, 0), value = column_text(st, 1);
+      if (key == "segments") segment_ = std::max(1, std::atoi(value.c_str())) + 1;
+      if (!key.starts_with("position/")) continue;
+      const std::string name = key.substr(9);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (topics_[i].name != name) continue;
+        char inst[32] = {};
+        unsigned long long attach = 0, next = 0;
+        int ended = 0, known = 1;
+        if (std::sscanf(value.c_str(), "%31s %llu %llu %d %d", inst, &attach, &next, &ended, &known) != 5) break;
+        StreamPosition p;
+        p.instance = std::strtoull(inst, nullptr, 16);
+        p.attach_seq = attach;
+        p.next_seq = next;
+        p.ended = ended != 0;
+        applied_[i].position = p;
+        applied_[i].published_known = known != 0;
+        resumed_[i] = p;
+        resumed_known_[i] = p.instance != 0;
+      }
+    }
+  }
+  // The previous run was counted as segment 1 when the file had no segments key yet.
+  counters_.clear();
+  for (const auto& a : applied_) counters_.push_back(a.counters);
+  published_known_.clear();
+  for (const auto& a : applied_) published_known_.push_back(a.published_known);
+  pending_.assign(n, {});
+  tx_stored_.assign(n, 0);
+  tx_bytes_.assign(n, 0);
+  progress_ = {};
+}
+
+std::optional<StreamPosition> AsyncRecordingWriter::resumed_position(const std::string& topic) const {
+  std::lock_guard lk(mu_);
+  for (std::size_t i = 0; i < loaded_topics_ && i < topics_.size(); ++i)
+    if (topics_[i].name == topic && resumed_known_[i]) return resumed_[i];
+  return std::nullopt;
+}
+
 void AsyncRecordingWriter::set_meta(const std::string& key, const std::string& value) {
   std::lock_guard lk(mu_);
   meta_dirty_[key] = value;
@@ -98,7 +201,17 @@ void AsyncRecordingWriter::set_meta(const std::string& key, const std::string& v
 
 int AsyncRecordingWriter::add_topic(const TopicDecl& t) {
   std::lock_guard lk(mu_);
+  for (std::size_t i = 0; i < loaded_topics_; ++i)
+    if (topics_[i].name == t.name) {
+      topics_[i] = t;
+      topic_dirty_.push_back(static_cast<int>(i + 1));
+      return static_cast<int>(i + 1);
+    }
   topics_.push_back(t);
+  pending_.emplace_back();
+  resumed_.emplace_back();
+  resumed_known_.push_back(false);
+  applied_.emplace_back();  // like every Applied, accessed under mu_ only
   counters_.emplace_back();
   published_known_.push_back(true);
   const int id = static_cast<int>(topics_.size());
@@ -119,17 +232,23 @@ bool AsyncRecordingWriter::push(PendingMessage&& m) {
   {
     std::lock_guard lk(mu_);
     if (m.topic < 1 || m.topic > static_cast<int>(counters_.size())) return false;
-    auto& c = counters_[static_cast<std::size_t>(m.topic - 1)];
+    const auto i = static_cast<std::size_t>(m.topic - 1);
+    auto& c = counters_[i];
     // One message larger than the whole queue still gets in when the queue is empty.
     if (failed_ || finishing_ || (queued_bytes_ + size > opts_.max_queue_bytes && queued_bytes_ > 0)) {
       ++c.overflow;
       ++progress_.overflow;
       counters_dirty_ = true;
+      // In the file after what is queued before it, with the position past it.
+      ++pending_[i].overflow;
+      if (m.instance) pending_[i].position = StreamPosition{m.instance, m.attach_seq, m.seq + 1, false};
       return false;
     }
     queued_bytes_ += size;
     progress_.max_queued_bytes = std::max(progress_.max_queued_bytes, queued_bytes_);
-    queue_.push_back(std::move(m));
+    Queued q{std::move(m), pending_[i]};
+    pending_[i] = {};
+    queue_.push_back(std::move(q));
   }
   cv_.notify_one();
   return true;
@@ -139,6 +258,7 @@ void AsyncRecordingWriter::note_lost(int topic, std::uint64_t n) {
   std::lock_guard lk(mu_);
   if (topic < 1 || topic > static_cast<int>(counters_.size()) || n == 0) return;
   counters_[static_cast<std::size_t>(topic - 1)].lost += n;
+  pending_[static_cast<std::size_t>(topic - 1)].lost += n;
   progress_.lost += n;
   counters_dirty_ = true;
 }
@@ -147,6 +267,7 @@ void AsyncRecordingWriter::note_rejected(int topic, std::uint64_t n) {
   std::lock_guard lk(mu_);
   if (topic < 1 || topic > static_cast<int>(counters_.size())) return;
   counters_[static_cast<std::size_t>(topic - 1)].rejected += n;
+  pending_[static_cast<std::size_t>(topic - 1)].rejected += n;
   progress_.rejected += n;
   counters_dirty_ = true;
 }
@@ -156,6 +277,7 @@ void AsyncRecordingWriter::note_published(int topic, std::uint64_t n) {
   if (topic < 1 || topic > static_cast<int>(counters_.size())) return;
   const auto i = static_cast<std::size_t>(topic - 1);
   if (published_known_[i]) counters_[i].published = counters_[i].published.value_or(0) + n;
+  pending_[i].published = pending_[i].published.value_or(0) + n;
   counters_dirty_ = true;
 }
 
@@ -165,7 +287,30 @@ void AsyncRecordingWriter::note_published_unknown(int topic) {
   const auto i = static_cast<std::size_t>(topic - 1);
   published_known_[i] = false;
   counters_[i].published.reset();
+  pending_[i].published_unknown = true;
   counters_dirty_ = true;
+}
+
+void AsyncRecordingWriter::note_position(int topic, const StreamPosition& p) {
+  std::lock_guard lk(mu_);
+  if (topic < 1 || topic > static_cast<int>(counters_.size())) return;
+  pending_[static_cast<std::size_t>(topic - 1)].position = p;
+  counters_dirty_ = true;
+}
+
+void AsyncRecordingWriter::apply(std::size_t i, const Pending& p) {
+  if (p.empty()) return;
+  auto& a = applied_[i];
+  a.counters.lost += p.lost;
+  a.counters.overflow += p.overflow;
+  a.counters.rejected += p.rejected;
+  if (p.published_unknown) {
+    a.published_known = false;
+    a.counters.published.reset();
+  }
+  if (p.published && a.published_known) a.counters.published = a.counters.published.value_or(0) + *p.published;
+  if (p.position) a.position = *p.position;
+  applied_dirty_ = true;
 }
 
 std::string AsyncRecordingWriter::error() const {
@@ -219,8 +364,16 @@ void AsyncRecordingWriter::commit(bool final) {
     for (int id : topic_dirty_) topics.emplace_back(id, topics_[static_cast<std::size_t>(id - 1)]);
     topic_dirty_.clear();
     meta.swap(meta_dirty_);
-    if (counters_dirty_ || in_tx_ || final)
-      for (std::size_t i = 0; i < counters_.size(); ++i) counts.emplace_back(static_cast<int>(i + 1), counters_[i]);
+    // The file's view (applied in stream order), not the live counters: see the file comment.
+    if (applied_dirty_ || in_tx_ || final)
+      for (std::size_t i = 0; i < applied_.size(); ++i) {
+        counts.emplace_back(static_cast<int>(i + 1), applied_[i].counters);
+        const auto& p = applied_[i].position;
+        if (p.instance)
+          meta["position/" + topics_[i].name] = fmt::format("{:016x} {} {} {} {}", p.instance, p.attach_seq, p.next_seq,
+                                                            p.ended ? 1 : 0, applied_[i].published_known ? 1 : 0);
+      }
+    applied_dirty_ = false;
     counters_dirty_ = false;
   }
   if (final) {
@@ -305,15 +458,17 @@ void AsyncRecordingWriter::commit(bool final) {
 void AsyncRecordingWriter::run() {
   const auto interval = runtime::s_to_ns(opts_.commit_interval_s);
   std::int64_t tx_start = 0;
-  std::deque<PendingMessage> batch;
+  std::deque<Queued> batch;
+  std::vector<Pending> after_batch;  // accounting noted after the batch's messages
   auto count_as_overflow = [&] {
     std::lock_guard lk(mu_);
-    for (const auto& m : batch) {
-      ++counters_[static_cast<std::size_t>(m.topic - 1)].overflow;
+    for (const auto& q : batch) {
+      ++counters_[static_cast<std::size_t>(q.m.topic - 1)].overflow;
       ++progress_.overflow;
-      queued_bytes_ -= m.payload.size() + m.envelope.size();
+      queued_bytes_ -= q.m.payload.size() + q.m.envelope.size();
     }
     batch.clear();
+    after_batch.clear();
   };
   for (;;) {
     bool finishing = false;
@@ -328,6 +483,8 @@ void AsyncRecordingWriter::run() {
         cv_.wait_for(lk, std::chrono::nanoseconds(4 * interval), [&] { return !queue_.empty() || finishing_; });
       }
       batch.swap(queue_);
+      after_batch.swap(pending_);
+      pending_.assign(topics_.size(), {});
       finishing = finishing_;
     }
     if (failed_) {
@@ -342,7 +499,7 @@ void AsyncRecordingWriter::run() {
           in_tx_ = true;
           tx_start = runtime::now_ns();
         }
-        auto& m = batch.front();
+        auto& m = batch.front().m;
         sqlite3_bind_int(insert_, 1, m.topic);
         sqlite3_bind_int64(insert_, 2, static_cast<sqlite3_int64>(m.seq));
         sqlite3_bind_int64(insert_, 3, m.source_ns);
@@ -359,6 +516,11 @@ void AsyncRecordingWriter::run() {
           const auto i = static_cast<std::size_t>(m.topic - 1);
           ++counters_[i].stored;
           counters_[i].stored_bytes += m.payload.size();
+          apply(i, batch.front().before);
+          ++applied_[i].counters.stored;
+          applied_[i].counters.stored_bytes += m.payload.size();
+          if (m.instance) applied_[i].position = StreamPosition{m.instance, m.attach_seq, m.seq + 1, false};
+          applied_dirty_ = true;
           if (tx_stored_.size() <= i) tx_stored_.resize(i + 1), tx_bytes_.resize(i + 1);
           ++tx_stored_[i];
           tx_bytes_[i] += m.payload.size();
@@ -368,6 +530,11 @@ void AsyncRecordingWriter::run() {
         }
         batch.pop_front();
         if (runtime::now_ns() - tx_start >= interval) commit(false);
+      }
+      {
+        std::lock_guard lk(mu_);
+        for (std::size_t i = 0; i < after_batch.size(); ++i) apply(i, after_batch[i]);
+        after_batch.clear();
       }
       if (!in_tx_ || runtime::now_ns() - tx_start >= interval) commit(false);
       if (finishing) {

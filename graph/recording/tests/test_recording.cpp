@@ -259,3 +259,171 @@ TEST_CASE("files that are not recordings are refused with one clear sentence") {
   again.finish();
   CHECK(recording::RecordingReader(dir / "full.db").summarize().messages == 0);
 }
+
+TEST_CASE("a reopened recording (append) goes on in the same file: new segment, counts continue") {
+  test::TempDir dir;
+  const std::string path = dir / "resumed.db";
+  constexpr std::uint64_t kInstance = 0xabcdef12345678;
+  {
+    recording::AsyncRecordingWriter w(path);
+    CHECK(w.segment() == 1);
+    const int a = w.add_topic(decl("src/out"));
+    for (std::uint64_t i = 0; i < 100; ++i) {
+      auto m = message(a, i, 1000 + static_cast<std::int64_t>(i), 32);
+      m.instance = kInstance;
+      w.push(std::move(m));
+    }
+    w.finish();
+  }
+  recording::WriterOptions o;
+  o.append = true;
+  {
+    recording::AsyncRecordingWriter w(path, o);
+    CHECK(w.segment() == 2);
+    const auto pos = w.resumed_position("src/out");
+    REQUIRE(pos);
+    CHECK(pos->instance == kInstance);
+    CHECK(pos->attach_seq == 0);
+    CHECK(pos->next_seq == 100);
+    CHECK_FALSE(pos->ended);
+    CHECK_FALSE(w.resumed_position("other/out"));
+    const int a = w.add_topic(decl("src/out"));
+    CHECK(a == 1);  // the same topic keeps its id
+    const int b = w.add_topic(decl("late/out"));
+    CHECK(b == 2);
+    // The publisher went on while no recorder ran: 150..199 arrive, 100..149 are counted lost.
+    w.note_lost(a, 150 - pos->next_seq);
+    for (std::uint64_t i = 150; i < 200; ++i) {
+      auto m = message(a, i, 1000 + static_cast<std::int64_t>(i), 32);
+      m.instance = kInstance;
+      w.push(std::move(m));
+    }
+    w.note_published(a, 200);
+    w.note_position(a, {kInstance, 0, 200, true});
+    w.push(message(b, 0, 5000, 8));
+    w.finish();
+  }
+  recording::RecordingReader r(path);
+  const auto s = r.summarize();
+  CHECK(s.closed_cleanly);
+  CHECK(s.meta.at("segments") == "2");
+  CHECK(s.meta.count("segment.1.started_ns") == 1);
+  CHECK(s.meta.count("segment.2.started_ns") == 1);
+  REQUIRE(s.topics.size() == 2);
+  const auto& t = s.topics[0];
+  CHECK(t.messages == 150);
+  CHECK(t.gaps == 1);
+  CHECK(t.missing == 50);
+  REQUIRE(t.recorder);
+  CHECK(t.recorder->stored == 150);
+  CHECK(t.recorder->lost == 50);
+  REQUIRE(t.recorder->published);
+  CHECK(*t.recorder->published == 200);
+  CHECK(t.recorder->stored + t.recorder->lost + t.recorder->overflow == *t.recorder->published);
+  CHECK(s.topics[1].messages == 1);
+  CHECK(r.integrity_problem().empty());
+}
+
+TEST_CASE("append refuses a file that is not a recording and leaves it untouched") {
+  test::TempDir dir;
+  test::write_file(dir / "text.db", "hello, this is not a database\n");
+  recording::WriterOptions o;
+  o.append = true;
+  try {
+    recording::AsyncRecordingWriter w(dir / "text.db", o);
+    FAIL("appending to a text file was accepted");
+  } catch (const recording::RecordingError& e) {
+    CHECK(e.kind == recording::RecordingError::Kind::NotSqlite);
+  }
+  CHECK(test::read_file(dir / "text.db") == "hello, this is not a database\n");
+  CHECK_FALSE(fs::exists(dir / "text.db-wal"));
+  // Append to a missing file creates it.
+  recording::AsyncRecordingWriter fresh(dir / "new.db", o);
+  CHECK(fresh.segment() == 1);
+  fresh.finish();
+  CHECK(recording::RecordingReader(dir / "new.db").summarize().closed_cleanly);
+}
+
+TEST_CASE("a writer SIGKILLed mid-write leaves a readable file; reopened, its accounting continues exactly") {
+  test::TempDir dir;
+  const std::string path = dir / "killed-resumed.db";
+  constexpr std::uint64_t kInstance = 0x5eed;
+  int pipefd[2];
+  REQUIRE(::pipe(pipefd) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    // Child: 300 KB frames into a 2 MB queue (so some overflow), every 7th sequence number
+    // skipped as lost before the recorder, until killed.
+    ::close(pipefd[0]);
+    recording::WriterOptions wo;
+    wo.max_queue_bytes = 2 << 20;
+    recording::AsyncRecordingWriter w(path, wo);
+    const int a = w.add_topic(decl("cam/frame"));
+    const char ready = 1;
+    (void)!::write(pipefd[1], &ready, 1);
+    for (std::uint64_t i = 0;; ++i) {
+      if (i % 7 == 6) {
+        w.note_lost(a, 1);
+        continue;
+      }
+      auto m = message(a, i, now_ns(), 300'000);
+      m.instance = kInstance;
+      w.push(std::move(m));
+      if (i % 4 == 0) ::usleep(500);
+    }
+  }
+  ::close(pipefd[1]);
+  char c = 0;
+  REQUIRE(::read(pipefd[0], &c, 1) == 1);
+  ::close(pipefd[0]);
+  ::usleep(1'000'000);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFSIGNALED(status));
+
+  std::uint64_t stored_before = 0;
+  {
+    recording::RecordingReader r(path);
+    CHECK(r.integrity_problem().empty());
+    const auto s = r.summarize();
+    CHECK_FALSE(s.closed_cleanly);
+    REQUIRE(s.topics.size() == 1);
+    REQUIRE(s.topics[0].recorder);
+    stored_before = s.topics[0].messages;
+    CHECK(stored_before > 10);
+    CHECK(s.topics[0].recorder->stored == stored_before);
+  }
+  recording::WriterOptions o;
+  o.append = true;
+  recording::AsyncRecordingWriter w(path, o);
+  const auto pos = w.resumed_position("cam/frame");
+  REQUIRE(pos);
+  CHECK(pos->instance == kInstance);
+  const auto before = w.counters().at("cam/frame");
+  MESSAGE("killed writer: " << before.stored << " stored, " << before.lost << " lost, " << before.overflow
+                            << " overflow, position " << pos->next_seq);
+  // The file accounts for exactly the sequence numbers below its position.
+  CHECK(before.stored + before.lost + before.overflow == pos->next_seq - pos->attach_seq);
+  // The stream went on to 2 * next while no recorder ran; then 20 more messages.
+  const std::uint64_t resume_at = 2 * pos->next_seq;
+  const int a = w.add_topic(decl("cam/frame"));
+  w.note_lost(a, resume_at - pos->next_seq);
+  for (std::uint64_t i = resume_at; i < resume_at + 20; ++i) {
+    auto m = message(a, i, now_ns(), 1000);
+    m.instance = kInstance;
+    w.push(std::move(m));
+  }
+  w.note_published(a, resume_at + 20 - pos->attach_seq);
+  w.finish();
+  recording::RecordingReader r(path);
+  CHECK(r.integrity_problem().empty());
+  const auto s = r.summarize();
+  CHECK(s.closed_cleanly);
+  const auto& rc = *s.topics[0].recorder;
+  CHECK(s.topics[0].messages == stored_before + 20);  // nothing stored before the kill was lost
+  CHECK(rc.stored == stored_before + 20);
+  REQUIRE(rc.published);
+  CHECK(rc.stored + rc.lost + rc.overflow == *rc.published);
+}

@@ -23,9 +23,11 @@ struct RecorderNodeOptions {
 };
 
 /// Appends a node (id `fires_record`, or `fires_record2`... when taken) that runs
-/// `fires record -o FILE` with one input per topic (named t0, t1, ...). Call after
-/// validate_graph: output types must be known. Returns an error sentence naming the problem
-/// (unknown topic, topic on another host) or "".
+/// `fires record -o FILE --append` with one input per topic (named t0, t1, ...), supervised with
+/// the node defaults (restart_policy on-failure, critical): a restarted recorder goes on in the
+/// same file. With `overwrite` an existing FILE (and its -wal/-shm) is removed here, once all
+/// topics are valid. Call after validate_graph: output types must be known. Returns an error
+/// sentence naming the problem (unknown topic, topic on another host, FILE exists) or "".
 std::string add_recorder_node(graph_file::GraphSpec& g, const RecorderNodeOptions& opts);
 
 }  // namespace fires::launch

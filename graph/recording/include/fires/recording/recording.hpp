@@ -30,6 +30,16 @@
 // full); `lost` counts sequence gaps the receiver saw. Invariant of a cleanly ended topic:
 // stored + lost + overflow == published (rejected buffers also appear in `lost`, as the gap they
 // left in the sequence numbers).
+//
+// Going on in the same file (WriterOptions::append, what a restarted `fires launch --record`
+// recorder does): the topics and their counters are loaded and continue; `meta` counts the
+// recorder runs (`segments`, `segment.N.started_ns`). So that the next recorder can count the
+// messages it missed while no recorder ran, each topic's stream position — the publisher
+// instance, the sequence number the recorder attached at and the next one it has not accounted
+// for — is committed with the counters (meta `position/TOPIC`). The counters and positions the
+// file holds are applied in stream order (a drop is counted in the file only after the messages
+// queued before it are stored), so a recorder killed at any instant leaves a file whose stats
+// account for exactly the sequence numbers below each position.
 #pragma once
 
 #include <atomic>
@@ -101,6 +111,19 @@ struct TopicCounters {
   std::uint64_t dropped() const { return lost + overflow; }
 };
 
+/// Where a recorder stands in one topic's stream (see the file comment).
+struct StreamPosition {
+  /// Publisher instance (TopicPublisher's random id); 0 = none yet.
+  std::uint64_t instance = 0;
+  /// First sequence number of this instance the recorder accounts for (published counts from it).
+  std::uint64_t attach_seq = 0;
+  /// Every sequence number below this is stored or counted.
+  std::uint64_t next_seq = 0;
+  /// The instance's end of stream was accounted for.
+  bool ended = false;
+  bool operator==(const StreamPosition&) const = default;
+};
+
 /// One message as handed to the writer. The bytes must stay valid until the writer is done
 /// with it, which `owner` guarantees (e.g. the transport's frames).
 struct PendingMessage {
@@ -112,6 +135,9 @@ struct PendingMessage {
   std::span<const std::uint8_t> envelope;
   std::span<const std::uint8_t> payload;
   std::shared_ptr<const void> owner;
+  /// Its stream: publisher instance and the recorder's attach point (for the stream position).
+  std::uint64_t instance = 0;
+  std::uint64_t attach_seq = 0;
 };
 
 struct WriterOptions {
@@ -121,6 +147,9 @@ struct WriterOptions {
   std::size_t max_queue_bytes = std::size_t{512} << 20;
   /// Replace an existing file (and its -wal/-shm) instead of refusing.
   bool overwrite = false;
+  /// Go on in an existing recording (a new segment; counters continue); create it when absent.
+  /// Refuses (NotRecording, NotSqlite...) a file that is not a recording, and never changes it then.
+  bool append = false;
 };
 
 /// Progress snapshot of a writer (thread-safe copy).
@@ -138,7 +167,8 @@ struct WriterProgress {
 /// thread (the receiver) calls add_topic/push/note_*; finish() from any thread once.
 class AsyncRecordingWriter {
  public:
-  /// Creates the file with the schema. Throws RecordingError (Exists, Io).
+  /// Creates the file with the schema, or reopens it (opts.append). Throws RecordingError (Exists,
+  /// Io; with append also NotSqlite, NotRecording, Corrupt).
   AsyncRecordingWriter(const std::string& path, const WriterOptions& opts = {});
   /// Finishes if finish() was not called (errors are swallowed then).
   ~AsyncRecordingWriter();
@@ -147,8 +177,17 @@ class AsyncRecordingWriter {
 
   /// A meta key; written with the next commit.
   void set_meta(const std::string& key, const std::string& value);
-  /// Declares a topic; returns its id. Written before any message that refers to it.
+  /// Declares a topic; returns its id. Written before any message that refers to it. A topic of
+  /// the same name loaded from an appended file keeps its id and counters (its declaration is updated).
   int add_topic(const TopicDecl& t);
+  /// Appended file: the topic's stream position as the previous recorder left it; nullopt for a
+  /// new file or topic.
+  std::optional<StreamPosition> resumed_position(const std::string& topic) const;
+  /// Recorder run in this file: 1 for a new file, previous runs + 1 when appending.
+  int segment() const { return segment_; }
+  /// The topic's stream is now at `p` (an end of stream, or the attach point of a new instance);
+  /// committed in order with the messages.
+  void note_position(int topic, const StreamPosition& p);
   /// Updates the publisher / type of a declared topic (e.g. once its greeting arrived).
   void update_topic(int topic, const TopicDecl& t);
   /// Queues a message. Returns false (and counts it as overflow) when the queue is full or the
@@ -180,6 +219,24 @@ class AsyncRecordingWriter {
   void commit(bool final);
   /// Rolls back the open batch (counting it as overflow) and marks the writer failed.
   void fail(const std::string& sentence);
+  /// Loads topics, counters and positions of an existing recording (append). Constructor only.
+  void load_existing();
+
+  /// Accounting not yet applied to the file's view, in stream order (see the file comment).
+  struct Pending {
+    std::uint64_t lost = 0, overflow = 0, rejected = 0;
+    std::optional<std::uint64_t> published;  // an end of stream: messages since the attach point
+    bool published_unknown = false;
+    std::optional<StreamPosition> position;
+    bool empty() const { return !lost && !overflow && !rejected && !published && !published_unknown && !position; }
+  };
+  /// What the file says of a topic: its counters and position as of the messages stored so far.
+  struct Applied {
+    TopicCounters counters;
+    bool published_known = true;
+    StreamPosition position;
+  };
+  void apply(std::size_t topic, const Pending& p);  // writer thread
 
   std::string path_;
   WriterOptions opts_;
@@ -189,7 +246,18 @@ class AsyncRecordingWriter {
 
   mutable std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<PendingMessage> queue_;
+  struct Queued {
+    PendingMessage m;
+    Pending before;  // accounting noted before this message was queued
+  };
+  std::deque<Queued> queue_;
+  std::vector<Pending> pending_;         // by id - 1: noted after the last queued message of the topic
+  std::vector<Applied> applied_;         // by id - 1; writer thread (and the constructor)
+  std::vector<StreamPosition> resumed_;  // by id - 1: as loaded (append)
+  std::vector<bool> resumed_known_;      // by id - 1: resumed_ holds a loaded position
+  bool applied_dirty_ = false;
+  int segment_ = 1;
+  std::size_t loaded_topics_ = 0;
   std::size_t queued_bytes_ = 0;                     // queue plus the batch the writer is inserting
   std::vector<TopicDecl> topics_;                    // by id - 1
   std::vector<TopicCounters> counters_;              // by id - 1; stored/stored_bytes kept by the writer
