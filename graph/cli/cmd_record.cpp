@@ -471,6 +471,25 @@ int cmd_record(int argc, char** argv) {
     for (auto& t : recs) more |= drain(t, 256);
   }
 
+  // Stopped after its publishers (the launcher stops recorders last): a publisher that finished
+  // while the recorder was behind has had its final count announced (upstream_ended), and that
+  // end comes after a second without its messages (expect_end). Wait for those ends, so that the
+  // published counts are known, heartbeating meanwhile.
+  const auto ends_until = runtime::now_ns() + 1'500'000'000;
+  auto ends_pending = [&] {
+    return std::any_of(recs.begin(), recs.end(), [](const RecTopic& t) { return !t.ended && t.sub->end_expected(); });
+  };
+  while (ends_pending() && runtime::now_ns() < ends_until) {
+    loop.run_once(0.02);
+    for (auto& t : recs) drain(t, 256);
+    if (link && runtime::now_ns() >= next_hb) {
+      flatbuffers::FlatBufferBuilder b(1024);
+      build_stats(b, "stopping");
+      link->send("hb", b.GetBufferPointer(), b.GetSize());
+      next_hb = runtime::now_ns() + runtime::s_to_ns(g.heartbeat_interval_s);
+    }
+  }
+
   // The queue may hold seconds of data and the final checkpoint copies the whole WAL: finish on
   // another thread and keep heartbeating meanwhile, or the launcher takes a long drain for a hang.
   auto finished = std::async(std::launch::async, [&] { writer->finish(); });

@@ -457,7 +457,11 @@ class Launcher {
   }
 
   void stop_children(bool recorders) {
-    const auto deadline = runtime::now_ns() + runtime::s_to_ns(g_.stop_timeout_s);
+    const auto start = runtime::now_ns();
+    const auto deadline = start + runtime::s_to_ns(g_.stop_timeout_s);
+    // A recorder finishing its file (final commit and checkpoint: seconds for gigabytes) says so
+    // with heartbeats; it gets up to the drain timeout while they keep coming.
+    const auto recorder_deadline = start + runtime::s_to_ns(std::max(g_.stop_timeout_s, g_.drain_timeout_s));
     bool any = false;
     for (auto& c : children_)
       if (is_recorder(*c) == recorders && c->state == ChildState::Running && c->proc && c->proc->running()) {
@@ -479,7 +483,12 @@ class Launcher {
           if (WIFEXITED(c->last_status) && WEXITSTATUS(c->last_status) == 0) announce_end(*c);
         }
       }
-      if (!alive || runtime::now_ns() >= deadline) break;
+      const auto now = runtime::now_ns();
+      bool finishing = false;
+      for (auto& c : children_)
+        finishing |= recorders && is_recorder(*c) && c->state == ChildState::Running && c->proc &&
+                     now - c->last_hb_ns < runtime::s_to_ns(std::max(1.0, 4 * g_.heartbeat_interval_s));
+      if (!alive || (now >= deadline && !(finishing && now < recorder_deadline))) break;
       ::usleep(5000);
     }
   }
