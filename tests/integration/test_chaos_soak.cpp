@@ -17,10 +17,10 @@ using nlohmann::json;
 
 TEST_CASE("chaos soak: four faults in 45 s on the recorded tracking graph, all recovered, nothing left") {
   test::TempDir tmp;
-  const auto r = launch::run_capture({test::bin("chaos-soak"), "--seconds", "45", "--spacing", "7", "--seed", "3",
-                                      "--nodes", "fires_record,fuser,smoother,triangulator", "--out", tmp.path(),
-                                      "--json"},
-                                     170);
+  const auto r =
+      launch::run_capture({test::bin("chaos-soak"), "--seconds", "45", "--spacing", "7", "--seed", "3", "--nodes",
+                           "fires_record,fuser,smoother,triangulator", "--out", tmp.path(), "--json"},
+                          170);
   CAPTURE(r.err);
   CAPTURE(r.out);
   REQUIRE(r.exit_code() == 0);
