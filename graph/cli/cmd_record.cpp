@@ -283,6 +283,9 @@ int cmd_record(int argc, char** argv) {
     if (inst == was.instance && !was.ended) {
       const std::uint64_t at = ev.kind == runtime::EventKind::Data ? ev.data->envelope->seq() : ev.publisher_seq;
       if (at > was.next_seq) writer->note_lost(t.id, at - was.next_seq);
+      // The position moves past the gap with it, or a recorder killed before the next message
+      // would count the gap again.
+      writer->note_position(t.id, {inst, was.attach_seq, std::max(at, was.next_seq), false});
       ev.gap = 0;  // counted just now from the position; the fresh subscriber knew none before
       t.attached = true;
       t.attach_seq = was.attach_seq;

@@ -1,6 +1,6 @@
 // The chaos soak, short: config/sim-tracking.yaml as shipped, recorded with `fires launch
 // --record`, while four faults (SIGKILL and SIGSTOP; the SQLite recorder, the fuser, the smoother
-// and the triangulator) hit it in 45 s. Every fault recovers (a fused pose captured after it
+// and the triangulator) hit it in 50 s. Every fault recovers (a fused pose captured after it
 // arrives), curves are drawn again after the last fault, no process of the graph is left, the
 // restarted recorder went on in the same file, and the recording's counts agree with the
 // publishers' (stored + lost + overflow == published == the publisher's own count).
@@ -15,10 +15,10 @@
 using namespace fires;
 using nlohmann::json;
 
-TEST_CASE("chaos soak: four faults in 45 s on the recorded tracking graph, all recovered, nothing left") {
+TEST_CASE("chaos soak: four faults in 50 s on the recorded tracking graph, all recovered, nothing left") {
   test::TempDir tmp;
   const auto r =
-      launch::run_capture({test::bin("chaos-soak"), "--seconds", "45", "--spacing", "7", "--seed", "3", "--nodes",
+      launch::run_capture({test::bin("chaos-soak"), "--seconds", "50", "--spacing", "7", "--seed", "3", "--nodes",
                            "fires_record,fuser,smoother,triangulator", "--out", tmp.path(), "--json"},
                           170);
   CAPTURE(r.err);
@@ -40,5 +40,7 @@ TEST_CASE("chaos soak: four faults in 45 s on the recorded tracking graph, all r
   bool recorder_faulted = false;
   for (const auto& f : j["per_fault"]) recorder_faulted |= f["node"] == "fires_record";
   CHECK(recorder_faulted);
+  // Strokes drawn after each recovery became curves again (the tool waits for one before the next fault).
+  for (const auto& f : j["per_fault"]) CHECK_MESSAGE(f["curves_after"].get<int>() >= 1, f.dump());
   CHECK(j["segments"].get<int>() >= 2);
 }

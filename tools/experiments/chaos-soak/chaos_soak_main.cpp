@@ -7,7 +7,7 @@
 // A stopped node is never continued: the launcher's health check kills and restarts it. Per fault
 // it measures the recovery (fault → first valid fused pose captured after it, tapped on
 // fuser/pose), the node's own first output after it, and the curves drawn after each recovery
-// (tapped on smoother/curves). After the run: no process of the graph left (the process table),
+// (tapped on smoother/curves); the next fault waits for such a curve (at most 20 s). After the run: no process of the graph left (the process table),
 // and the recording's per-topic counts against the publishers' stats (`fires info --json`, the
 // launcher's summary). Progress on stderr; with --json the last stdout line is the summary.
 #include <signal.h>
@@ -214,8 +214,9 @@ int main(int argc, char** argv) {
     const auto t_end = t0 + s_to_ns(seconds);
     std::size_t next = 0;
     std::int64_t fault_ns = 0;
-    int fault_starts = 0;            // the faulted node's "started" count at the fault
-    constexpr double kGiveUpS = 30;  // a fault not recovered by then is counted unrecovered
+    int fault_starts = 0;               // the faulted node's "started" count at the fault
+    constexpr double kGiveUpS = 30;     // a fault not recovered by then is counted unrecovered
+    constexpr double kCurveWaitS = 20;  // > two stroke cycles of the built-in motion (≈ 8.2 s each)
     while (now_ns() < t_end && launcher.running()) {
       pump();
       zmq::poll(items.data(), items.size(), std::chrono::milliseconds(10));
@@ -242,6 +243,21 @@ int main(int argc, char** argv) {
       if (next >= schedule.size() || !tracker.recovered()) continue;
       const auto& f = schedule[next];
       if (ns_to_s(now - t0) < f.at_s) continue;
+      // No fault starts in the cool-down: the curves after the last fault are drawn then.
+      if (ns_to_s(now - t0) > seconds - so.cooldown_s) {
+        progress(fmt::format("{} planned fault(s) left out: the cool-down of {:.0f} s began", schedule.size() - next,
+                             so.cooldown_s));
+        next = schedule.size();
+        continue;
+      }
+      // Strokes drawn after the recovery must have become a curve (or kCurveWaitS passed) first,
+      // so every fault shows whether curves come back.
+      if (!tracker.faults().empty()) {
+        const auto& prev = tracker.faults().back();
+        if (prev.recovered_ns && tracker.curves_after_each().back() == 0 &&
+            ns_to_s(now - *prev.recovered_ns) < kCurveWaitS)
+          continue;
+      }
       // The previous faulted node must be running again (restarted) before the next fault.
       if (fault_ns && next > 0 && starts[schedule[next - 1].node] <= fault_starts) continue;
       const auto it = current.find(f.node);
