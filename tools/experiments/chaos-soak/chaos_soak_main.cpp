@@ -9,7 +9,8 @@
 // fuser/pose), the node's own first output after it, and the curves drawn after each recovery
 // (tapped on smoother/curves); the next fault waits for such a curve (at most 20 s). After the
 // run: no process of the graph left (the process table), and the recording's per-topic counts
-// against the publishers' stats (`fires info --json`, the launcher's summary). Progress on stderr; with --json the last stdout line is the summary.
+// against the publishers' stats (`fires info --json`, the launcher's summary). Progress on
+// stderr; with --json the last stdout line is the summary.
 #include <signal.h>
 #include <unistd.h>
 
