@@ -1,8 +1,8 @@
 // The chaos soak, short: config/sim-tracking.yaml as shipped, recorded with `fires launch
-// --record`, while four faults (SIGKILL and SIGSTOP; the SQLite recorder, the fuser, the smoother
-// and the triangulator) hit it in 50 s. Every fault recovers (a fused pose captured after it
+// --record`, while four faults (SIGKILL and SIGSTOP; the SQLite recorder, the curve recorder, the
+// fuser and the triangulator) hit it in 50 s. Every fault recovers (a fused pose captured after it
 // arrives), curves are drawn again after the last fault, no process of the graph is left, the
-// restarted recorder went on in the same file, and the recording's counts agree with the
+// restarted recorders went on in their files, and the recording's counts agree with the
 // publishers' (stored + lost + overflow == published == the publisher's own count).
 // No timing bound is asserted beyond "recovered within the tool's 30 s give-up": the recovery
 // times are the experiment's output (tools/experiments/chaos-soak), not a test's.
@@ -19,7 +19,7 @@ TEST_CASE("chaos soak: four faults in 50 s on the recorded tracking graph, all r
   test::TempDir tmp;
   const auto r =
       launch::run_capture({test::bin("chaos-soak"), "--seconds", "50", "--spacing", "7", "--seed", "3", "--nodes",
-                           "fires_record,fuser,smoother,triangulator", "--out", tmp.path(), "--json"},
+                           "fires_record,recorder,fuser,triangulator", "--out", tmp.path(), "--json"},
                           170);
   CAPTURE(r.err);
   CAPTURE(r.out);
@@ -43,4 +43,7 @@ TEST_CASE("chaos soak: four faults in 50 s on the recorded tracking graph, all r
   // Strokes drawn after each recovery became curves again (the tool waits for one before the next fault).
   for (const auto& f : j["per_fault"]) CHECK_MESSAGE(f["curves_after"].get<int>() >= 1, f.dump());
   CHECK(j["segments"].get<int>() >= 2);
+  // The restarted curve recorder kept the curves its file held before (it goes on with the file).
+  CHECK(j["curve_file_kept"] == true);
+  CHECK(j["curves_before_recorder_fault"].get<int>() >= 1);
 }

@@ -350,6 +350,24 @@ int main(int argc, char** argv) {
     for (const auto& p : counts.problems) progress("counts: " + p);
 
     const auto& faults = tracker.faults();
+    // The curve recorder's file keeps what it held before its faults (a restarted recorder goes
+    // on with the file): at least every curve tapped before its last fault is in it.
+    int curves_in_file = 0;
+    {
+      std::ifstream f(curves);
+      for (std::string line; std::getline(f, line);) {
+        const auto j = json::parse(line, nullptr, false);
+        if (j.is_object() && j.value("type", "") == "curve") ++curves_in_file;
+      }
+    }
+    std::int64_t last_recorder_fault = 0;
+    for (const auto& f : faults)
+      if (f.node == "recorder") last_recorder_fault = f.at_ns;
+    const int curves_before_recorder_fault = tracker.curves_received_before(last_recorder_fault);
+    const bool curve_file_kept = curves_in_file >= curves_before_recorder_fault;
+    if (!curve_file_kept)
+      progress(fmt::format("{} has {} curves, fewer than the {} tapped before the curve recorder's last fault", curves,
+                           curves_in_file, curves_before_recorder_fault));
     const auto kills = chaos::summarize(faults, chaos::FaultKind::Kill);
     const auto stops = chaos::summarize(faults, chaos::FaultKind::Stop);
     const auto all = chaos::summarize(faults, std::nullopt);
@@ -402,6 +420,9 @@ int main(int argc, char** argv) {
                    {"poses", poses},
                    {"curves", tracker.curves()},
                    {"curves_after_last_fault", tracker.curves_after_last_fault()},
+                   {"curves_in_file", curves_in_file},
+                   {"curves_before_recorder_fault", curves_before_recorder_fault},
+                   {"curve_file_kept", curve_file_kept},
                    {"leftover_processes", leftover},
                    {"counts_consistent", counts.consistent && counts.checked > 0},
                    {"topics_checked", counts.checked},

@@ -119,6 +119,11 @@ int RecoveryTracker::curves_after_last_fault() const {
       std::count_if(curves_.begin(), curves_.end(), [from](const Curve& c) { return c.begin_ns > from; }));
 }
 
+int RecoveryTracker::curves_received_before(std::int64_t t_ns) const {
+  return static_cast<int>(
+      std::count_if(curves_.begin(), curves_.end(), [t_ns](const Curve& c) { return c.receive_ns < t_ns; }));
+}
+
 CountsCheck check_counts(const std::vector<TopicAccount>& topics) {
   CountsCheck c;
   for (const auto& t : topics) {

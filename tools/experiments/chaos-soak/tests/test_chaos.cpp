@@ -81,6 +81,8 @@ TEST_CASE("recovery is the first valid pose captured after the fault") {
   CHECK(t.curves_after_each() == std::vector<int>{1, 0, 2});
   CHECK(t.curves_after_last_fault() == 2);
   CHECK(t.curves() == 4);
+  CHECK(t.curves_received_before(15 * kS) == 1);
+  CHECK(t.curves_received_before(0) == 0);
 
   const auto kills = summarize(f, FaultKind::Kill);
   CHECK(kills.n == 2);

@@ -93,6 +93,8 @@ class RecoveryTracker {
   std::vector<int> curves_after_each() const;
   /// Curves whose stroke began after the last fault's recovery.
   int curves_after_last_fault() const;
+  /// Curves received before t_ns.
+  int curves_received_before(std::int64_t t_ns) const;
   /// Curves received in total.
   int curves() const { return static_cast<int>(curves_.size()); }
 
