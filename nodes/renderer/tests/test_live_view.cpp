@@ -176,49 +176,63 @@ TEST_CASE("every finished curve is drawn where it projects: sharp ones blue, the
   CHECK(outside > 40);
 }
 
-TEST_CASE("the throttled render thread writes a PNG per new surface revision and one at the end") {
+TEST_CASE("a new surface revision is drawn and written at once, not at the next frame tick; one PNG at the end") {
   test::TempDir dir;
   Params p = small(dir.path());
-  p.fps = 5;
+  p.fps = 0.02;  // a tick every 50 s: a surface written within the bound below was not waiting for one
   LiveView view(p);
   // Waits for the render thread's counts, not for wall time: the first frame (GL set-up) may take
-  // seconds under ASan on a loaded machine. 60 s is only the give-up time of a broken thread.
-  const auto wait_for = [&](const auto& done) {
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // seconds under ASan on a loaded machine. `limit` is the give-up time of a broken thread.
+  const auto wait_for = [&](const auto& done, std::chrono::seconds limit) {
+    const auto give_up = std::chrono::steady_clock::now() + limit;
     while (!done(view.counts()) && std::chrono::steady_clock::now() < give_up)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     return done(view.counts());
   };
-  const auto t0 = std::chrono::steady_clock::now();
   view.start();
+  REQUIRE(wait_for([](const Counts& c) { return c.frames >= 1; }, std::chrono::seconds(30)));  // the first frame
+  // After it, the next tick is 50 s away; 10 s is wide for a 320 × 240 view drawn by Mesa's software
+  // rasteriser on a loaded two-core machine under ASan (milliseconds alone).
   view.post_surface(sphere(1, 0.05));
-  REQUIRE(wait_for([](const Counts& c) { return c.snapshots >= 1; }));  // surface-1.png
-  // Right after a frame, the next is 0.2 s away (5 fps): revision 3 replaces 2 before it is drawn.
-  const std::uint64_t after = view.counts().frames;
-  REQUIRE(wait_for([&](const Counts& c) { return c.frames > after; }));
-  view.post_surface(sphere(2, 0.08));
-  view.post_surface(sphere(3, 0.1));
-  REQUIRE(wait_for([](const Counts& c) { return c.snapshots >= 2; }));  // surface-3.png
+  CHECK(wait_for([](const Counts& c) { return c.snapshots >= 1; }, std::chrono::seconds(10)));  // surface-1.png
+  view.post_surface(sphere(2, 0.1));
+  CHECK(wait_for([](const Counts& c) { return c.snapshots >= 2; }, std::chrono::seconds(10)));  // surface-2.png
   view.stop();
-  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(view.error() == "");
   CHECK(fs::exists(dir / "surface-1.png"));
-  CHECK_FALSE(fs::exists(dir / "surface-2.png"));
-  CHECK(fs::exists(dir / "surface-3.png"));
+  CHECK(fs::exists(dir / "surface-2.png"));
   REQUIRE(fs::exists(dir / "final.png"));
   const Counts c = view.counts();
-  CHECK(c.snapshots == 3);  // surface-1, surface-3, final
-  CHECK(c.frames >= 4);     // surface 1, the frame waited for, surface 3, final
-  // Throttled: never more than one frame a period (deadlines advance by 1/fps, never back), plus
-  // the first and the final frame — whatever the machine's speed.
-  CHECK(c.frames <= static_cast<std::uint64_t>(elapsed_s * p.fps) + 2);
-  CHECK(c.skipped == 1);
+  CHECK(c.snapshots == 3);  // surface-1, surface-2, final
+  CHECK(c.frames == 4);     // the first, one per surface, the final one: no tick came due
+  CHECK(c.skipped == 0);
+  // The JSON beside a surface's PNG says where its time went, stage after stage.
+  const auto t = read_json(dir / "surface-2.json")["timing_ns"];
+  const char* stages[] = {"surface_posted", "frame", "installed", "drawn", "read", "encoded", "written"};
+  for (int i = 1; i < 7; ++i) {
+    CAPTURE(stages[i]);
+    CHECK(t[stages[i - 1]].get<std::int64_t>() > 0);
+    CHECK(t[stages[i - 1]].get<std::int64_t>() <= t[stages[i]].get<std::int64_t>());
+  }
   // The sphere is drawn in its mean-curvature colour (one colour: H is constant) with a legend.
   const render::Image im = render::read_png(dir / "final.png");
   const auto centre = im.rgb(im.width / 2, im.height / 2);
   CHECK(centre[0] + centre[1] + centre[2] > 150);
   const auto j = read_json(dir / "final.json");
-  CHECK(j["surface_revision"] == 3);
+  CHECK(j["surface_revision"] == 2);
+  CHECK(j["timing_ns"]["surface_posted"] == 0);  // the final frame installed no surface
+}
+
+TEST_CASE("a surface replaced before a frame takes it is skipped: only the newest revision is drawn") {
+  test::TempDir dir;
+  LiveView view(small(dir.path()));
+  view.post_surface(sphere(2, 0.08));
+  view.post_surface(sphere(3, 0.1));
+  view.render_once("");
+  CHECK_FALSE(fs::exists(dir / "surface-2.png"));
+  REQUIRE(fs::exists(dir / "surface-3.png"));
+  CHECK(view.counts().skipped == 1);
+  CHECK(read_json(dir / "surface-3.json")["surface_revision"] == 3);
 }
 
 TEST_CASE("navigation by the pen: the view is the pen navigator's for the pose") {
