@@ -5,6 +5,7 @@
 // are checked after every operation.
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <random>
 #include <set>
 
@@ -413,4 +414,61 @@ TEST_CASE("a handle on a skinned tube: holes on its near half, small holes glued
     applied += o.applied;
   }
   CHECK(applied == 24);
+  // C2 as the tracking chain delivers it (the bottle session's recorded C2): it lands d off the
+  // hole border low on the hole's +y side (hole angle π + s0), slides `along` of arc up the border
+  // past the border vertex where a radial starts, then leaves up the handle; 0.3 mm tremor. The
+  // contact runs with the upper border piece and that radial begin millimetres after the first
+  // point: a rule taking only the runs holding the end point as the end's meeting refused 37 of
+  // these 108 curves ("meets it 3 times"), the bottle's error.
+  auto tracked_c2 = [&](double d, double along, double s0, const Vector3d& dip) {
+    std::vector<Vector3d> c;
+    const double rho = hole_r + d, a0 = M_PI + s0, a1 = a0 - along / rho;
+    for (int i = 0; i <= 8; ++i) {
+      const double a = a0 + (a1 - a0) * i / 8;
+      c.push_back(on_cylinder(-rho * std::cos(a) / r, hc - R + rho * std::sin(a)));
+    }
+    for (int deg = -78; deg <= 78; deg += 6) {
+      const double phi = deg * M_PI / 180;
+      c.push_back(deg == 0 && dip.allFinite() ? dip : Vector3d(r + R * std::cos(phi), tube, hc + R * std::sin(phi)));
+    }
+    c.push_back(on_cylinder(hole_r / r, hc + R) + Vector3d(0, 0.001, -0.002));
+    return path(c);
+  };
+  const Vector3d no_dip = Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  auto glue_tracked = [&](const Points& c2, unsigned seed) {
+    GlueOp glue;
+    glue.input.c1 = CurveInput(noisy(gluing(-1, offset(), offset()), 0.0003, seed));
+    glue.input.c2 = CurveInput(noisy(c2, 0.0003, seed + 1000));
+    glue.input.halves = {on_cylinder(0, hc - R + hole_r), on_cylinder(0, hc + R - hole_r)};
+    return glue;
+  };
+  int tracked = 0, tracked_genus1 = 0;
+  for (const double d : {-0.002, 0.001, 0.002, 0.003})
+    for (const double along : {0.004, 0.006, 0.008})
+      for (const double s0 : {0.3, 0.4, 0.5})
+        for (unsigned seed = 1; seed <= 3; ++seed) {
+          IssSession t = holes;
+          const auto o = run(t, glue_tracked(tracked_c2(d, along, s0, no_dip), seed));
+          CAPTURE(d);
+          CAPTURE(along);
+          CAPTURE(s0);
+          CAPTURE(seed);
+          CHECK_MESSAGE(o.applied, o.text);
+          tracked += o.applied;
+          const auto ts = t.network().stats();
+          tracked_genus1 += o.applied && ts.boundary_loops == 2 && ts.euler_characteristic == -2 &&
+                            ts.consistently_oriented && ts.components == 1;
+        }
+  CHECK(tracked == 108);
+  CHECK(tracked_genus1 == 108);
+  // The same tracked C2 dipping onto the wall at mid-handle, where the middle profile (z = 52 mm)
+  // runs: a real touch in between, 40 mm of arc from either end's meeting — still refused.
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    IssSession t = holes;
+    const auto o =
+        must_reject(t, glue_tracked(tracked_c2(0.002, 0.006, 0.5, on_cylinder(0.0, 0.0525)), seed), rules::kGlue);
+    CAPTURE(seed);
+    CHECK(o.text.find("gluing curve C2 must run from one border to the other") != std::string::npos);
+    CHECK(o.text.find("meets it 3 times") != std::string::npos);
+  }
 }

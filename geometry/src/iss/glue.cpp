@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "fires/geometry/iss/curve_geometry.hpp"
 #include "network_edit.hpp"
 
 namespace fires::geometry::iss {
@@ -41,30 +42,67 @@ Ends gluing_curve(const PolylineMesh& m, const CurveInput& in, const char* name,
   if (r.curve.closed) throw IssRejection(rules::kGlue, std::string("gluing curve ") + name + " must be open.");
   auto xs = detail::find_crossings(m, r.curve.points, false, tol, snap);
   const std::size_t n = r.curve.points.size();
-  // Where the curve starts (ends) on a border, every polyline within ε_int of its first (last) point
-  // gives a contact run there: the neighbouring pieces of the same border, and curves that end on it
-  // nearby (a hole's radials; a hole of radius ≈ ε_int has them within a few millimetres). They
-  // are one meeting: its crossing is the run's nearest border crossing (then the nearest at all).
+  // The meeting at each end (docs/iss.md "Border gluing"). A tracked curve that starts on a
+  // border lies within ε_int of the network for its first millimetres: of the border's
+  // neighbouring pieces, of curves ending on it nearby (a small hole's radials), and the hand's
+  // 1–3 mm offset and tremor make it run along them and flicker in and out of ε_int. So the
+  // start's meeting is the stretch of contact holding the first point, grown by every contact
+  // run that begins within ε_int of arc after the stretch so far ends (the gap find_crossings
+  // clusters runs with); the end's likewise backwards. Its crossing is the nearest border crossing
+  // (then the nearest at all). Any other contact is a touch in between, refused below.
   if (xs.size() > 2) {
+    const auto arc = arc_lengths(r.curve.points);
+    const double eps = tol.intersect;
+    auto meeting = [&](bool at_start) {
+      std::vector<char> in(xs.size(), 0);
+      std::size_t lo = n - 1, hi = 0;  // curve points the meeting covers
+      bool any = false;
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        if (at_start ? xs[k].first == 0 : xs[k].last == n - 1) {
+          in[k] = 1, any = true;
+          lo = std::min(lo, xs[k].first), hi = std::max(hi, xs[k].last);
+        }
+      for (bool grown = any; grown;) {
+        grown = false;
+        for (std::size_t k = 0; k < xs.size(); ++k) {
+          if (in[k]) continue;
+          const bool joins = at_start ? (xs[k].first <= hi + 1 || arc[xs[k].first] - arc[hi] <= eps)
+                                      : (xs[k].last + 1 >= lo || arc[lo] - arc[xs[k].last] <= eps);
+          if (!joins) continue;
+          in[k] = 1, grown = true;
+          lo = std::min(lo, xs[k].first), hi = std::max(hi, xs[k].last);
+        }
+      }
+      if (any && arc[hi] - arc[lo] > tol.max_contact)
+        throw IssRejection(rules::kRunsAlong, std::string("gluing curve ") + name + " stays within " + mm(eps) +
+                                                  " of the network for " + mm(arc[hi] - arc[lo]) + " at its " +
+                                                  (at_start ? "start" : "end") +
+                                                  " instead of leaving the border; draw away from it.");
+      return std::make_pair(in, std::make_pair(lo, hi));
+    };
+    const auto [s_in, s_span] = meeting(true);
+    const auto [e_in, e_span] = meeting(false);
     const auto loops = m.boundary_loops();
-    auto end_meeting = [&](bool at_start) {
+    // The crossing standing for a meeting; its contact run is the meeting's.
+    auto representative = [&](const std::vector<char>& in, std::pair<std::size_t, std::size_t> span) {
       std::optional<Crossing> best;
       bool best_border = false;
-      for (const auto& x : xs) {
-        if (at_start ? x.first != 0 : x.last != n - 1) continue;
-        const bool border = loop_of(m, loops, x) >= 0;
-        if (!best || (border && !best_border) || (border == best_border && x.distance < best->distance))
-          best = x, best_border = border;
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        if (!in[k]) continue;
+        const bool border = loop_of(m, loops, xs[k]) >= 0;
+        if (!best || (border && !best_border) || (border == best_border && xs[k].distance < best->distance))
+          best = xs[k], best_border = border;
       }
+      if (best) best->first = span.first, best->last = span.second;
       return best;
     };
-    const auto s = end_meeting(true), e = end_meeting(false);
-    const bool spans =
-        std::any_of(xs.begin(), xs.end(), [&](const Crossing& x) { return x.first == 0 && x.last == n - 1; });
-    if (s && e && !spans) {
+    bool overlap = false;  // the curve never leaves the network: no meetings to merge
+    for (std::size_t k = 0; k < xs.size(); ++k) overlap = overlap || (s_in[k] && e_in[k]);
+    const auto s = representative(s_in, s_span), e = representative(e_in, e_span);
+    if (s && e && !overlap) {
       std::vector<Crossing> kept{*s};
-      for (const auto& x : xs)
-        if (x.first != 0 && x.last != n - 1) kept.push_back(x);
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        if (!s_in[k] && !e_in[k]) kept.push_back(xs[k]);
       kept.push_back(*e);
       xs = std::move(kept);
     }
