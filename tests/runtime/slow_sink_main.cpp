@@ -1,7 +1,8 @@
 // fires-test-slow-sink: a deliberately slow consumer for the end-of-stream tests. It sleeps
 // `delay_s` in every message callback (so it falls seconds behind a fast source), checks that
 // the counters it does get are in order, and writes a JSON report when its input ends or it
-// is stopped: received, the values' continuity, and whether the input ended.
+// is stopped: received, the values' continuity, and whether the input ended. With `stay_s` it runs
+// on that long after its input ended (a subscriber that outlives its source's stream).
 #include <unistd.h>
 
 #include <filesystem>
@@ -18,7 +19,8 @@ int main(int argc, char** argv) {
   NodeInterface iface("test_slow_sink", "sleeps in every message callback; reports what arrived (test node)");
   iface.input<msgs::Counter>("in", "counters")
       .param("delay_s", 0.005, "sleep per message, seconds")
-      .param("report", "", "write a JSON report here (atomically) when the input ends or the node stops");
+      .param("report", "", "write a JSON report here (atomically) when the input ends or the node stops")
+      .param("stay_s", 0.0, "keep running this long after the input ended, seconds (outlives its source's stream)");
   return graph_file::run_node(argc, argv, iface, [](Node& node) {
     const double delay = node.param<double>("delay_s");
     const auto report = node.param<std::string>("report");
@@ -50,9 +52,13 @@ int main(int argc, char** argv) {
       std::error_code ec;
       std::filesystem::rename(tmp, report, ec);
     };
-    node.on_inputs_closed([&node, write] {
+    const double stay = node.param<double>("stay_s");
+    node.on_inputs_closed([&node, write, stay] {
       write(true);
-      node.stop(0);
+      if (stay > 0)
+        node.after(stay, [&node] { node.stop(0); });
+      else
+        node.stop(0);
     });
     node.on_stop([write] { write(false); });
   });

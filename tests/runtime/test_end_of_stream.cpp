@@ -51,6 +51,7 @@ struct Variant {
   int sink_depth = 0;          // 0 = default (1000)
   double drain_timeout_s = 0;  // 0 = default (10 s)
   double delay_s = 0.005;
+  double stay_s = 0;  // the subscriber runs on this long after its input ended
 };
 
 std::string graph_yaml(const Variant& v) {
@@ -69,7 +70,7 @@ std::string graph_yaml(const Variant& v) {
       "  - id: slow\n"
       "    executable: fires-test-slow-sink\n"
       "    params: {delay_s: " +
-      std::to_string(v.delay_s) +
+      std::to_string(v.delay_s) + ", stay_s: " + std::to_string(v.stay_s) +
       "}\n"
       "    inputs: {in: " +
       (v.sink_depth ? "{from: counter/out, depth: " + std::to_string(v.sink_depth) + "}" : std::string("counter/out")) +
@@ -182,6 +183,39 @@ TEST_CASE("a subscriber further behind than drain_timeout ends once the launcher
   CHECK(o.out.find("input 'in': counter/out finished after 1000 message(s) without its end of stream reaching") !=
         std::string::npos);
   CHECK(o.wall_s < 20);
+}
+
+TEST_CASE("a source finishes once its subscriber acknowledged the end, though the subscriber runs on") {
+  // The subscriber reads the whole stream and its end, then stays up 6 s. The source must exit as
+  // soon as the acknowledgement (a subscription on the same socket) reaches it, not when the
+  // subscriber's exit closes the socket nor after drain_timeout (default 10 s). Before the fix the
+  // acknowledgement never matched (a hex escape swallowed its prefix's letter), so the source left
+  // only at the subscriber's exit, 6 s after the end. Measured with the fix: a few milliseconds.
+  // The bound, 3 s, is half the stay: it holds on a loaded machine or under ASan (the ack needs
+  // one socket round trip and the launcher one reap) and still fails without the acknowledgement.
+  test::TempDir tmp;
+  Variant v;
+  v.count = 200;
+  v.delay_s = 0;
+  v.stay_s = 6;
+  test::write_file(tmp / "g.yaml", graph_yaml(v));
+  const auto o = run_graph(tmp / "g.yaml", tmp / "report.json", 60);
+  CAPTURE(o.out);
+  check_finished_cleanly(o);
+  CHECK(o.report["received"] == 200);
+  const double ended = line_time(o.out, "end of stream from counter/out");
+  const double source_gone = line_time(o.out, "counter finished (exit code 0)");
+  const double sink_gone = line_time(o.out, "slow finished (exit code 0)");
+  REQUIRE(ended >= 0);
+  REQUIRE(source_gone >= 0);
+  REQUIRE(sink_gone >= 0);
+  const double source_after = std::fmod(source_gone - ended + 86400.0, 86400.0);
+  const double sink_after = std::fmod(sink_gone - ended + 86400.0, 86400.0);
+  MESSAGE("after the subscriber read the end: source exited " << source_after << " s, subscriber " << sink_after
+                                                              << " s later");
+  CHECK(source_after < 3.0);
+  CHECK(sink_after > 5.0);  // it really ran on: the acknowledgement, not its exit, ended the drain
+  CHECK(o.out.find("had not read the end of stream") == std::string::npos);
 }
 
 TEST_CASE("SIGINT stops a graph whose subscriber is far behind within 2 s") {

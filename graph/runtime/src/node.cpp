@@ -636,7 +636,8 @@ void Node::Impl::end_streams() {
   }
 }
 
-// Stop callbacks, end of stream on every output, the final statistics and "bye" to the launcher.
+// Stop callbacks, end of stream on every output, the final statistics and "bye" to the launcher,
+// then the inputs detach.
 void Node::Impl::finish() {
   for (auto& cb : stop_cbs) {
     try {
@@ -650,6 +651,10 @@ void Node::Impl::finish() {
   heartbeat();  // so the launcher's summary counts every message
   const std::string code = std::to_string(exit_code);
   send_control("bye", reinterpret_cast<const std::uint8_t*>(code.data()), code.size());
+  // From here on no input is read. A process would exit and close its sockets; a Node that lives
+  // on (nodes on threads in one process) leaves its topics instead, so a publisher still draining
+  // does not wait its whole drain_timeout for an end this node will never read.
+  for (auto& in : inputs) in->sub->detach();
 }
 
 int Node::run() {
@@ -678,6 +683,9 @@ int Node::run() {
                   s.outputs.size() - 2);
   while (!s.stopping) {
     s.report_readiness();
+    // A standalone node starts inside report_readiness; its start callbacks may have stopped it,
+    // and the wait below would then last until the next timer (a heartbeat: 0.25 s).
+    if (s.stopping) break;
     // A bounded wait keeps readiness logging alive even when nothing happens.
     s.loop.run_once(s.ready_reported ? -1 : 0.2);
   }

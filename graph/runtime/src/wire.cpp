@@ -12,7 +12,14 @@ namespace {
 constexpr char kTokenPrefix[] = "\x01w/";
 constexpr std::size_t kTokenPrefixLen = 3;
 // Acknowledgement of an end of stream: kAckPrefix + (token without its prefix) + "/" + hex(instance).
-constexpr char kAckPrefix[] = "\x01a/";
+// Split literal: a hex escape takes every hex digit after it, so "\x01a/" would be the two bytes
+// 0x1a '/' — then no acknowledgement ever matched, and a drain ended only when its subscriber's
+// socket closed (in one process: after the whole drain_timeout).
+constexpr char kAckPrefix[] =
+    "\x01"
+    "a/";
+static_assert(sizeof kTokenPrefix == kTokenPrefixLen + 1 && sizeof kAckPrefix == kTokenPrefixLen + 1,
+              "both prefixes are 0x01, a letter and '/'");
 
 std::string hex(std::uint64_t v) {
   char buf[17];
@@ -75,6 +82,13 @@ TopicSubscriber::TopicSubscriber(std::string topic, const std::string& endpoint,
 }
 
 TopicSubscriber::~TopicSubscriber() = default;
+
+void TopicSubscriber::detach() {
+  if (detached_) return;
+  detached_ = true;
+  socket_.set(zmq::sockopt::unsubscribe, token_);
+  socket_.set(zmq::sockopt::unsubscribe, topic_);
+}
 
 Event TopicSubscriber::reject(std::string reason) {
   ++rejected;

@@ -220,3 +220,87 @@ nodes:
   REQUIRE(timeouts.size() == 1);
   CHECK(timeouts[0] == "in");
 }
+
+// An in-process pair's end of stream (docs/runtime.md, "End of stream under backpressure"): the
+// source's drain waits up to drain_timeout (10 s here) for every subscriber to acknowledge its end.
+// Acknowledged or gone, it ends at once — measured 0.01-0.5 ms. The bound, 5 s, is half the
+// drain_timeout: it holds with another heavy test beside this one (or under ASan), and a source
+// that waited for the timeout instead (as both cases did before their fixes) fails it.
+const char* kPairDrain10 = R"(
+graph: pair
+drain_timeout: 10
+nodes:
+  - id: src
+    executable: x
+    outputs: {out: Counter}
+  - id: sink
+    executable: x
+    inputs: {in: src/out}
+)";
+
+TEST_CASE("in one process a source's end completes once its subscriber acknowledges it, far under drain_timeout") {
+  auto g = parse(kPairDrain10);
+  Node src(config(g, "src", source_iface()), source_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
+  auto out = src.output<m::Counter>("out");
+  std::int64_t end_begun = 0;
+  src.on_start([&] {
+    for (std::uint64_t i = 0; i < 200; ++i) {
+      auto& b = out.builder();
+      out.publish(m::CreateCounter(b, i, i), now_ns());
+    }
+    end_begun = now_ns();
+    src.stop(0);
+  });
+  int got = 0;
+  std::atomic<bool> sink_ended{false}, sink_returned{false};
+  sink.on_message<m::Counter>("in", [&](const Message<m::Counter>&) { ++got; });
+  // The sink reads the end and runs on, so only its acknowledgement can end the source's drain.
+  sink.on_inputs_closed([&] { sink_ended = true; });
+  std::thread ts([&] {
+    sink.run();
+    sink_returned = true;
+  });
+  const int src_code = src.run();
+  const double drain_s = ns_to_s(now_ns() - end_begun);
+  const bool sink_was_running = !sink_returned;
+  sink.request_stop(0);
+  ts.join();
+  MESSAGE("the source's end took " << drain_s * 1e3 << " ms");
+  CHECK(src_code == 0);
+  CHECK(sink_ended);
+  CHECK(sink_was_running);
+  CHECK(got == 200);
+  CHECK(drain_s < 5.0);
+}
+
+TEST_CASE("in one process a subscriber that finished first does not hold up its source's end") {
+  auto g = parse(kPairDrain10);
+  Node src(config(g, "src", source_iface()), source_iface());
+  Node sink(config(g, "sink", sink_iface()), sink_iface());
+  auto out = src.output<m::Counter>("out");
+  std::atomic<bool> sink_returned{false};
+  std::int64_t end_begun = 0;
+  src.on_start([&] {
+    auto& b = out.builder();
+    out.publish(m::CreateCounter(b, std::uint64_t{0}, std::uint64_t{0}), now_ns());
+    // Finish only once the sink has finished (its Node lives on, its socket open until it detaches).
+    src.every(0.01, [&] {
+      if (!sink_returned) return;
+      end_begun = now_ns();
+      src.stop(0);
+    });
+  });
+  sink.on_message<m::Counter>("in", [&](const Message<m::Counter>&) { sink.stop(0); });
+  std::thread ts([&] {
+    sink.run();
+    sink_returned = true;
+  });
+  const int src_code = src.run();
+  const double drain_s = ns_to_s(now_ns() - end_begun);
+  ts.join();
+  MESSAGE("the source's end took " << drain_s * 1e3 << " ms");
+  CHECK(src_code == 0);
+  REQUIRE(end_begun > 0);
+  CHECK(drain_s < 5.0);
+}

@@ -203,7 +203,8 @@ class Node {
   /// the common epoch of scripted motion. 0 before start; a standalone node uses its own start.
   std::int64_t graph_start_ns() const;
 
-  /// Runs the event loop until stopped; returns the exit code.
+  /// Runs the event loop until stopped; returns the exit code. On return the node's inputs have
+  /// left their topics (TopicSubscriber::detach), as a process's exit would close them.
   int run();
 
   struct Impl;  // opaque: sockets, timers, state

@@ -107,6 +107,11 @@ class TopicSubscriber {
   /// socket is silent.
   bool end_expected() const { return end_expected_; }
 
+  /// Leaves the topic as closing the socket would (unsubscribes the topic and this subscriber's
+  /// token): the publisher stops sending to it and no longer waits for its acknowledgement. For
+  /// an owner that will not read again but keeps the object (a Node whose run() returned).
+  void detach();
+
   bool welcomed() const { return welcomed_; }
   bool ended() const { return ended_; }
   std::uint64_t publisher_instance() const { return instance_; }
@@ -130,6 +135,7 @@ class TopicSubscriber {
   std::string expected_type_;
   std::uint64_t expected_hash_ = 0;
   std::string token_;
+  bool detached_ = false;
   zmq::socket_t socket_;
   VerifyFn verify_ = nullptr;
   bool welcomed_ = false;
