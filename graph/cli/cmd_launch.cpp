@@ -6,7 +6,11 @@ namespace fires::cli {
 int cmd_launch(int argc, char** argv) {
   CLI::App app(
       "Runs a graph: starts one process per node, waits until every connection is up, then starts the\n"
-      "sources; restarts failed nodes per their restart_policy; stops everything on SIGINT/SIGTERM.",
+      "sources; restarts failed nodes per their restart_policy; stops everything on SIGINT/SIGTERM within\n"
+      "the graph's stop_timeout (1.5 s), killing what still runs then (docs/runtime.md, \"Stopping\").\n"
+      "Exit codes: 0 = finished, or stopped with every node stopping by itself; 1 = a node failed for good\n"
+      "or the graph never became ready; 2 = bad input; 3 = stopped, but a node had to be killed at the end\n"
+      "of the stop budget (its last output may be incomplete; the summary names it).",
       "fires launch");
   launch::LaunchOptions o;
   app.add_option("graph", o.graph_path, "graph file (config/*.yaml)")->required();

@@ -43,6 +43,8 @@ struct RecTopic {
   // Appended file (a restarted recorder): where the previous recorder stood in this stream, until
   // the first word from a publisher says whether it is the same instance (see resume() below).
   std::optional<recording::StreamPosition> resume;
+  // The launcher's "upstream_ended" for this stream: the publisher instance and its final count.
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> announced;
   runtime::TrafficCounter traffic;
   runtime::RollingSamples latency{1024}, transport{1024};
 };
@@ -372,6 +374,9 @@ int cmd_record(int argc, char** argv) {
 
   // ---- receive loop ---------------------------------------------------------------------
   bool ready_sent = false, stopping = false;
+  // What is left of the graph's stop budget when the launcher stopped this recorder ("stop SECONDS";
+  // docs/runtime.md), or < 0 (a stop without one: Ctrl-C on a standalone recorder).
+  double stop_budget_s = -1;
   runtime::EventLoop loop;
   std::vector<char> readable(recs.size(), 0);  // topics the last round saw ready
   for (std::size_t i = 0; i < recs.size(); ++i)
@@ -380,7 +385,10 @@ int cmd_record(int argc, char** argv) {
   if (link)
     loop.watch_socket(link->socket(), [&](short) {
       for (const auto& cmd : link->receive()) {
-        if (cmd.kind == "stop") stopping = true;
+        if (cmd.kind == "stop") {
+          stopping = true;
+          if (!cmd.arg.empty()) stop_budget_s = std::max(0.0, std::strtod(cmd.arg.c_str(), nullptr));
+        }
         // A publisher finished; if its end of stream never reaches us, the stream ends by itself
         // with the missing messages counted as lost (TopicSubscriber::expect_end).
         if (cmd.kind != "upstream_ended") continue;
@@ -389,7 +397,10 @@ int cmd_record(int argc, char** argv) {
         std::uint64_t total = 0;
         if (!(is >> topic >> instance >> total)) continue;
         for (auto& t : recs)
-          if (t.name == topic) t.sub->expect_end(std::strtoull(instance.c_str(), nullptr, 16), total, 1.0);
+          if (t.name == topic) {
+            t.announced.emplace(std::strtoull(instance.c_str(), nullptr, 16), total);
+            t.sub->expect_end(t.announced->first, total, 1.0);
+          }
       }
     });
   if (stats_pub) loop.watch_socket(stats_pub->socket(), [&](short) { stats_pub->handle_subscriptions(); });
@@ -467,20 +478,29 @@ int cmd_record(int argc, char** argv) {
       ended_at = now;
     if (ended_at && now - ended_at > 300'000'000) stopping = true;
   }
+  // Stopped after its publishers (the launcher stops recorders last): their ends of stream, or the
+  // final counts the launcher announced (upstream_ended) for those whose end was lost, are due now
+  // or soon. Wait for the ends still missing, heartbeating meanwhile — within the launcher's stop
+  // budget, a third of what is left, the rest being the final commit's (its fsyncs take tenths of a
+  // second on a loaded disk). Then an announced end is taken as
+  // it stands (what did not arrive is counted as lost, the published count being known); a stream
+  // with neither its end nor an announcement keeps an unknown published count.
+  const auto stop_ns = runtime::now_ns();
+  // The launcher's SIGTERM may have come before its "stop SECONDS" was read: as a node, this
+  // recorder then assumes what is left after the launcher's first third of the budget.
+  if (link && stop_budget_s < 0) stop_budget_s = g.stop_timeout_s * 2 / 3;
+  const bool budgeted = stop_budget_s >= 0;
+  const auto ends_until = stop_ns + runtime::s_to_ns(budgeted ? stop_budget_s / 3 : 1.5);
   // Messages already in our sockets were published before we stopped: store them too.
-  const auto drain_until = runtime::now_ns() + 200'000'000;
+  const auto drain_until = std::min(ends_until, stop_ns + 200'000'000);
   for (bool more = true; more && runtime::now_ns() < drain_until;) {
     more = false;
     for (auto& t : recs) more |= drain(t, 256);
   }
-
-  // Stopped after its publishers (the launcher stops recorders last): a publisher that finished
-  // while the recorder was behind has had its final count announced (upstream_ended), and that
-  // end comes after a second without its messages (expect_end). Wait for those ends, so that the
-  // published counts are known, heartbeating meanwhile.
-  const auto ends_until = runtime::now_ns() + 1'500'000'000;
   auto ends_pending = [&] {
-    return std::any_of(recs.begin(), recs.end(), [](const RecTopic& t) { return !t.ended && t.sub->end_expected(); });
+    return std::any_of(recs.begin(), recs.end(), [&](const RecTopic& t) {
+      return !t.internal && !t.ended && (t.sub->end_expected() || (budgeted && t.attached));
+    });
   };
   while (ends_pending() && runtime::now_ns() < ends_until) {
     loop.run_once(0.02);
@@ -492,6 +512,11 @@ int cmd_record(int argc, char** argv) {
       next_hb = runtime::now_ns() + runtime::s_to_ns(g.heartbeat_interval_s);
     }
   }
+  for (auto& t : recs)
+    if (!t.ended && t.announced && t.sub->end_expected()) {
+      t.sub->expect_end(t.announced->first, t.announced->second, 0.0);  // due at once
+      drain(t, 256);
+    }
 
   // The queue may hold seconds of data and the final checkpoint copies the whole WAL: finish on
   // another thread and keep heartbeating meanwhile, or the launcher takes a long drain for a hang.

@@ -9,3 +9,7 @@ add_dependencies(test_end_of_stream fires fires-demo-counter fires-test-slow-sin
 
 fires_doctest(test_restart_rate SOURCES test_restart_rate.cpp LIBS fires_runtime fires_graph_file TIMEOUT 120)
 add_dependencies(test_restart_rate fires fires-demo-counter fires-demo-relay fires-demo-sink)
+
+fires_doctest(test_stop_budget SOURCES test_stop_budget.cpp LIBS fires_runtime fires_graph_file
+              nlohmann_json::nlohmann_json TIMEOUT 120)
+add_dependencies(test_stop_budget fires fires-demo-counter fires-demo-relay fires-demo-sink)

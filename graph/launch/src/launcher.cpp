@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -46,6 +47,10 @@ std::string clock_prefix() {
 }
 
 constexpr int kExitBadUsage = 2;
+// The launch's own exit code when it stopped but had to SIGKILL a node at the end of the stop
+// budget (docs/runtime.md): the node's last output (a final frame, a file's last commit) may be
+// incomplete, so the launch must not look like a success.
+constexpr int kExitKilledAtStop = 3;
 
 enum class ChildState { Running, RestartPending, Finished, Failed };
 
@@ -60,7 +65,8 @@ struct Child {
   std::int64_t restart_at_ns = 0;
   bool ready = false;
   bool health_killed = false;
-  bool said_bye = false;  // its final heartbeat (sent just before "bye") is in `stats`
+  bool said_bye = false;               // its final heartbeat (sent just before "bye") is in `stats`
+  double killed_at_stop_after_s = -1;  // >= 0: SIGKILLed this long after the stop began
   int last_status = 0;
   std::string out_buf, err_buf;
   std::vector<std::uint8_t> stats;  // latest verified Stats buffer
@@ -348,10 +354,13 @@ class Launcher {
   // to read it, up to the graph's drain_timeout. One that did not (too far behind, or the end never
   // reached it) learns here how many messages the stream had, so its input ends by itself with the
   // missing ones counted (docs/runtime.md). The counts come from the node's final heartbeat.
-  void announce_end(Child& c) {
-    for (int i = 0; i < 60 && !c.said_bye; ++i) {  // the final heartbeat and "bye" may still be in flight
+  void announce_end(Child& c, double max_wait_s = 0.3) {
+    // The final heartbeat and "bye" may still be in flight.
+    const auto until = runtime::now_ns() + runtime::s_to_ns(max_wait_s);
+    for (;;) {
       handle_control();
-      if (!c.said_bye) ::usleep(5000);
+      if (c.said_bye || runtime::now_ns() >= until) break;
+      ::usleep(5000);
     }
     if (c.stats.empty()) return;
     const auto* s = flatbuffers::GetRoot<msgs::Stats>(c.stats.data());
@@ -439,59 +448,76 @@ class Launcher {
 
   static bool is_recorder(const Child& c) { return !c.spec->args.empty() && c.spec->args[0] == "record"; }
 
-  // Recorders (`fires record` nodes) stop last: while the others stop they read every end of
-  // stream (or are told the final counts), so a stopped graph's recording still shows
-  // stored + lost + overflow == published. Each phase has the stop timeout.
+  bool alive(const Child& c) const { return c.state == ChildState::Running && c.proc; }
+
+  // One budget for the whole stop: the graph's stop_timeout (1.5 s) from the moment it began, so a
+  // SIGINT stops everything within 2 s, recorded or not (docs/runtime.md). The other nodes stop
+  // first (stop + SIGTERM): their ends of stream and final counts go out as they stop. Recorders
+  // (`fires record` nodes) stop last — once the others are gone, at the latest after a third of the
+  // budget (a node's own stop drains for 0.25 s) — and are told how much of it is left: they wait
+  // for the ends still missing only within it, and what has not come by then is counted as unknown.
+  // At the budget's end whatever still runs is killed, and the summary and the exit code
+  // (kExitKilledAtStop) say so.
   void shutdown() {
-    for (const bool recorders : {false, true}) stop_children(recorders);
+    const auto t0 = runtime::now_ns();
+    const auto budget = runtime::s_to_ns(g_.stop_timeout_s);
+    const auto deadline = t0 + budget;
+    for (auto& c : children_)
+      if (!is_recorder(*c) && alive(*c) && c->proc->running()) {
+        send(*c, "stop");
+        c->proc->signal(SIGTERM);
+      }
+    wait_stopped(false, t0 + budget / 3, deadline);
+    const auto now = runtime::now_ns();
+    const std::string left = fmt_s(std::max(0.0, runtime::ns_to_s(deadline - now)));
+    for (auto& c : children_)
+      if (is_recorder(*c) && alive(*c) && c->proc->running()) {
+        send(*c, "stop", left);
+        c->proc->signal(SIGTERM);
+      }
+    wait_stopped(true, deadline, deadline);
+    // Every kill at once, then the reaping: a stopped (SIGSTOP) or hung node dies at SIGKILL at once.
+    std::vector<Child*> killed;
     for (auto& c : children_) {
-      if (c->state != ChildState::Running || !c->proc) continue;
+      if (!alive(*c)) continue;
+      c->killed_at_stop_after_s = runtime::ns_to_s(runtime::now_ns() - t0);
       say(c->spec->id + " did not stop within " + fmt_s(g_.stop_timeout_s) + " s; killing it");
       c->proc->signal(SIGKILL);
-      c->proc->wait_for(1.0);
+      killed.push_back(c.get());
+    }
+    const auto reap_until = runtime::now_ns() + 1'000'000'000;  // one second for all, not per node
+    for (Child* c : killed) {
+      c->proc->wait_for(std::max(0.0, runtime::ns_to_s(reap_until - runtime::now_ns())));
       on_exit(*c);
+      if (exit_code_ == 0) exit_code_ = kExitKilledAtStop;
     }
     // Reap anything a node left in its process group.
     for (auto& c : children_)
       if (c->proc && c->proc->pid() > 0) ::kill(-c->proc->pid(), SIGKILL);
   }
 
-  void stop_children(bool recorders) {
-    const auto start = runtime::now_ns();
-    const auto deadline = start + runtime::s_to_ns(g_.stop_timeout_s);
-    // A recorder finishing its file (final commit and checkpoint: seconds for gigabytes) says so
-    // with heartbeats; it gets up to the drain timeout while they keep coming.
-    const auto recorder_deadline = start + runtime::s_to_ns(std::max(g_.stop_timeout_s, g_.drain_timeout_s));
-    bool any = false;
-    for (auto& c : children_)
-      if (is_recorder(*c) == recorders && c->state == ChildState::Running && c->proc && c->proc->running()) {
-        send(*c, "stop");
-        c->proc->signal(SIGTERM);
-        any = true;
-      }
-    if (!any) return;
+  // Serves the stopping nodes (output, control, the final counts of those that exit cleanly) until
+  // none of them runs — the non-recorders only, or all with `all` — or `until`.
+  void wait_stopped(bool all, std::int64_t until, std::int64_t deadline) {
     for (;;) {
-      bool alive = false;
+      bool running = false;
       handle_control();  // the "bye" and final heartbeats announce_end needs
       for (auto& c : children_) {
-        if (is_recorder(*c) != recorders || c->state != ChildState::Running || !c->proc) continue;
+        if (!alive(*c)) continue;
         pump_output(*c);
         if (c->proc->running()) {
-          alive = true;
-        } else {
-          on_exit(*c);
-          if (WIFEXITED(c->last_status) && WEXITSTATUS(c->last_status) == 0) announce_end(*c);
+          running |= all || !is_recorder(*c);
+          continue;
         }
+        on_exit(*c);
+        if (WIFEXITED(c->last_status) && WEXITSTATUS(c->last_status) == 0)
+          announce_end(*c, std::clamp(runtime::ns_to_s(deadline - runtime::now_ns()), 0.0, 0.3));
       }
-      const auto now = runtime::now_ns();
-      bool finishing = false;
-      for (auto& c : children_)
-        finishing |= recorders && is_recorder(*c) && c->state == ChildState::Running && c->proc &&
-                     now - c->last_hb_ns < runtime::s_to_ns(std::max(1.0, 4 * g_.heartbeat_interval_s));
-      if (!alive || (now >= deadline && !(finishing && now < recorder_deadline))) break;
+      if (!running || runtime::now_ns() >= until) return;
       ::usleep(5000);
     }
   }
+
   void summary() {
     nlohmann::json nodes = nlohmann::json::array(), topics = nlohmann::json::array();
     std::cout << clock_prefix() << " [fires] summary:\n";
@@ -503,8 +529,11 @@ class Launcher {
       nodes.push_back({{"id", c->spec->id},
                        {"restarts", c->restarts},
                        {"exit_code", c->proc ? exit_code_of(c->last_status) : -1},
-                       {"state", c->state == ChildState::Failed ? "failed" : "finished"},
+                       {"state", c->state == ChildState::Failed   ? "failed"
+                                 : c->killed_at_stop_after_s >= 0 ? "killed at stop"
+                                                                  : "finished"},
                        {"pid", c->proc ? c->proc->pid() : -1}});
+      if (c->killed_at_stop_after_s >= 0) nodes.back()["killed_after_s"] = c->killed_at_stop_after_s;
       if (c->stats.empty()) continue;
       const auto* s = flatbuffers::GetRoot<msgs::Stats>(c->stats.data());
       if (!s->topics()) continue;
@@ -527,6 +556,10 @@ class Launcher {
                           {"latency_p99_s", t->latency_p99_s()}});
       }
     }
+    for (auto& c : children_)
+      if (c->killed_at_stop_after_s >= 0)
+        std::cout << clock_prefix() << " [fires] " << c->spec->id << " killed after " << fmt_s(g_.stop_timeout_s)
+                  << " s at stop: its last output may be incomplete\n";
     if (opts_.json)
       std::cout << nlohmann::json{{"graph", g_.name},
                                   {"namespace", g_.ns},

@@ -32,9 +32,11 @@ struct LaunchOptions {
   bool record_overwrite = false;
 };
 
-/// Runs the graph. Returns 0 when every node finished or the launch was stopped by a signal or
-/// the duration; 1 when a node failed for good or the graph never became ready; 2 for bad
-/// input (the graph, --set, --replace), with the reasons on stderr.
+/// Runs the graph. Returns 0 when every node finished or the launch was stopped (a signal, the
+/// duration) and every node stopped within the graph's stop_timeout; 1 when a node failed for good
+/// or the graph never became ready; 2 for bad input (the graph, --set, --replace), with the
+/// reasons on stderr; 3 when it was stopped but a node had to be killed at the end of the stop
+/// budget (its last output may be incomplete; the summary names it).
 int launch(const LaunchOptions& opts);
 
 }  // namespace fires::launch
