@@ -231,9 +231,21 @@ const reflection::Object* find_type(std::string_view name) {
   const auto& s = reflection_schema();
   std::string full(name);
   if (!name.starts_with(kNamespace)) full = std::string(kNamespace) + full;
-  const auto* obj = s.objects()->LookupByKey(full.c_str());
-  if (obj == nullptr || obj->is_struct()) return nullptr;
-  return obj;
+  // Binary search over the schema's objects (sorted by name). Vector::LookupByKey does the same but,
+  // inlined at -O1 under the sanitizers, GCC 12 reports a false -Wstringop-overread in its strcmp.
+  const auto* objects = s.objects();
+  flatbuffers::uoffset_t lo = 0, hi = objects->size();
+  while (lo < hi) {
+    const flatbuffers::uoffset_t mid = lo + (hi - lo) / 2;
+    const reflection::Object* obj = objects->Get(mid);
+    const int order = obj->name()->string_view().compare(full);
+    if (order == 0) return obj->is_struct() ? nullptr : obj;
+    if (order < 0)
+      lo = mid + 1;
+    else
+      hi = mid;
+  }
+  return nullptr;
 }
 
 std::optional<std::string> qualify_type_name(std::string_view name) {
