@@ -11,21 +11,14 @@
 
 #include "fires/runtime/clock.hpp"
 #include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using namespace fires::runtime;
+using fires::test::last_json_line;
 using nlohmann::json;
 
 namespace {
-json last_json_line(const std::string& out) {
-  std::string last;
-  std::istringstream ss(out);
-  for (std::string l; std::getline(ss, l);)
-    if (!l.empty() && l[0] == '{') last = l;
-  REQUIRE_MESSAGE(!last.empty(), "no JSON summary in the launcher's output");
-  return json::parse(last);
-}
-
 // Seconds of the day of the first line containing `text` ("HH:MM:SS.mmm [node] ..."), or -1.
 double line_time(const std::string& out, const std::string& text) {
   std::istringstream ss(out);

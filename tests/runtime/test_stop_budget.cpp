@@ -11,21 +11,14 @@
 
 #include "fires/runtime/clock.hpp"
 #include "fires/test/process.hpp"
+#include "fires/test/support.hpp"
 
 using namespace fires;
 using namespace fires::runtime;
+using fires::test::last_json_line;
 using nlohmann::json;
 
 namespace {
-json last_json_line(const std::string& out) {
-  std::string last;
-  std::istringstream ss(out);
-  for (std::string l; std::getline(ss, l);)
-    if (!l.empty() && l[0] == '{') last = l;
-  REQUIRE_MESSAGE(!last.empty(), "no JSON summary in the output");
-  return json::parse(last);
-}
-
 std::string graph(const std::string& stop_timeout = "") {
   return "graph: stop-budget\n" + (stop_timeout.empty() ? "" : "stop_timeout: " + stop_timeout + "\n") +
          "nodes:\n"

@@ -135,19 +135,11 @@ void AsyncRecordingWriter::load_existing() {
   resumed_.assign(n, {});
   resumed_known_.assign(n, false);
   {
-    Stmt st{prepare(db_, "SELECT topic_id,stored,stored_bytes,lost,overflow,rejected,published FROM stats", path_,
-                    Kind::Corrupt)};
+    Stmt st{prepare(db_, kSelectStats, path_, Kind::Corrupt)};
     while (sqlite3_step(st) == SQLITE_ROW) {
       const int id = sqlite3_column_int(st, 0);
       if (id < 1 || id > static_cast<int>(n)) continue;
-      auto& c = applied_[static_cast<std::size_t>(id - 1)].counters;
-      c.stored = static_cast<std::uint64_t>(sqlite3_column_int64(st, 1));
-      c.stored_bytes = static_cast<std::uint64_t>(sqlite3_column_int64(st, 2));
-      c.lost = static_cast<std::uint64_t>(sqlite3_column_int64(st, 3));
-      c.overflow = static_cast<std::uint64_t>(sqlite3_column_int64(st, 4));
-      c.rejected = static_cast<std::uint64_t>(sqlite3_column_int64(st, 5));
-      if (sqlite3_column_type(st, 6) != SQLITE_NULL)
-        c.published = static_cast<std::uint64_t>(sqlite3_column_int64(st, 6));
+      read_stats_row(st, applied_[static_cast<std::size_t>(id - 1)].counters);
     }
   }
   {

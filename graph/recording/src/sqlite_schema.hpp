@@ -87,4 +87,17 @@ inline std::string column_text(sqlite3_stmt* st, int i) {
   return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(st, i))) : "";
 }
 
+/// The stats table's rows, and the counters of one of them (`published` stays unknown when NULL).
+inline constexpr const char* kSelectStats =
+    "SELECT topic_id,stored,stored_bytes,lost,overflow,rejected,published FROM stats";
+inline void read_stats_row(sqlite3_stmt* st, TopicCounters& c) {
+  const auto u64 = [st](int i) { return static_cast<std::uint64_t>(sqlite3_column_int64(st, i)); };
+  c.stored = u64(1);
+  c.stored_bytes = u64(2);
+  c.lost = u64(3);
+  c.overflow = u64(4);
+  c.rejected = u64(5);
+  if (sqlite3_column_type(st, 6) != SQLITE_NULL) c.published = u64(6);
+}
+
 }  // namespace fires::recording::detail
